@@ -1,0 +1,32 @@
+// One question the optimizer asks ~100k times per iteration: the signed distance phi of
+// world points to the terrain (negative inside the solid) and its gradient.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <Eigen/Core>
+
+namespace motionopt {
+
+class SignedDistance {
+ public:
+  virtual ~SignedDistance() = default;
+  // Values and gradients for `count` world points. `gradients` may be null (values only).
+  // Thread-safe: may be called concurrently from many threads on disjoint outputs;
+  // deterministic (a point's result does not depend on the batch it comes in).
+  virtual void query(const Eigen::Vector3d* points, std::size_t count, double* values,
+                     Eigen::Vector3d* gradients) const = 0;
+  // Backend name as used in configs: "heightfield", "vdb", "mesh-exact", "embree".
+  virtual std::string name() const = 0;
+  // Bytes held by the backend's acceleration structures (for benchmarks).
+  virtual std::size_t memory_bytes() const = 0;
+
+  double value(const Eigen::Vector3d& p) const {
+    double v;
+    query(&p, 1, &v, nullptr);
+    return v;
+  }
+};
+
+}  // namespace motionopt

@@ -1,0 +1,1 @@
+# owned by the kinematics module; see README

@@ -1,0 +1,54 @@
+// Forward kinematics of a whole motion and its vector-Jacobian product.
+//
+// FK (SPEC): p_0 = r, R_0 = quat(omega); p_j = p_i + R_i t_j, R_j = R_i L_j J_j(theta).
+//
+// Rotation adjoints are world-frame 3-vectors: for a scalar loss L and body rotation R,
+// the adjoint g satisfies dL = g . delta for R' = exp([delta]x) R. A world-frame vector
+// composes along the chain by plain addition (a parent's adjoint is the sum of its
+// children's, plus the lever-arm term from positions), needs no normalisation constraint
+// and no 4-vector projection, and matches how angle gradients come out of the loss terms.
+#pragma once
+
+#include <vector>
+
+#include "kinematics/motion.h"
+
+namespace motionopt {
+
+// FK output for T frames and B bodies, frame-major: index t * B + b.
+struct BodyStates {
+  int num_frames = 0;
+  int num_bodies = 0;
+  std::vector<Vec3> pos;   // world
+  std::vector<Quat> rot;   // world, unit
+  // Local joint rotations J_tj (index t * B + j; identity for the root), kept for the VJP
+  // and for JOINT_ROT.
+  std::vector<Quat> joint_rot;
+
+  const Vec3& position(int t, int b) const { return pos[t * num_bodies + b]; }
+  const Quat& rotation(int t, int b) const { return rot[t * num_bodies + b]; }
+  void resize(int frames, int bodies);
+};
+
+// Adjoints of a scalar with respect to BodyStates, same layout.
+struct BodyAdjoints {
+  int num_frames = 0;
+  int num_bodies = 0;
+  std::vector<Vec3> pos;   // dL/dp_tb, world
+  std::vector<Vec3> rot;   // world-frame rotation adjoint (see above)
+  void resize_and_zero(int frames, int bodies);
+};
+
+// Parallel over frames (TBB); results do not depend on the thread count.
+void forward_kinematics(const Model& model, const MotionParams& params, BodyStates& states);
+// Same from stored quaternions (root_rot and joint_rot of a motion file).
+void forward_kinematics(const Model& model, const MotionFrames& motion, BodyStates& states);
+
+// Gradient of the scalar with respect to params, given adjoints on the FK output of
+// `params` (`states` must be forward_kinematics(model, params)). Overwrites `grad`
+// (resized like params). Parallel over frames, bit-identical for any thread count.
+void forward_kinematics_vjp(const Model& model, const MotionParams& params,
+                            const BodyStates& states, const BodyAdjoints& adjoints,
+                            MotionParams& grad);
+
+}  // namespace motionopt

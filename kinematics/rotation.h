@@ -1,0 +1,43 @@
+// Rotations as PARC uses them (SPEC-losses.md, "Conventions").
+// Quaternions are Eigen::Quaterniond, whose coeffs() are stored (x, y, z, w): PARC's order.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace motionopt {
+
+using Vec3 = Eigen::Vector3d;
+using Quat = Eigen::Quaterniond;
+using Mat3 = Eigen::Matrix3d;
+
+// Below this rotation angle an exp map is the identity and angle(a, b) is 0 (PARC's cut-off).
+inline constexpr double kSmallAngle = 1e-5;
+
+// Exp map -> quaternion: angle |omega| wrapped to [-pi, pi], axis omega/|omega|;
+// identity when |wrapped angle| <= kSmallAngle.
+Quat quat_from_exp_map(const Vec3& omega);
+// d(x, y, z, w)/d(omega), 4 by 3, of exactly quat_from_exp_map (zero in the identity region).
+Eigen::Matrix<double, 4, 3> quat_from_exp_map_jacobian(const Vec3& omega);
+// Quaternion -> exp map: axis * angle after flipping to w >= 0.
+Vec3 exp_map_from_quat(const Quat& q);
+
+Quat quat_from_axis_angle(const Vec3& unit_axis, double angle);
+// Axis-angle of q after flipping to w >= 0; angle in [0, pi]. Axis is (1, 0, 0) for identity.
+void axis_angle_from_quat(const Quat& q, Vec3& unit_axis, double& angle);
+
+// Rotation angle of b * conj(a), in [0, pi]; 0 when |v| <= kSmallAngle (PARC).
+double angle_between(const Quat& a, const Quat& b);
+// Gradient of angle_between(a, b) under a world-frame (left) perturbation of b:
+// b' = exp([delta]x) * b  =>  d angle = grad . delta. The gradient for a is its negative.
+// Zero where angle_between returns 0.
+Vec3 angle_between_grad_b(const Quat& a, const Quat& b);
+
+// Hinge joint: rotation about the joint axis; back: signed angle about that axis (SPEC).
+Quat hinge_rotation(const Vec3& unit_axis, double theta);
+double hinge_angle(const Vec3& unit_axis, const Quat& q);
+
+// Wraps an angle to [-pi, pi].
+double wrap_angle(double angle);
+
+}  // namespace motionopt

@@ -1,0 +1,1 @@
+# owned by the optim module; see README
