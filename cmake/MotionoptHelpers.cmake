@@ -3,6 +3,10 @@
 # (#include "kinematics/model.h").
 function(motionopt_library target)
   cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
+  if(NOT ARG_SOURCES)
+    message(STATUS "motionopt: ${target} has no sources yet; skipped")
+    return()
+  endif()
   add_library(${target} STATIC ${ARG_SOURCES})
   target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(${target} PUBLIC ${ARG_PUBLIC_LIBS} PRIVATE ${ARG_PRIVATE_LIBS} motionopt_warnings)
@@ -11,6 +15,9 @@ endfunction()
 # motionopt_test(<name> SOURCES ... LIBS ...): a GoogleTest program registered with ctest.
 function(motionopt_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  if(NOT ARG_SOURCES)
+    return()
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main motionopt_warnings)
   target_compile_definitions(${name} PRIVATE MOTIONOPT_SHARED_DIR="${MOTIONOPT_SHARED_DIR}"

@@ -1,1 +1,20 @@
-# owned by the geometry module; see README
+# Core geometry needs only Eigen, TBB and OpenMesh (mesh files); each heavy library sits in
+# a subfolder with a target of its own.
+file(GLOB GEOMETRY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(FILTER GEOMETRY_SOURCES EXCLUDE REGEX "sdf_factory\\.cpp$")
+motionopt_library(motionopt_geometry SOURCES ${GEOMETRY_SOURCES}
+  PUBLIC_LIBS Eigen3::Eigen TBB::tbb motionopt_kinematics
+  PRIVATE_LIBS OpenMeshCore)
+
+foreach(backend vdb embree cgal)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${backend}/CMakeLists.txt)
+    add_subdirectory(${backend})
+  endif()
+endforeach()
+
+# The factory that picks a backend by name links every backend.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sdf_factory.cpp)
+  motionopt_library(motionopt_sdf SOURCES sdf_factory.cpp
+    PUBLIC_LIBS motionopt_geometry
+    PRIVATE_LIBS motionopt_geometry_vdb motionopt_geometry_embree motionopt_geometry_cgal)
+endif()

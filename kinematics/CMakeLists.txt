@@ -1,1 +1,4 @@
-# owned by the kinematics module; see README
+file(GLOB KINEMATICS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+motionopt_library(motionopt_kinematics SOURCES ${KINEMATICS_SOURCES}
+  PUBLIC_LIBS Eigen3::Eigen TBB::tbb
+  PRIVATE_LIBS pugixml::pugixml)

@@ -1,0 +1,3 @@
+file(GLOB OPTIM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+motionopt_test(motionopt_optim_tests SOURCES ${OPTIM_TEST_SOURCES}
+  LIBS motionopt_optim motionopt_io nlohmann_json::nlohmann_json)
