@@ -54,6 +54,20 @@ struct ModelSpec {
   std::vector<std::string> contact_bodies;  // MJCF custom_contact_info; empty: all bodies
 };
 
+// Sets dof_offset / num_dofs of every body from its joint type, in body order (helper for
+// specs built in code; the MJCF loader calls it).
+void assign_dof_layout(ModelSpec& spec);
+
+// The per-body data forward kinematics reads, packed (precomputed once per Model).
+struct KinematicLink {
+  int parent = -1;
+  JointType joint = JointType::kFixed;
+  int dof_offset = 0;
+  Vec3 local_pos = Vec3::Zero();
+  Quat local_rot = Quat::Identity();
+  Vec3 hinge_axis = Vec3::UnitZ();
+};
+
 class Model {
  public:
   // Validates the spec (tree order, names, dof layout) and computes derived data.
@@ -73,10 +87,13 @@ class Model {
   // Indices of contact bodies (all bodies when the MJCF names none).
   const std::vector<int>& contact_body_indices() const { return contact_body_indices_; }
   const ModelSpec& spec() const { return spec_; }
+  // One per body, same order.
+  const std::vector<KinematicLink>& links() const { return links_; }
 
  private:
   ModelSpec spec_;
   int num_dofs_ = 0;
+  std::vector<KinematicLink> links_;
   std::vector<int> contact_body_indices_;
 };
 

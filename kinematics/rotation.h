@@ -19,6 +19,9 @@ inline constexpr double kSmallAngle = 1e-5;
 Quat quat_from_exp_map(const Vec3& omega);
 // d(x, y, z, w)/d(omega), 4 by 3, of exactly quat_from_exp_map (zero in the identity region).
 Eigen::Matrix<double, 4, 3> quat_from_exp_map_jacobian(const Vec3& omega);
+// Vector-Jacobian product of quat_from_exp_map: quat_adjoint^T * d(x, y, z, w)/d(omega),
+// without forming the 4 by 3 matrix (quat_adjoint in (x, y, z, w) order).
+Vec3 quat_from_exp_map_vjp(const Vec3& omega, const Eigen::Vector4d& quat_adjoint);
 // Quaternion -> exp map: axis * angle after flipping to w >= 0.
 Vec3 exp_map_from_quat(const Quat& q);
 

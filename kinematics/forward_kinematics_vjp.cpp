@@ -1,0 +1,100 @@
+// Reverse pass of forward_kinematics (see forward_kinematics.h for the adjoint convention).
+//
+// Per frame, bodies in reverse order: with d = p_j - p_i, a left perturbation delta of R_i
+// moves p_j by delta x d and turns R_j by the same delta, so body i collects
+//   g_pos_i += g_pos_j,   g_rot_i += g_rot_j + d x g_pos_j.
+// A joint's own dofs see only g_rot_j: hinge  dL/dtheta = g_rot_j . (R_j a);
+// spherical (R_j' = R_j exp(eps), eps = 2 vec(conj(J) dJ))  dL/domega = 2 (dJ/domega)^T
+// (J (x) (R_j^T g_rot_j, 0)). The same formula with q_0 gives the root exp map.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <stdexcept>
+
+#include "kinematics/forward_kinematics.h"
+
+namespace motionopt {
+
+namespace {
+
+// Gradient on an exp map omega whose quaternion q turns a body with world adjoint g_rot.
+inline Vec3 exp_map_gradient(const Vec3& omega, const Quat& q, const Quat& body_rot,
+                             const Vec3& g_rot) {
+  const Vec3 g_local = body_rot.conjugate() * g_rot;
+  const Quat h = q * Quat(0.0, g_local.x(), g_local.y(), g_local.z());
+  return 2.0 * quat_from_exp_map_vjp(omega, h.coeffs());
+}
+
+}  // namespace
+
+void forward_kinematics_vjp(const Model& model, const MotionParams& params,
+                            const BodyStates& states, const BodyAdjoints& adjoints,
+                            MotionParams& grad) {
+  const int frames = params.num_frames();
+  const int bodies = model.num_bodies();
+  const int dofs = model.num_dofs();
+  if (params.root_pos.cols() != 3 || params.root_exp_map.rows() != frames ||
+      params.root_exp_map.cols() != 3 || params.joint_dof.rows() != frames ||
+      params.joint_dof.cols() != dofs)
+    throw std::invalid_argument("forward_kinematics_vjp: params: expected T by 3, T by 3, T by " +
+                                std::to_string(dofs));
+  if (states.num_frames != frames || states.num_bodies != bodies)
+    throw std::invalid_argument("forward_kinematics_vjp: states: expected " +
+                                std::to_string(frames) + " frames of " + std::to_string(bodies) +
+                                " bodies (forward_kinematics of params)");
+  if (adjoints.num_frames != frames || adjoints.num_bodies != bodies ||
+      adjoints.pos.size() != states.pos.size() || adjoints.rot.size() != states.pos.size())
+    throw std::invalid_argument("forward_kinematics_vjp: adjoints: expected " +
+                                std::to_string(frames) + " frames of " + std::to_string(bodies) +
+                                " bodies");
+  if (grad.root_pos.rows() != frames || grad.root_pos.cols() != 3 ||
+      grad.root_exp_map.rows() != frames || grad.root_exp_map.cols() != 3 ||
+      grad.joint_dof.rows() != frames || grad.joint_dof.cols() != dofs)
+    grad = MotionParams::zeros(frames, dofs);
+  // Every dof belongs to exactly one joint and is written below: no zeroing needed.
+
+  const std::vector<KinematicLink>& links = model.links();
+  tbb::parallel_for(
+      tbb::blocked_range<int>(0, frames, 8), [&](const tbb::blocked_range<int>& range) {
+        // Scratch per task, reused over its frames (frames stay independent: determinism).
+        std::vector<Vec3> g_pos(bodies), g_rot(bodies);
+        for (int t = range.begin(); t != range.end(); ++t) {
+          const size_t base = static_cast<size_t>(t) * bodies;
+          const Vec3* pos = states.pos.data() + base;
+          const Quat* rot = states.rot.data() + base;
+          const Quat* joint_rot = states.joint_rot.data() + base;
+          for (int b = 0; b < bodies; ++b) {
+            g_pos[b] = adjoints.pos[base + b];
+            g_rot[b] = adjoints.rot[base + b];
+          }
+          const double* dof = params.joint_dof.row(t).data();
+          double* dof_grad = grad.joint_dof.row(t).data();
+          for (int j = bodies - 1; j >= 1; --j) {
+            const KinematicLink& link = links[j];
+            switch (link.joint) {
+              case JointType::kHinge:
+                dof_grad[link.dof_offset] = g_rot[j].dot(rot[j] * link.hinge_axis);
+                break;
+              case JointType::kSpherical: {
+                const double* d = dof + link.dof_offset;
+                const Vec3 g = exp_map_gradient(Vec3(d[0], d[1], d[2]), joint_rot[j], rot[j], g_rot[j]);
+                dof_grad[link.dof_offset] = g.x();
+                dof_grad[link.dof_offset + 1] = g.y();
+                dof_grad[link.dof_offset + 2] = g.z();
+                break;
+              }
+              default:
+                break;
+            }
+            const int i = link.parent;
+            g_rot[i] += g_rot[j] + (pos[j] - pos[i]).cross(g_pos[j]);
+            g_pos[i] += g_pos[j];
+          }
+          grad.root_pos.row(t) = g_pos[0].transpose();
+          const Vec3 omega = params.root_exp_map.row(t).transpose();
+          grad.root_exp_map.row(t) = exp_map_gradient(omega, rot[0], rot[0], g_rot[0]).transpose();
+        }
+      });
+}
+
+}  // namespace motionopt
