@@ -1,0 +1,67 @@
+# The experiment programs (issue 7): thin mains over the libraries. Each writes CSV, JSON and
+# Markdown into --out; experiments/run_all.sh runs them all, plots come from
+# experiments/scripts/plot_results.py.
+#
+# A program is only defined once every library and header it needs exists, so the tree
+# configures while modules land.
+
+add_library(motionopt_experiment_output STATIC experiment_output.cpp)
+target_include_directories(motionopt_experiment_output PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(motionopt_experiment_output
+  PUBLIC nlohmann_json::nlohmann_json TBB::tbb PRIVATE motionopt_warnings)
+target_compile_definitions(motionopt_experiment_output
+  PRIVATE MOTIONOPT_SHARED_DIR="${MOTIONOPT_SHARED_DIR}")
+
+# motionopt_experiment(<name> SOURCES ... LIBS ... [HEADERS ...]): skipped, with a message,
+# when a library target or a header (path from the project root) is missing.
+function(motionopt_experiment name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;HEADERS" ${ARGN})
+  foreach(lib ${ARG_LIBS})
+    if(NOT TARGET ${lib})
+      message(STATUS "motionopt: experiment ${name} skipped (no target ${lib} yet)")
+      return()
+    endif()
+  endforeach()
+  foreach(header ${ARG_HEADERS})
+    if(NOT EXISTS ${PROJECT_SOURCE_DIR}/${header})
+      message(STATUS "motionopt: experiment ${name} skipped (no ${header} yet)")
+      return()
+    endif()
+  endforeach()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} motionopt_experiment_output CLI11::CLI11
+                                        motionopt_warnings)
+  target_compile_definitions(${name} PRIVATE MOTIONOPT_SHARED_DIR="${MOTIONOPT_SHARED_DIR}")
+  set_property(GLOBAL APPEND PROPERTY MOTIONOPT_EXPERIMENT_PROGRAMS ${name})
+endfunction()
+
+set(TERRAIN_SOURCES experiment_terrains.cpp sample_points.cpp)
+set(TERRAIN_HEADERS geometry/procedural_terrain.h geometry/heightfield_mesh.h io/motion_file.h)
+
+motionopt_experiment(compare_sdf_backends
+  SOURCES compare_sdf_backends.cpp ${TERRAIN_SOURCES}
+  LIBS motionopt_sdf motionopt_geometry motionopt_io
+  HEADERS ${TERRAIN_HEADERS})
+
+set(OPTIM_HEADERS optim/motion_contact_optimization.h)
+foreach(program nonheightfield_terrain parc_parity scaling)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${program}.cpp)
+    motionopt_experiment(${program}
+      SOURCES ${program}.cpp ${TERRAIN_SOURCES} experiment_motions.cpp
+      LIBS motionopt_optim motionopt_sdf motionopt_geometry motionopt_io motionopt_kinematics
+      HEADERS ${TERRAIN_HEADERS} ${OPTIM_HEADERS})
+  endif()
+endforeach()
+
+# Their tests live in tests/experiments/programs/. tests/experiments/CMakeLists.txt may add
+# that folder itself; if it has not by the end of configuration, add it from the top level
+# (deferred, so the test tree and GoogleTest are set up by then; CMake allows no
+# add_subdirectory there, so the file is included).
+function(motionopt_add_program_tests_if_missing)
+  get_property(added GLOBAL PROPERTY MOTIONOPT_PROGRAM_TESTS_ADDED)
+  if(MOTIONOPT_BUILD_TESTS AND NOT added AND
+     EXISTS ${PROJECT_SOURCE_DIR}/tests/experiments/programs/CMakeLists.txt)
+    include(${PROJECT_SOURCE_DIR}/tests/experiments/programs/CMakeLists.txt)
+  endif()
+endfunction()
+cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL motionopt_add_program_tests_if_missing)

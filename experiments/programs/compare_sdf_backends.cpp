@@ -1,0 +1,283 @@
+// compare_sdf_backends: build time, memory, throughput and accuracy of every SDF backend on
+// heightfield and mesh terrains.
+//
+// Accuracy is measured against the exact reference (the analytic heightfield SDF for
+// heightfield terrains, mesh-exact for mesh terrains) on points 0-1 m from the surface and
+// inside it, drawn around area-weighted surface samples with a fixed seed. Throughput is
+// value + gradient per second over the same points sorted in Morton order (queries in a
+// motion come spatially coherent), at 1 and 2 threads.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "experiments/programs/experiment_output.h"
+#include "experiments/programs/experiment_terrains.h"
+#include "experiments/programs/sample_points.h"
+#include "geometry/sdf_factory.h"
+
+namespace motionopt::experiments {
+namespace {
+
+struct Options {
+  std::string out = "results/compare_sdf_backends";
+  bool quick = false;
+  int points = 0;  // 0: 20000 (quick 3000)
+  std::vector<double> voxel_sizes;
+  double min_seconds = 0.0;
+  std::uint64_t seed = 7;
+  std::vector<std::string> only_terrains;
+};
+
+struct BackendRun {
+  std::string backend;
+  double voxel_size = 0.0;
+};
+
+struct Evaluation {
+  std::vector<double> value;
+  std::vector<Eigen::Vector3d> gradient;
+};
+
+Evaluation evaluate(const SignedDistance& sdf, const std::vector<Eigen::Vector3d>& points) {
+  Evaluation e;
+  e.value.resize(points.size());
+  e.gradient.resize(points.size());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, points.size(), 256), [&](const auto& r) {
+    sdf.query(points.data() + r.begin(), r.size(), e.value.data() + r.begin(),
+              e.gradient.data() + r.begin());
+  });
+  return e;
+}
+
+double queries_per_second(const SignedDistance& sdf, const std::vector<Eigen::Vector3d>& points,
+                          int threads, double min_seconds) {
+  ThreadLimit limit(threads);
+  std::vector<double> values(points.size());
+  std::vector<Eigen::Vector3d> gradients(points.size());
+  long long done = 0;
+  Stopwatch clock;
+  do {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, points.size(), 256), [&](const auto& r) {
+      sdf.query(points.data() + r.begin(), r.size(), values.data() + r.begin(),
+                gradients.data() + r.begin());
+    });
+    done += static_cast<long long>(points.size());
+  } while (clock.seconds() < min_seconds);
+  return done / clock.seconds();
+}
+
+// Angle in degrees between two gradients; 90 when either is zero (no direction at all,
+// e.g. a narrow band's constant background).
+double angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const double na = a.norm(), nb = b.norm();
+  if (na < 1e-12 || nb < 1e-12) return 90.0;
+  const double c = std::clamp(a.dot(b) / (na * nb), -1.0, 1.0);
+  return std::acos(c) * 180.0 / M_PI;
+}
+
+struct Band {
+  std::string name;
+  double lo, hi;  // reference phi in [lo, hi)
+};
+
+const std::vector<Band>& bands(double interior_depth) {
+  static std::vector<Band> b;
+  b = {{"inside", -interior_depth, 0.0}, {"0-0.1m", 0.0, 0.1}, {"0.1-1m", 0.1, 1.0 + 1e-9}};
+  return b;
+}
+
+struct ErrorStats {
+  int count = 0;
+  double err_max = 0.0, err_p95 = std::nan(""), err_mean = 0.0;
+  double angle_p50 = std::nan(""), angle_p95 = std::nan("");
+};
+
+ErrorStats error_stats(const Evaluation& test, const Evaluation& ref, double lo, double hi) {
+  std::vector<double> errors, angles;
+  for (size_t i = 0; i < ref.value.size(); ++i) {
+    if (ref.value[i] < lo || ref.value[i] >= hi) continue;
+    errors.push_back(std::abs(test.value[i] - ref.value[i]));
+    angles.push_back(angle_deg(test.gradient[i], ref.gradient[i]));
+  }
+  ErrorStats s;
+  s.count = static_cast<int>(errors.size());
+  if (errors.empty()) return s;
+  s.err_max = *std::max_element(errors.begin(), errors.end());
+  s.err_p95 = percentile(errors, 95);
+  double sum = 0;
+  for (double e : errors) sum += e;
+  s.err_mean = sum / errors.size();
+  s.angle_p50 = percentile(angles, 50);
+  s.angle_p95 = percentile(angles, 95);
+  return s;
+}
+
+std::vector<NamedTerrain> terrains_for(const Options& o) {
+  std::vector<NamedTerrain> all;
+  auto add = [&](NamedTerrain t) {
+    if (o.only_terrains.empty() ||
+        std::find(o.only_terrains.begin(), o.only_terrains.end(), t.name) !=
+            o.only_terrains.end()) {
+      all.push_back(std::move(t));
+    }
+  };
+  auto parc = parc_heightfield_terrains();
+  for (size_t i = 0; i < parc.size(); ++i) {
+    if (!o.quick || i == 0) add(std::move(parc[i]));
+  }
+  auto procedural = procedural_heightfield_terrains();
+  for (size_t i = 0; i < procedural.size(); ++i) {
+    if (!o.quick || i == 0) add(std::move(procedural[i]));
+  }
+  const std::vector<int> sizes =
+      o.quick ? std::vector<int>{1000, 10000} : std::vector<int>{1000, 10000, 100000, 1000000};
+  for (int n : sizes) add(heavy_mesh_terrain(n));
+  for (const auto& name : overhang_terrain_names()) {
+    if (!o.quick || name == "tunnel") add(overhang_terrain(name));
+  }
+  return all;
+}
+
+int run(const Options& o) {
+  const int num_points = o.points > 0 ? o.points : (o.quick ? 3000 : 20000);
+  const std::vector<double> voxels =
+      !o.voxel_sizes.empty() ? o.voxel_sizes
+                             : (o.quick ? std::vector<double>{0.1, 0.05}
+                                        : std::vector<double>{0.1, 0.05, 0.025});
+  const double min_seconds = o.min_seconds > 0 ? o.min_seconds : (o.quick ? 0.05 : 0.5);
+  const SdfOptions defaults;
+  // Points deeper than the vdb interior band read as the band's constant; they are kept
+  // out of the comparison (inside points are drawn down to this depth).
+  const double interior_depth = defaults.interior_band;
+  const double exterior_reach = 1.0;  // "0-1 m from the surface"
+
+  Table summary{"backends", "SDF backends per terrain (errors over all sampled points)", {}};
+  summary.columns = {"terrain",       "kind",          "triangles",     "cells",
+                     "backend",       "voxel_size",    "reference",     "points",
+                     "build_s",       "memory_mib",    "rss_delta_mib", "qps_1t",
+                     "qps_2t",        "value_err_max", "value_err_p95", "value_err_mean",
+                     "grad_angle_p50_deg", "grad_angle_p95_deg"};
+  summary.timing_columns = {"build_s", "rss_delta_mib", "qps_1t", "qps_2t"};
+  Table by_band{"errors_by_band", "Errors per distance band (reference phi)", {}};
+  by_band.columns = {"terrain",       "backend",       "voxel_size",     "band",
+                     "points",        "value_err_max", "value_err_p95",  "value_err_mean",
+                     "grad_angle_p50_deg", "grad_angle_p95_deg"};
+
+  nlohmann::json config = {{"quick", o.quick},           {"points", num_points},
+                           {"voxel_sizes", voxels},      {"seed", o.seed},
+                           {"exterior_band", exterior_reach},
+                           {"interior_band", defaults.interior_band},
+                           {"threads", {1, 2}},          {"min_seconds", min_seconds},
+                           {"terrains", nlohmann::json::array()}};
+
+  for (const auto& named : terrains_for(o)) {
+    const Terrain& terrain = named.terrain;
+    const bool is_hf = terrain.heightfield.has_value();
+    const std::string reference_backend = is_hf ? "heightfield" : "mesh-exact";
+    std::cerr << "[compare_sdf_backends] " << named.name << ": "
+              << terrain.mesh.triangles.size() << " triangles\n";
+    config["terrains"].push_back(named.name);
+
+    Stopwatch ref_clock;
+    SdfOptions ref_options;
+    ref_options.backend = reference_backend;
+    auto reference = make_signed_distance(terrain, ref_options);
+    const double ref_build = ref_clock.seconds();
+    const auto points = sample_points_near_surface(terrain, *reference, num_points,
+                                                   -interior_depth, exterior_reach, o.seed);
+    const auto ordered = morton_ordered(points);
+    const Evaluation ref_eval = evaluate(*reference, points);
+
+    std::vector<BackendRun> runs;
+    if (is_hf) runs.push_back({"heightfield", 0.0});
+    for (double v : voxels) runs.push_back({"vdb", v});
+    runs.push_back({"mesh-exact", 0.0});
+    runs.push_back({"embree", 0.0});
+
+    for (const auto& r : runs) {
+      std::unique_ptr<SignedDistance> sdf;
+      double build_s = 0, rss_delta = 0;
+      if (r.backend == reference_backend) {
+        sdf = std::move(reference);
+        build_s = ref_build;
+      } else {
+        SdfOptions options;
+        options.backend = r.backend;
+        if (r.voxel_size > 0) options.voxel_size = r.voxel_size;
+        options.exterior_band = exterior_reach + 2 * options.voxel_size;
+        options.interior_band = defaults.interior_band + 2 * options.voxel_size;
+        const double rss_before = current_rss_mib();
+        Stopwatch clock;
+        try {
+          sdf = make_signed_distance(terrain, options);
+        } catch (const std::exception& e) {
+          std::cerr << "  " << r.backend << ": not available: " << e.what() << "\n";
+          continue;
+        }
+        build_s = clock.seconds();
+        rss_delta = current_rss_mib() - rss_before;
+      }
+      const Evaluation eval = evaluate(*sdf, points);
+      const double qps1 = queries_per_second(*sdf, ordered, 1, min_seconds);
+      const double qps2 = queries_per_second(*sdf, ordered, 2, min_seconds);
+      const ErrorStats all = error_stats(eval, ref_eval, -interior_depth, exterior_reach + 1e-9);
+      const std::int64_t cells =
+          is_hf ? std::int64_t{terrain.heightfield->nx} * terrain.heightfield->ny : 0;
+      summary.add_row({named.name, named.kind,
+                       static_cast<std::int64_t>(terrain.mesh.triangles.size()), cells,
+                       r.backend, r.voxel_size, reference_backend,
+                       static_cast<std::int64_t>(all.count), build_s,
+                       sdf->memory_bytes() / 1048576.0, rss_delta, qps1, qps2, all.err_max,
+                       all.err_p95, all.err_mean, all.angle_p50, all.angle_p95});
+      for (const auto& band : bands(interior_depth)) {
+        const ErrorStats s = error_stats(eval, ref_eval, band.lo, band.hi);
+        by_band.add_row({named.name, r.backend, r.voxel_size, band.name,
+                         static_cast<std::int64_t>(s.count), s.err_max, s.err_p95, s.err_mean,
+                         s.angle_p50, s.angle_p95});
+      }
+      std::cerr << "  " << r.backend << (r.voxel_size > 0 ? " " + std::to_string(r.voxel_size) : "")
+                << ": build " << build_s << " s, " << qps1 << " q/s, err max " << all.err_max
+                << "\n";
+      if (r.backend == reference_backend) reference = std::move(sdf);
+    }
+  }
+  const std::string notes =
+      "Errors are |phi - phi_ref| in metres against the exact reference (heightfield "
+      "terrains: the analytic heightfield SDF; meshes: mesh-exact) on points whose reference "
+      "distance lies in [-" + std::to_string(interior_depth) + ", 1] m. Gradient angle: degrees "
+      "between gradients (90 where a backend returns a zero gradient). qps: value + gradient "
+      "queries per second over the points in Morton order.";
+  write_results(o.out, "compare_sdf_backends", config, {summary, by_band}, notes);
+  std::cout << summary.to_markdown();
+  return 0;
+}
+
+}  // namespace
+}  // namespace motionopt::experiments
+
+int main(int argc, char** argv) {
+  motionopt::experiments::Options o;
+  CLI::App app{"Compare the SDF backends: build time, memory, speed, accuracy."};
+  app.add_option("--out", o.out, "output folder");
+  app.add_flag("--quick", o.quick, "small terrains and sample counts (CI)");
+  app.add_option("--points", o.points, "sample points per terrain");
+  app.add_option("--voxel-sizes", o.voxel_sizes, "vdb voxel sizes in metres");
+  app.add_option("--min-seconds", o.min_seconds, "timing loop length per measurement");
+  app.add_option("--seed", o.seed, "sampling seed");
+  app.add_option("--terrains", o.only_terrains, "only these terrains (names)");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    return motionopt::experiments::run(o);
+  } catch (const std::exception& e) {
+    std::cerr << "compare_sdf_backends: " << e.what() << "\n";
+    return 1;
+  }
+}

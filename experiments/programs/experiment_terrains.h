@@ -1,0 +1,35 @@
+// The terrains the experiments run on, by name, built from geometry's generators and the
+// PARC files. Deterministic: the same name always gives the same terrain.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "geometry/terrain.h"
+
+namespace motionopt::experiments {
+
+struct NamedTerrain {
+  std::string name;  // e.g. "parc-sfu", "stairs", "mesh-100k", "tunnel"
+  std::string kind;  // "heightfield" or "mesh"
+  Terrain terrain;
+};
+
+// A heightfield terrain (the blocky closed mesh built beside it).
+Terrain terrain_from_heightfield(const Heightfield& heightfield, const std::string& source);
+Terrain terrain_from_mesh(const TriangleMesh& mesh, const std::string& source);
+
+// The heightfields of PARC's motion files in <shared>/parc/motions/ (empty when absent).
+std::vector<NamedTerrain> parc_heightfield_terrains();
+// Our procedural heightfields: "stairs", "boxes", "pits".
+std::vector<NamedTerrain> procedural_heightfield_terrains();
+// A rough closed mesh terrain of about `triangles` triangles.
+NamedTerrain heavy_mesh_terrain(int triangles);
+// Shapes no heightfield can hold: "ledge", "tunnel", "bridge".
+NamedTerrain overhang_terrain(const std::string& name);
+std::vector<std::string> overhang_terrain_names();
+
+// Heightfield of the highest surface of a mesh at `dx` (what a heightfield backend sees).
+Heightfield upper_envelope(const TriangleMesh& mesh, double dx);
+
+}  // namespace motionopt::experiments

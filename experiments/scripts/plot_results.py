@@ -1,0 +1,191 @@
+#!/usr/bin/python3
+"""PNG plots for one experiments/run_all.sh result folder.
+
+  /usr/bin/python3 experiments/scripts/plot_results.py RESULTS_DIR
+
+Writes into RESULTS_DIR/plots/:
+  sdf_error_vs_speed.png          value error (p95) against queries per second, per backend
+  scaling_time_vs_frames.png      seconds per iteration against frames, per backend
+  scaling_time_vs_terrain.png     seconds per iteration against terrain size, per backend
+  nonheightfield_penetration.png  penetration depth per frame before and after, per backend
+Skips a plot whose program has no results, and skips everything (exit 0, with a message)
+when matplotlib is missing: use Debian's /usr/bin/python3, which has it.
+"""
+import json
+import math
+import os
+import sys
+
+
+def load(results_dir, program):
+    path = os.path.join(results_dir, program, "results.json")
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        return json.load(f)
+
+
+def rows(results, table):
+    """Rows of a table as dicts; None when absent."""
+    if not results or table not in results.get("tables", {}):
+        return None
+    t = results["tables"][table]
+    return [dict(zip(t["columns"], r)) for r in t["rows"]]
+
+
+def number(v):
+    try:
+        v = float(v)
+    except (TypeError, ValueError):
+        return math.nan
+    return v
+
+
+def backend_label(r):
+    voxel = number(r.get("voxel_size"))
+    if r["backend"] == "vdb" and voxel > 0:
+        return f"vdb {voxel:g} m"
+    return r["backend"]
+
+
+def plot_sdf(plt, results_dir, out_dir):
+    data = rows(load(results_dir, "compare_sdf_backends"), "backends")
+    if not data:
+        return None
+    fig, axes = plt.subplots(1, 2, figsize=(12, 5), squeeze=False)
+    kinds = [("heightfield", "heightfield terrains"), ("mesh", "mesh terrains")]
+    markers = "osd^v<>ph*"
+    for ax, (kind, title) in zip(axes[0], kinds):
+        subset = [r for r in data if r.get("kind") == kind]
+        labels = sorted({backend_label(r) for r in subset})
+        terrains = sorted({r["terrain"] for r in subset})
+        for i, label in enumerate(labels):
+            pts = [r for r in subset if backend_label(r) == label]
+            for r in pts:
+                m = markers[terrains.index(r["terrain"]) % len(markers)]
+                err = max(number(r["value_err_p95"]), 1e-12)
+                ax.scatter(number(r["qps_1t"]), err, marker=m, color=f"C{i}",
+                           label=label if r is pts[0] else None)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("queries per second, 1 thread (value + gradient)")
+        ax.set_ylabel("|phi - phi_exact|, 95th percentile (m)")
+        ax.set_title(f"{title}\nmarkers: " + ", ".join(
+            f"{markers[j % len(markers)]}={t}" for j, t in enumerate(terrains)), fontsize=8)
+        ax.grid(True, which="both", alpha=0.3)
+        if labels:
+            ax.legend(fontsize=8)
+    fig.suptitle("SDF backends: error versus speed (points 0-1 m from the surface and inside)")
+    fig.tight_layout()
+    path = os.path.join(out_dir, "sdf_error_vs_speed.png")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def plot_lines(plt, data, x_key, x_label, title, path, group_keys=("backend",),
+               y_key="sec_per_iter"):
+    groups = {}
+    for r in data:
+        key = tuple(str(r.get(k)) for k in group_keys)
+        groups.setdefault(key, []).append(r)
+    fig, ax = plt.subplots(figsize=(7, 5))
+    for i, (key, pts) in enumerate(sorted(groups.items())):
+        pts = sorted(pts, key=lambda r: number(r[x_key]))
+        threads = pts[0].get("threads")
+        style = "--" if str(threads) == "2" else "-"
+        ax.plot([number(r[x_key]) for r in pts], [number(r[y_key]) for r in pts], style,
+                marker="o", color=f"C{i % 10}", label=" ".join(key) +
+                (f" ({threads} thr)" if threads is not None and "threads" not in group_keys
+                 else ""))
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(x_label)
+    ax.set_ylabel("seconds per iteration")
+    ax.set_title(title)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def plot_scaling(plt, results_dir, out_dir):
+    results = load(results_dir, "scaling")
+    made = []
+    frames = rows(results, "frames")
+    if frames:
+        made.append(plot_lines(plt, frames, "frames", "frames",
+                               "Cost per iteration versus motion length",
+                               os.path.join(out_dir, "scaling_time_vs_frames.png"),
+                               group_keys=("backend", "threads")))
+    terrain = rows(results, "terrain_size")
+    if terrain:
+        made.append(plot_lines(plt, terrain, "terrain_size",
+                               "terrain size (heightfield cells, or mesh triangles)",
+                               "Cost per iteration versus terrain size",
+                               os.path.join(out_dir, "scaling_time_vs_terrain.png"),
+                               group_keys=("backend",)))
+    return made
+
+
+def plot_penetration(plt, results_dir, out_dir):
+    data = rows(load(results_dir, "nonheightfield_terrain"), "per_frame")
+    if not data:
+        return None
+    terrains = sorted({r["terrain"] for r in data})
+    fig, axes = plt.subplots(len(terrains), 1, figsize=(9, 3.2 * len(terrains)), squeeze=False)
+    for ax, terrain in zip(axes[:, 0], terrains):
+        subset = [r for r in data if r["terrain"] == terrain]
+        backends = sorted({r["backend"] for r in subset})
+        first = [r for r in subset if r["backend"] == backends[0]]
+        first.sort(key=lambda r: number(r["frame"]))
+        ax.plot([number(r["frame"]) for r in first],
+                [number(r["penetration_before"]) for r in first], "k--", label="before")
+        for i, b in enumerate(backends):
+            pts = sorted([r for r in subset if r["backend"] == b], key=lambda r: number(r["frame"]))
+            ax.plot([number(r["frame"]) for r in pts],
+                    [number(r["penetration_after"]) for r in pts], color=f"C{i}",
+                    label=f"after, optimized with {b}")
+        ax.set_title(f"{terrain}: deepest penetration per frame (measured on the exact mesh)")
+        ax.set_xlabel("frame")
+        ax.set_ylabel("max depth (m)")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    path = os.path.join(out_dir, "nonheightfield_penetration.png")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def main():
+    if len(sys.argv) != 2:
+        print(__doc__)
+        return 2
+    results_dir = sys.argv[1]
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("plot_results.py: matplotlib is missing; no plots made "
+              "(run with Debian's /usr/bin/python3, package python3-matplotlib)")
+        return 0
+    out_dir = os.path.join(results_dir, "plots")
+    os.makedirs(out_dir, exist_ok=True)
+    made = []
+    for plot in (plot_sdf, plot_scaling, plot_penetration):
+        result = plot(plt, results_dir, out_dir)
+        made += result if isinstance(result, list) else [result]
+    made = [m for m in made if m]
+    for m in made:
+        print(f"plot: {m}")
+    if not made:
+        print("plot_results.py: no results to plot in " + results_dir)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,83 @@
+// End-to-end: compare_sdf_backends --quick, then checks on what it wrote.
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "tests/experiments/programs/program_runner.h"
+
+namespace motionopt::experiments {
+namespace {
+
+class CompareSdfBackends : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    out_ = new std::string(testing::output_dir("compare_sdf_backends"));
+    exit_code_ = testing::run_program(COMPARE_SDF_BACKENDS_EXE, "--quick", *out_);
+    results_ = new nlohmann::json(testing::load_results(*out_));
+  }
+  static void TearDownTestSuite() {
+    delete out_;
+    delete results_;
+  }
+  static std::string* out_;
+  static int exit_code_;
+  static nlohmann::json* results_;
+};
+std::string* CompareSdfBackends::out_ = nullptr;
+int CompareSdfBackends::exit_code_ = -1;
+nlohmann::json* CompareSdfBackends::results_ = nullptr;
+
+TEST_F(CompareSdfBackends, RunsAndWritesEveryFile) {
+  ASSERT_EQ(exit_code_, 0) << testing::log_of(*out_);
+  testing::expect_files(*out_, {"results.json", "results.md", "backends.csv", "backends.md",
+                                "errors_by_band.csv", "errors_by_band.md"});
+}
+
+TEST_F(CompareSdfBackends, CoversHeightfieldAndMeshTerrainsWithEveryBackend) {
+  const auto rows = testing::table_rows(*results_, "backends");
+  std::set<std::string> kinds, backends;
+  for (const auto& r : rows) {
+    kinds.insert(r.at("kind").get<std::string>());
+    backends.insert(r.at("backend").get<std::string>());
+  }
+  EXPECT_EQ(kinds, (std::set<std::string>{"heightfield", "mesh"}));
+  EXPECT_EQ(backends, (std::set<std::string>{"heightfield", "vdb", "mesh-exact", "embree"}));
+}
+
+TEST_F(CompareSdfBackends, NumbersAreFinite) {
+  testing::expect_all_finite(*results_, "backends",
+                             {"points", "build_s", "memory_mib", "qps_1t", "qps_2t",
+                              "value_err_max", "value_err_p95", "value_err_mean",
+                              "grad_angle_p50_deg", "grad_angle_p95_deg"});
+  for (const auto& r : testing::table_rows(*results_, "backends")) {
+    EXPECT_GT(r.at("points").get<int>(), 100) << r.at("terrain");
+    EXPECT_GT(r.at("qps_1t").get<double>(), 0.0);
+  }
+}
+
+// heightfield, mesh-exact and embree are exact: against the reference they agree to 1e-6.
+TEST_F(CompareSdfBackends, ExactBackendsAgree) {
+  for (const auto& r : testing::table_rows(*results_, "backends")) {
+    const std::string b = r.at("backend");
+    if (b == "vdb") continue;
+    EXPECT_LT(r.at("value_err_max").get<double>(), 1e-6) << r.at("terrain") << " " << b;
+    EXPECT_LT(r.at("grad_angle_p50_deg").get<double>(), 1e-3) << r.at("terrain") << " " << b;
+  }
+}
+
+// vdb_signed_distance.h states an error of about one voxel (trilinear grid of near-exact
+// distances, far field beyond the band).
+TEST_F(CompareSdfBackends, VdbErrorWithinOneVoxel) {
+  int vdb_rows = 0;
+  for (const auto& r : testing::table_rows(*results_, "backends")) {
+    if (r.at("backend") != "vdb") continue;
+    ++vdb_rows;
+    const double voxel = r.at("voxel_size").get<double>();
+    EXPECT_LT(r.at("value_err_max").get<double>(), voxel) << r.at("terrain") << " " << voxel;
+    EXPECT_LT(r.at("value_err_p95").get<double>(), 0.5 * voxel) << r.at("terrain");
+  }
+  EXPECT_GT(vdb_rows, 0);
+}
+
+}  // namespace
+}  // namespace motionopt::experiments
