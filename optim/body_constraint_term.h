@@ -1,0 +1,14 @@
+// BODY_CONSTRAINT (SPEC term 8), per kept constraint (body b, frames s..e, point y):
+//   sphere: sum_t | |y - (R_tb o + p_tb)| - rho |
+//   box:    sum_t sum_{p < 18} max(0, |y - x_tbp| - rho),  rho = 1.25 |half sizes|
+// Subgradients as PyTorch: sign(0) = 0, d|v|/dv at v = 0 is 0, clamp passes at 0.
+#pragma once
+
+#include "optim/term_context.h"
+
+namespace motionopt {
+
+// Returns the unweighted value; adds weight * gradient to `adjoints` when not null.
+double body_constraint_term(const TermInputs& in, double weight, TermScratch& scratch, TermAdjoints* adjoints);
+
+}  // namespace motionopt

@@ -1,0 +1,19 @@
+// Gathers per-velocity coefficients onto frames: a coefficient c on v_t = x_{t+1} - x_t adds
+// +c to frame t+1 and -c to frame t. Gathering (each frame reads its two neighbours) instead
+// of scattering keeps every write in one task, so results do not depend on threads.
+#pragma once
+
+#include "kinematics/forward_kinematics.h"
+#include "optim/term_context.h"
+
+namespace motionopt {
+
+// Uses scratch.vec_coef (positions) and scratch.rot_coef (rotations), (T-1) * B each.
+void gather_velocity_adjoints(const TermScratch& scratch, int num_frames, int num_bodies,
+                              BodyAdjoints& adjoints);
+// Third differences j_k = p_{k+3} - 3 p_{k+2} + 3 p_{k+1} - p_k, k < T-3: adds the
+// coefficients scratch.vec_coef ((T-3) * B) to positions with weights (-1, 3, -3, 1).
+void gather_jerk_adjoints(const TermScratch& scratch, int num_frames, int num_bodies,
+                          BodyAdjoints& adjoints);
+
+}  // namespace motionopt

@@ -1,0 +1,24 @@
+#include "optim/penetration_term.h"
+
+#include "optim/parallel_frames.h"
+
+namespace motionopt {
+
+double penetration_term(const TermInputs& in, double weight, TermScratch& scratch,
+                        TermAdjoints* adjoints) {
+  const int T = in.states.num_frames;
+  const int P = in.layout.num_points();
+  zero_fill(scratch.frame_sum, T);
+  for_each_index(T, 4.0 * P, [&](int t) {
+    double sum = 0.0;
+    for (int i = t * P; i < (t + 1) * P; ++i) {
+      const double phi = in.points.phi[i];
+      if (phi < 0.0) sum -= phi;
+      if (adjoints && phi <= 0.0) adjoints->point[i] -= weight * in.points.phi_grad[i];
+    }
+    scratch.frame_sum[t] = sum;
+  });
+  return sum_in_order(scratch.frame_sum, T);
+}
+
+}  // namespace motionopt

@@ -1,0 +1,50 @@
+#include "optim/resolved_constraints.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace motionopt {
+
+ResolvedConstraints resolve_body_constraints(const Model& model,
+                                             const BodyConstraints& constraints,
+                                             const BodyPointLayout& layout, int num_frames) {
+  const int B = model.num_bodies();
+  if (!constraints.empty() && static_cast<int>(constraints.size()) != B) {
+    throw std::invalid_argument("body constraints: " + std::to_string(constraints.size()) +
+                                " lists given, expected one per body (" + std::to_string(B) +
+                                ")");
+  }
+  ResolvedConstraints out;
+  out.sliding_mask.assign(static_cast<size_t>(std::max(0, num_frames - 1)) * B, 0);
+  for (int b = 0; b < static_cast<int>(constraints.size()); ++b) {
+    if (constraints[b].empty() || model.body(b).geoms.empty()) continue;
+    const Geom& geom = model.body(b).geoms[0];
+    for (const BodyConstraint& c : constraints[b]) {
+      ResolvedConstraint r;
+      r.body = b;
+      r.point = c.point;
+      // Python slicing [s : e + 1] clips to the motion.
+      r.start_frame = std::max(0, c.start_frame);
+      r.end_frame = std::min(num_frames - 1, c.end_frame);
+      if (geom.type == GeomType::kSphere) {
+        r.kind = ResolvedConstraint::Kind::kSphere;
+        r.radius = geom.size[0];
+        r.offset = geom.pos;
+      } else if (geom.type == GeomType::kBox) {
+        r.kind = ResolvedConstraint::Kind::kBox;
+        r.radius = kBoxRadiusScale * geom.size.norm();
+        r.num_sole_points = std::min(kBoxSolePoints, layout.count(b));
+      } else {
+        continue;  // PARC ignores it, and it does not mask sliding
+      }
+      for (int t = r.start_frame; t <= std::min(r.end_frame, num_frames - 2); ++t) {
+        out.sliding_mask[static_cast<size_t>(t) * B + b] = 1;
+      }
+      out.entries.push_back(r);
+    }
+  }
+  return out;
+}
+
+}  // namespace motionopt

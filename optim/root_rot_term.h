@@ -1,0 +1,13 @@
+// ROOT_ROT = sum_t angle(Q^_t, Q_t)^2   (SPEC term 2; Q_t = quat(omega_t) = R_t0).
+// Gradient: 2 angle * angle_between_grad_b, a world-frame rotation adjoint on body 0 (the FK
+// VJP carries it through the exp map).
+#pragma once
+
+#include "optim/term_context.h"
+
+namespace motionopt {
+
+// Returns the unweighted value; adds weight * gradient to `adjoints` when not null.
+double root_rot_term(const TermInputs& in, double weight, TermScratch& scratch, TermAdjoints* adjoints);
+
+}  // namespace motionopt

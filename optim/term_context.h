@@ -1,0 +1,62 @@
+// What every loss term reads during one evaluation, and where it adds its adjoints.
+//
+// Terms are free functions  double <name>_term(const TermInputs&, double weight,
+// TermScratch&, TermAdjoints*)  returning the UNWEIGHTED value and, when `adjoints` is not
+// null, adding weight * d(value) to it. Each term is parallel over frames: per-frame partial
+// sums go into an array that is then summed in frame order, and every adjoint entry is
+// written by exactly one task (couplings between frames are gathered, not scattered), so
+// results are bit-identical for any thread count.
+#pragma once
+
+#include <vector>
+
+#include "kinematics/forward_kinematics.h"
+#include "optim/body_point_layout.h"
+#include "optim/resolved_constraints.h"
+
+namespace motionopt {
+
+// The source motion, fixed for a whole optimization (PARC rebuilds it from the params, so
+// do we: source rotations are the params' rotations, not the file's quaternions).
+struct SourceMotion {
+  MotionParams params;
+  BodyStates states;
+  std::vector<Vec3> body_vel;        // (T-1) * B: p^_{t+1,b} - p^_tb
+  std::vector<double> body_rot_vel;  // (T-1) * B: angle(R^_tb, R^_{t+1,b})
+  std::vector<double> contacts;      // T * B, c_tb (zeros when the motion has no labels)
+  double fps = 30.0;
+};
+
+// World sample points of the current iterate and the terrain's answer for them (T * P).
+struct WorldPoints {
+  std::vector<Vec3> pos;
+  std::vector<double> phi;     // signed distance, negative inside the terrain
+  std::vector<Vec3> phi_grad;  // d phi / d x (only filled when a gradient is wanted)
+};
+
+struct TermInputs {
+  const Model& model;
+  const SourceMotion& source;
+  const BodyPointLayout& layout;
+  const ResolvedConstraints& constraints;
+  const MotionParams& params;
+  const BodyStates& states;
+  const WorldPoints& points;
+  double max_jerk = 0.0;
+};
+
+struct TermAdjoints {
+  BodyAdjoints& body;          // on body positions and (world-frame) rotations
+  std::vector<Vec3>& point;    // T * P, on world sample points
+  MotionParams& params;        // direct, added after the FK VJP
+};
+
+// Reused buffers, sized on first use.
+struct TermScratch {
+  std::vector<double> frame_sum;  // T (+1)
+  std::vector<Vec3> vec_coef;     // per velocity / jerk index: position coefficient
+  std::vector<Vec3> rot_coef;     // per velocity index: rotation coefficient
+  std::vector<double> scalar_coef;
+};
+
+}  // namespace motionopt

@@ -1,0 +1,259 @@
+// The evaluator: every term's gradient against central finite differences on random motions
+// over analytic terrains and the exact heightfield; thread-count determinism; error reports.
+#include "optim/motion_problem.h"
+
+#include <memory>
+
+#include <tbb/global_control.h>
+
+#include "geometry/heightfield_sdf.h"
+#include "optim_test_support.h"
+
+namespace motionopt {
+namespace {
+
+using testing::blocks;
+using testing::block_sizes;
+
+struct FdResult {
+  double analytic_norm = 0, numeric_norm = 0, error_norm = 0;
+  bool bit_identical = true;
+};
+
+FdResult finite_difference(MotionProblem& problem, const MotionParams& at, double h) {
+  MotionParams grad;
+  problem.evaluate(at, &grad);
+  MotionParams x = at;
+  FdResult r;
+  std::vector<double*> xb = blocks(x);
+  std::vector<double*> gb = blocks(grad);
+  const std::vector<int> sizes = block_sizes(x);
+  for (size_t k = 0; k < xb.size(); ++k) {
+    for (int i = 0; i < sizes[k]; ++i) {
+      const double x0 = xb[k][i];
+      xb[k][i] = x0 + h;
+      const double fp = problem.evaluate(x, nullptr).losses.total();
+      xb[k][i] = x0 - h;
+      const double fm = problem.evaluate(x, nullptr).losses.total();
+      xb[k][i] = x0;
+      const double numeric = (fp - fm) / (2 * h);
+      const double analytic = gb[k][i];
+      r.analytic_norm += analytic * analytic;
+      r.numeric_norm += numeric * numeric;
+      r.error_norm += (analytic - numeric) * (analytic - numeric);
+      if (analytic != numeric) r.bit_identical = false;
+    }
+  }
+  r.analytic_norm = std::sqrt(r.analytic_norm);
+  r.numeric_norm = std::sqrt(r.numeric_norm);
+  r.error_norm = std::sqrt(r.error_norm);
+  return r;
+}
+
+LossWeights only(LossType type) {
+  LossWeights w = LossWeights::none();
+  w.max_jerk = 300.0;  // threshold 0.011 m per frame^3: some jerks above, some below
+  switch (type) {
+    case LossType::kRootPos: w.w_root_pos = 1; break;
+    case LossType::kRootRot: w.w_root_rot = 1; break;
+    case LossType::kJointRot: w.w_joint_rot = 1; break;
+    case LossType::kSmoothness: w.w_smoothness = 1; break;
+    case LossType::kPenetration: w.w_penetration = 1; break;
+    case LossType::kContact: w.w_contact = 1; break;
+    case LossType::kSliding: w.w_sliding = 1; break;
+    case LossType::kBodyConstraint: w.w_body_constraints = 1; break;
+    case LossType::kJerk: w.w_jerk = 1; break;
+    case LossType::kJerkSimple: w.w_jerk = 1; break;
+    default: break;
+  }
+  return w;
+}
+
+enum class TerrainKind { kPlane, kBall, kHeightfield };
+std::unique_ptr<SignedDistance> make_terrain(TerrainKind kind, const Heightfield& hf) {
+  switch (kind) {
+    case TerrainKind::kPlane: return std::make_unique<testing::PlaneSdf>(Vec3(0.1, -0.2, 1.0), 0.4);
+    case TerrainKind::kBall: return std::make_unique<testing::BallSdf>(Vec3(0.3, 0.2, -2.6), 3.0);
+    default: return std::make_unique<HeightfieldSignedDistance>(hf);
+  }
+}
+const char* terrain_name(TerrainKind k) {
+  return k == TerrainKind::kPlane ? "plane" : k == TerrainKind::kBall ? "ball" : "heightfield";
+}
+
+class TermGradient : public ::testing::TestWithParam<std::tuple<LossType, TerrainKind>> {};
+
+TEST_P(TermGradient, MatchesCentralDifferences) {
+  const auto [type, terrain_kind] = GetParam();
+  const Model model = testing::make_test_model();
+  const BodyPoints points = testing::make_test_body_points(model);
+  const Heightfield hf = testing::make_test_heightfield();
+  const std::unique_ptr<SignedDistance> sdf = make_terrain(terrain_kind, hf);
+  const int T = 12;
+  const BodyConstraints constraints = testing::make_test_constraints(model, T);
+  const ProblemKind kind =
+      type == LossType::kJerkSimple ? ProblemKind::kSimplified : ProblemKind::kTerrainContact;
+  for (unsigned seed : {1u, 2u, 3u}) {
+    const MotionFrames source = testing::random_motion(model, T, seed);
+    MotionProblem problem(model, source, points, sdf.get(), constraints, only(type), kind);
+    const MotionParams target = testing::perturbed(problem.source().params, 0.05, seed + 10);
+    const double value = problem.evaluate(target, nullptr).losses[type];
+    ASSERT_GT(value, 0.0) << loss_type_name(type) << " is 0 on this motion; the check means nothing";
+    // Smaller steps on the blocky heightfield so fewer differences straddle a kink.
+    const double h = terrain_kind == TerrainKind::kHeightfield ? 1e-7 : 1e-6;
+    const FdResult r = finite_difference(problem, target, h);
+    SCOPED_TRACE(std::string(loss_type_name(type)) + " on " + terrain_name(terrain_kind) +
+                 ", seed " + std::to_string(seed));
+    EXPECT_GT(r.analytic_norm, 0.0);
+    EXPECT_FALSE(r.bit_identical);
+    EXPECT_LE(r.error_norm, 1e-5 * std::max(1.0, r.numeric_norm))
+        << "analytic |g| = " << r.analytic_norm << ", numeric |g| = " << r.numeric_norm;
+  }
+}
+
+std::string term_test_name(const ::testing::TestParamInfo<TermGradient::ParamType>& info) {
+  std::string n = loss_type_name(std::get<0>(info.param));
+  n = n.substr(0, n.size() - 5);  // drop _LOSS
+  std::string out;
+  for (char c : n) if (c != '_') out += c;
+  return out + "_" + terrain_name(std::get<1>(info.param));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    AllTerms, TermGradient,
+    ::testing::Combine(::testing::Values(LossType::kRootPos, LossType::kRootRot,
+                                         LossType::kJointRot, LossType::kSmoothness,
+                                         LossType::kPenetration, LossType::kContact,
+                                         LossType::kSliding, LossType::kBodyConstraint,
+                                         LossType::kJerk, LossType::kJerkSimple),
+                       ::testing::Values(TerrainKind::kPlane, TerrainKind::kBall,
+                                         TerrainKind::kHeightfield)),
+    term_test_name);
+
+TEST(MotionProblem, TotalIsTheWeightedSumOfTerms) {
+  const Model model = testing::make_test_model();
+  const BodyPoints points = testing::make_test_body_points(model);
+  testing::BallSdf sdf(Vec3(0.3, 0.2, -2.6), 3.0);
+  const MotionFrames source = testing::random_motion(model, 10, 7);
+  LossWeights w;
+  w.max_jerk = 300;
+  MotionProblem problem(model, source, points, &sdf, testing::make_test_constraints(model, 10), w);
+  const MotionParams target = testing::perturbed(problem.source().params, 0.05, 8);
+  const LossValues v = problem.evaluate(target, nullptr).losses;
+  const double expected = w.w_root_pos * v[LossType::kRootPos] + w.w_root_rot * v[LossType::kRootRot] +
+                          w.w_joint_rot * v[LossType::kJointRot] +
+                          w.w_smoothness * v[LossType::kSmoothness] +
+                          w.w_penetration * v[LossType::kPenetration] +
+                          w.w_contact * v[LossType::kContact] + w.w_sliding * v[LossType::kSliding] +
+                          w.w_body_constraints * v[LossType::kBodyConstraint] +
+                          w.w_jerk * v[LossType::kJerk];
+  EXPECT_NEAR(v.total(), expected, 1e-12 * std::abs(expected));
+  for (LossType t : {LossType::kPenetration, LossType::kContact, LossType::kSliding,
+                     LossType::kBodyConstraint, LossType::kJerk})
+    EXPECT_GT(v[t], 0.0) << loss_type_name(t);
+}
+
+TEST(MotionProblem, ZeroWeightSkipsContactAndSliding) {
+  const Model model = testing::make_test_model();
+  testing::BallSdf sdf(Vec3(0.3, 0.2, -2.6), 3.0);
+  const MotionFrames source = testing::random_motion(model, 8, 9);
+  LossWeights w;
+  w.w_contact = 0;
+  w.w_sliding = 0;
+  MotionProblem problem(model, source, testing::make_test_body_points(model), &sdf, {}, w);
+  EXPECT_FALSE(problem.enabled(LossType::kContact));
+  EXPECT_FALSE(problem.enabled(LossType::kSliding));
+  const LossValues v =
+      problem.evaluate(testing::perturbed(problem.source().params, 0.05, 1), nullptr).losses;
+  EXPECT_EQ(v[LossType::kContact], 0.0);
+  EXPECT_EQ(v[LossType::kSliding], 0.0);
+}
+
+TEST(MotionProblem, BitIdenticalForOneAndTwoThreads) {
+  const Model model = testing::make_test_model();
+  const Heightfield hf = testing::make_test_heightfield();
+  HeightfieldSignedDistance sdf(hf);
+  // Long enough that every parallel loop really splits.
+  const int T = 400;
+  const MotionFrames source = testing::random_motion(model, T, 4);
+  LossWeights w;
+  w.max_jerk = 300;
+  MotionProblem problem(model, source, testing::make_test_body_points(model), &sdf,
+                        testing::make_test_constraints(model, T), w);
+  const MotionParams target = testing::perturbed(problem.source().params, 0.05, 5);
+  auto run = [&](int threads, MotionParams& g) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    return problem.evaluate(target, &g).losses;
+  };
+  MotionParams g1, g2;
+  const LossValues v1 = run(1, g1);
+  const LossValues v2 = run(2, g2);
+  for (int i = 0; i < kNumLossTypes; ++i) EXPECT_EQ(v1.values[i], v2.values[i]) << i;
+  EXPECT_TRUE(g1.root_pos == g2.root_pos);
+  EXPECT_TRUE(g1.root_exp_map == g2.root_exp_map);
+  EXPECT_TRUE(g1.joint_dof == g2.joint_dof);
+}
+
+// A terrain that answers NaN: the evaluation names the term that saw it.
+class NanSdf : public SignedDistance {
+ public:
+  void query(const Vec3*, std::size_t count, double* v, Vec3* g) const override {
+    for (std::size_t i = 0; i < count; ++i) {
+      v[i] = 1.0;
+      if (g) g[i] = Vec3(std::nan(""), 0, 0);
+    }
+  }
+  std::string name() const override { return "nan"; }
+  std::size_t memory_bytes() const override { return 0; }
+};
+
+TEST(MotionProblem, NonFiniteGradientNamesTheTerm) {
+  const Model model = testing::make_test_model();
+  NanSdf sdf;
+  const MotionFrames source = testing::random_motion(model, 8, 9);
+  LossWeights w;
+  MotionProblem problem(model, source, testing::make_test_body_points(model), &sdf, {}, w);
+  MotionParams g;
+  const Evaluation e = problem.evaluate(problem.source().params, &g);
+  EXPECT_FALSE(e.ok());
+  EXPECT_NE(e.error.find("CONTACT_LOSS"), std::string::npos) << e.error;
+  EXPECT_EQ(e.error.find("PENETRATION_LOSS"), std::string::npos) << e.error;
+}
+
+TEST(MotionProblem, RejectsMismatchedInputs) {
+  const Model model = testing::make_test_model();
+  testing::PlaneSdf sdf(Vec3::UnitZ(), 0.0);
+  const MotionFrames source = testing::random_motion(model, 8, 9);
+  EXPECT_THROW(MotionProblem(model, source, BodyPoints(2), &sdf, {}, LossWeights()),
+               std::invalid_argument);
+  EXPECT_THROW(MotionProblem(model, source, testing::make_test_body_points(model), nullptr, {},
+                             LossWeights()),
+               std::invalid_argument);
+  LossWeights bad;
+  bad.w_jerk = -1;
+  EXPECT_THROW(MotionProblem(model, source, testing::make_test_body_points(model), &sdf, {}, bad),
+               std::invalid_argument);
+}
+
+TEST(AlignContactsToBodies, ExpandsContactBodyColumnsAndRejectsOtherWidths) {
+  ModelSpec spec = testing::make_test_model().spec();
+  spec.contact_bodies = {"foot", "hand"};
+  const Model model(spec);
+  MotionFrames m = testing::random_motion(testing::make_test_model(), 3, 1);
+  for (auto& row : m.contacts) row = {0.25, 0.75};
+  const auto aligned = align_contacts_to_bodies(model, m);
+  EXPECT_EQ(aligned[1][model.require_body("foot")], 0.25);
+  EXPECT_EQ(aligned[1][model.require_body("hand")], 0.75);
+  EXPECT_EQ(aligned[1][0], 0.0);
+  for (auto& row : m.contacts) row = {1, 2, 3};
+  try {
+    align_contacts_to_bodies(model, m);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("3 columns"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("5 (bodies) or 2"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace motionopt
