@@ -1,3 +1,8 @@
 file(GLOB GEOMETRY_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 motionopt_test(motionopt_geometry_tests SOURCES ${GEOMETRY_TEST_SOURCES}
   LIBS motionopt_geometry nlohmann_json::nlohmann_json)
+
+# The heavy backends (OpenVDB, Embree, CGAL) have a test program of their own.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/backends/CMakeLists.txt)
+  add_subdirectory(backends)
+endif()
