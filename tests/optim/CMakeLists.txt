@@ -1,6 +1,4 @@
+# The optim tests read PARC's case files directly with nlohmann_json (no motionopt_io needed).
 file(GLOB OPTIM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-set(OPTIM_TEST_LIBS motionopt_optim nlohmann_json::nlohmann_json TBB::tbb)
-if(TARGET motionopt_io)
-  list(APPEND OPTIM_TEST_LIBS motionopt_io)
-endif()
-motionopt_test(motionopt_optim_tests SOURCES ${OPTIM_TEST_SOURCES} LIBS ${OPTIM_TEST_LIBS})
+motionopt_test(motionopt_optim_tests SOURCES ${OPTIM_TEST_SOURCES}
+  LIBS motionopt_optim nlohmann_json::nlohmann_json TBB::tbb)
