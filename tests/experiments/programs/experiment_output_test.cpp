@@ -13,20 +13,20 @@ namespace motionopt::experiments {
 namespace {
 
 Table small_table() {
-  Table t{"demo", "Demo", {"name", "count", "value", "seconds"}, {"seconds"}, {}};
+  Table t{"demo", "Demo", {"name", "count", "value", "seconds"}, {"seconds"}};
   t.add_row({std::string("a,b"), std::int64_t{3}, 0.25, 1.5});
   t.add_row({std::string("plain"), std::int64_t{-1}, std::nan(""), 2.0});
   return t;
 }
 
 TEST(ExperimentTable, RejectsRowOfWrongWidth) {
-  Table t{"demo", "", {"a", "b"}, {}, {}};
+  Table t{"demo", "", {"a", "b"}};
   EXPECT_THROW(t.add_row({1.0}), std::invalid_argument);
   EXPECT_NO_THROW(t.add_row({1.0, 2.0}));
 }
 
 TEST(ExperimentTable, CsvQuotesAndKeepsFullPrecision) {
-  Table t{"demo", "", {"s", "x"}, {}, {}};
+  Table t{"demo", "", {"s", "x"}};
   t.add_row({std::string("say \"hi\", world"), 0.1});
   EXPECT_EQ(t.to_csv(), "s,x\n\"say \"\"hi\"\", world\",0.10000000000000001\n");
 }

@@ -1,0 +1,79 @@
+// The YAML configuration of a run: PARC's motion_opt.yaml keys plus ours.
+//
+// Every key is optional (defaults below are PARC's case weights); an unknown key is an
+// error that names the nearest known key; a value of the wrong type is an error naming
+// the file, line, key and expected type. Nested keys are written dotted on the command
+// line (--set terrain.backend=vdb, --set char_point_samples.box_dim_x=2).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "geometry/primitive_sampling.h"
+
+namespace motionopt {
+
+struct TerrainConfig {
+  std::string file;                 // overrides the input file's own terrain_data
+  std::string backend = "auto";     // auto: heightfield for heightfields, vdb for meshes
+  double voxel_size = 0.02;         // metres (vdb)
+  double exterior_band = 1.0;       // metres (vdb)
+  double interior_band = 0.3;       // metres (vdb)
+  std::string cache_dir;            // where .vdb grids are cached; empty: no cache
+};
+
+struct LossWeightsConfig {
+  double w_root_pos = 1.0;
+  double w_root_rot = 10.0;
+  double w_joint_rot = 1.0;
+  double w_smoothness = 10.0;
+  double w_penetration = 100.0;
+  double w_contact = 100.0;
+  double w_sliding = 1000.0;
+  double w_body_constraints = 500.0;
+  double w_jerk = 1.0;
+  double max_jerk = 1000.0;
+};
+
+struct Config {
+  // PARC's keys.
+  std::string motions_yaml_path;    // a manifest or one motion file
+  std::string char_model;           // MJCF
+  std::string output_folder_path;
+  int num_iters = 1000;
+  double step_size = 0.001;
+  LossWeightsConfig weights;
+  bool use_wandb = false;           // accepted; we never log to wandb (noted)
+  int frame_stride = 1;
+  bool auto_compute_body_constraints = false;
+  PointSamplingOptions char_point_samples;
+  // Ours.
+  TerrainConfig terrain;
+  std::string body_points_file;       // JSON list per body of body-local [x, y, z]
+  std::string body_constraints_file;  // JSON list per body of {start_frame, end_frame, point}
+  int threads = 0;                    // 0: all cores
+  std::string log_file;
+  std::string exp_name;
+  std::uint64_t seed = 0;
+
+  std::string source;                 // the file it came from ("" for defaults)
+  std::vector<std::string> notes;     // accepted-but-ignored keys, one sentence each
+};
+
+// Reads `path`. Throws UsageError for a missing file, bad YAML, an unknown key or a bad
+// value; the message is one line and starts with the file name.
+Config load_config(const std::string& path);
+// Parses YAML text (for tests and --set); `source_name` appears in messages.
+Config load_config_from_string(const std::string& yaml, const std::string& source_name);
+// Applies one "key=value" override (value is parsed as YAML). Throws UsageError.
+void apply_config_override(const std::string& assignment, Config& config);
+
+// Every key the loader knows, dotted ("terrain.backend"), in documentation order.
+std::vector<std::string> known_config_keys();
+
+// A relative input path as the user meant it: as given when it exists from the working
+// directory, else beside the config file when it exists there, else as given.
+std::string resolve_input_path(const std::string& path, const Config& config);
+
+}  // namespace motionopt

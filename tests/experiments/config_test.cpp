@@ -1,0 +1,124 @@
+#include "experiments/app/config.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "experiments/app/usage_error.h"
+
+namespace motionopt {
+namespace {
+
+std::string error_of(const std::string& yaml) {
+  try {
+    load_config_from_string(yaml, "cfg.yaml");
+  } catch (const UsageError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ConfigTest, ParcMotionOptYamlLoadsWithItsValues) {
+  const Config c =
+      load_config(std::string(MOTIONOPT_SOURCE_DIR) + "/experiments/configs/parc_motion_opt.yaml");
+  EXPECT_EQ(c.num_iters, 1000);
+  EXPECT_EQ(c.frame_stride, 4);
+  EXPECT_DOUBLE_EQ(c.weights.w_root_rot, 10.0);
+  EXPECT_DOUBLE_EQ(c.weights.w_contact, 0.0);
+  EXPECT_TRUE(c.use_wandb);
+  EXPECT_EQ(c.char_model, "parc/data/assets/humanoid.xml");
+  EXPECT_EQ(c.char_point_samples.box_dim_x, 2);
+  EXPECT_EQ(c.char_point_samples.capsule_num_cylinder_slices, 1);
+  // device and make_looping are accepted with a note each.
+  ASSERT_EQ(c.notes.size(), 2u);
+  EXPECT_NE(c.notes[0].find("device"), std::string::npos);
+}
+
+TEST(ConfigTest, EmptyTextGivesDefaults) {
+  const Config c = load_config_from_string("", "empty.yaml");
+  const Config defaults;
+  EXPECT_EQ(c.num_iters, defaults.num_iters);
+  EXPECT_EQ(c.terrain.backend, "auto");
+}
+
+TEST(ConfigTest, UnknownKeySuggestsNearest) {
+  const std::string e = error_of("num_iter: 5\n");
+  EXPECT_NE(e.find("cfg.yaml:1: num_iter: unknown key"), std::string::npos) << e;
+  EXPECT_NE(e.find("did you mean 'num_iters'"), std::string::npos) << e;
+}
+
+TEST(ConfigTest, UnknownNestedKeySuggestsDottedName) {
+  const std::string e = error_of("terrain:\n  backnd: vdb\n");
+  EXPECT_NE(e.find("cfg.yaml:2: terrain.backnd"), std::string::npos) << e;
+  EXPECT_NE(e.find("terrain.backend"), std::string::npos) << e;
+}
+
+TEST(ConfigTest, NestedKeyAtTopLevelPointsToItsSection) {
+  const std::string e = error_of("box_dim_x: 3\n");
+  EXPECT_NE(e.find("char_point_samples.box_dim_x"), std::string::npos) << e;
+}
+
+TEST(ConfigTest, WrongTypesNameKeyLineAndExpectation) {
+  EXPECT_NE(error_of("w_jerk: 1\nnum_iters: many\n").find("cfg.yaml:2: num_iters: expected an "
+                                                          "integer, got 'many'"),
+            std::string::npos);
+  EXPECT_NE(error_of("num_iters: 2.5\n").find("expected an integer"), std::string::npos);
+  EXPECT_NE(error_of("step_size: [1, 2]\n").find("expected a number, got a list"),
+            std::string::npos);
+  EXPECT_NE(error_of("use_wandb: perhaps\n").find("expected true or false"), std::string::npos);
+  EXPECT_NE(error_of("terrain: 3\n").find("expected a mapping"), std::string::npos);
+}
+
+TEST(ConfigTest, RangeAndBackendChecks) {
+  EXPECT_NE(error_of("frame_stride: 0\n").find("frame_stride: expected a value >= 1"),
+            std::string::npos);
+  const std::string e = error_of("terrain: {backend: vbd}\n");
+  EXPECT_NE(e.find("unknown backend 'vbd'"), std::string::npos) << e;
+  EXPECT_NE(e.find("did you mean 'vdb'"), std::string::npos) << e;
+}
+
+TEST(ConfigTest, BadYamlGivesLineAndColumn) {
+  const std::string e = error_of("num_iters: [1,\n");
+  EXPECT_EQ(e.rfind("cfg.yaml:", 0), 0u) << e;
+  EXPECT_NE(e.find("bad YAML"), std::string::npos) << e;
+}
+
+TEST(ConfigTest, OverridesSetTopLevelAndNestedKeys) {
+  Config c = load_config_from_string("num_iters: 10\n", "cfg.yaml");
+  apply_config_override("num_iters=3", c);
+  apply_config_override("terrain.backend=vdb", c);
+  apply_config_override("char_point_samples.box_dim_y=4", c);
+  apply_config_override("exp_name=run 1", c);
+  EXPECT_EQ(c.num_iters, 3);
+  EXPECT_EQ(c.terrain.backend, "vdb");
+  EXPECT_EQ(c.char_point_samples.box_dim_y, 4);
+  EXPECT_EQ(c.exp_name, "run 1");
+}
+
+TEST(ConfigTest, BadOverridesAreUsageErrors) {
+  Config c;
+  EXPECT_THROW(apply_config_override("num_iters", c), UsageError);
+  EXPECT_THROW(apply_config_override("num_iters=x", c), UsageError);
+  EXPECT_THROW(apply_config_override("frame_stride=0", c), UsageError);
+  try {
+    apply_config_override("stepsize=0.1", c);
+    FAIL();
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("step_size"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ConfigTest, KnownKeysCoverParcSamplingKeys) {
+  const auto keys = known_config_keys();
+  for (const char* k : {"char_point_samples.sphere_num_subdivisions",
+                        "char_point_samples.capsule_num_sphere_subdivisions", "w_body_constraints",
+                        "auto_compute_body_constraints", "terrain.voxel_size", "seed"})
+    EXPECT_NE(std::find(keys.begin(), keys.end(), k), keys.end()) << k;
+}
+
+TEST(ConfigTest, MissingFileIsUsageError) {
+  EXPECT_THROW(load_config("/nonexistent/cfg.yaml"), UsageError);
+}
+
+}  // namespace
+}  // namespace motionopt
