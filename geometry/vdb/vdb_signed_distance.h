@@ -1,0 +1,54 @@
+// "vdb": an OpenVDB narrow-band level set of a closed triangle mesh (heightfields through
+// their closed blocky mesh), built with meshToVolume(DISABLE_RENORMALIZATION) so the band
+// holds near-exact distances. A query reads the 8 voxels around the point and returns the
+// trilinear interpolant and that same interpolant's gradient, so value and gradient agree
+// (the gradient jumps across voxel faces).
+//
+// Reach: a point is answered by the grid when all 8 voxel values lie inside the trusted
+// band, |v| < band - 1 voxel (exterior_band above, interior_band below the surface);
+// otherwise (far above, deep inside, outside the grid) the far-field backend answers
+// (exact: Embree or the heightfield SDF, chosen by make_signed_distance). Without a far
+// field such points get the clamped grid value (+-band) and a gradient that fades to zero.
+// Values switch from grid to far field with a jump below the grid's error (~1 voxel).
+//
+// Cache: with options.cache_dir set, grids are stored as <cache_dir>/sdf-<hash>.vdb, the
+// hash covering the mesh (vertices, triangles) and voxel size and band widths.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "geometry/sdf_factory.h"
+#include "geometry/signed_distance.h"
+#include "geometry/triangle_mesh.h"
+
+namespace motionopt {
+
+class VdbSignedDistance : public SignedDistance {
+ public:
+  // Uses options.voxel_size, exterior_band, interior_band and cache_dir. Throws
+  // std::invalid_argument for an empty mesh, voxel_size <= 0 or a band under 3 voxels.
+  VdbSignedDistance(const TriangleMesh& mesh, const SdfOptions& options,
+                    std::shared_ptr<const SignedDistance> far_field);
+  ~VdbSignedDistance() override;
+
+  void query(const Eigen::Vector3d* points, std::size_t count, double* values,
+             Eigen::Vector3d* gradients) const override;
+  std::string name() const override { return "vdb"; }
+  // Grid plus far field.
+  std::size_t memory_bytes() const override;
+
+  std::size_t grid_memory_bytes() const;
+  std::size_t active_voxel_count() const;
+  bool loaded_from_cache() const;
+  std::string cache_file() const;  // empty without cache_dir
+  // Values the grid answers for itself: -interior_limit < phi < exterior_limit (metres).
+  double exterior_limit() const;
+  double interior_limit() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace motionopt

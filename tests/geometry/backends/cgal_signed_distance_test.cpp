@@ -1,0 +1,89 @@
+#include "geometry/cgal/cgal_signed_distance.h"
+
+#include <gtest/gtest.h>
+
+#include "tests/geometry/backends/backend_test_meshes.h"
+
+namespace motionopt {
+namespace {
+
+using testing::random_points;
+
+const Eigen::Vector3d kLo(-0.5, 0.2, 0.0), kHi(1.5, 1.0, 0.7);
+
+TEST(CgalSignedDistance, EqualsTheExactBoxDistanceInsideAndOutside) {
+  const CgalSignedDistance sdf(testing::box_mesh(kLo, kHi));
+  const auto points = random_points(kLo.array() - 1.0, kHi.array() + 1.0, 1000, 12);
+  std::vector<double> values(points.size());
+  std::vector<Eigen::Vector3d> gradients(points.size());
+  sdf.query(points.data(), points.size(), values.data(), gradients.data());
+  for (size_t i = 0; i < points.size(); ++i) {
+    Eigen::Vector3d g;
+    const double exact = testing::box_sdf(kLo, kHi, points[i], &g);
+    EXPECT_NEAR(values[i], exact, 1e-12) << points[i].transpose();
+    EXPECT_NEAR((gradients[i] - g).norm(), 0.0, 1e-9) << points[i].transpose();
+  }
+}
+
+TEST(CgalSignedDistance, GradientMatchesCentralDifferences) {
+  const CgalSignedDistance sdf(testing::l_prism_mesh());
+  const double h = 1e-6;
+  int checked = 0;
+  for (const Eigen::Vector3d& p :
+       random_points(Eigen::Vector3d(-1, -1, -1), Eigen::Vector3d(3, 2, 3), 300, 6)) {
+    double v;
+    Eigen::Vector3d g;
+    sdf.query(&p, 1, &v, &g);
+    Eigen::Vector3d fd;
+    for (int k = 0; k < 3; ++k) {
+      Eigen::Vector3d a = p, b = p;
+      a[k] += h;
+      b[k] -= h;
+      fd[k] = (sdf.value(a) - sdf.value(b)) / (2 * h);
+    }
+    if (std::abs(fd.norm() - 1.0) > 1e-4 || std::abs(v) < 1e-3) continue;
+    ++checked;
+    EXPECT_NEAR((g - fd).norm(), 0.0, 1e-5) << p.transpose();
+  }
+  EXPECT_GT(checked, 240);
+}
+
+TEST(CgalSignedDistance, RejectsAnOpenMeshNamingIt) {
+  TriangleMesh open = testing::box_mesh(kLo, kHi);
+  open.source = "open box";
+  open.triangles.pop_back();
+  open.triangles.pop_back();  // no lid
+  try {
+    CgalSignedDistance sdf(open);
+    FAIL() << "expected an exception";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("open box"), std::string::npos) << what;
+    EXPECT_NE(what.find("closed"), std::string::npos) << what;
+  }
+}
+
+TEST(CgalSignedDistance, WeldsDuplicatedVertices) {
+  // Each triangle with vertices of its own: a closed surface only after welding.
+  const TriangleMesh welded = testing::box_mesh(kLo, kHi);
+  TriangleMesh soup;
+  soup.source = "box soup";
+  for (const Eigen::Vector3i& t : welded.triangles) {
+    const int base = static_cast<int>(soup.vertices.size());
+    for (int k = 0; k < 3; ++k) soup.vertices.push_back(welded.vertices[t[k]]);
+    soup.triangles.emplace_back(base, base + 1, base + 2);
+  }
+  const CgalSignedDistance sdf(soup);
+  EXPECT_NEAR(sdf.value(Eigen::Vector3d(0.5, 0.6, 0.3)), testing::box_sdf(kLo, kHi, {0.5, 0.6, 0.3}),
+              1e-12);
+  EXPECT_NEAR(sdf.value(Eigen::Vector3d(0.5, 0.6, 1.3)), 0.6, 1e-12);
+}
+
+TEST(CgalSignedDistance, NameAndMemory) {
+  const CgalSignedDistance sdf(testing::box_mesh(kLo, kHi));
+  EXPECT_EQ(sdf.name(), "mesh-exact");
+  EXPECT_GT(sdf.memory_bytes(), 0u);
+}
+
+}  // namespace
+}  // namespace motionopt

@@ -1,0 +1,109 @@
+#include "geometry/embree/embree_signed_distance.h"
+
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "tests/geometry/backends/backend_test_meshes.h"
+
+namespace motionopt {
+namespace {
+
+using testing::random_points;
+
+const Eigen::Vector3d kLo(-0.5, 0.2, 0.0), kHi(1.5, 1.0, 0.7);
+
+TEST(EmbreeSignedDistance, EqualsTheExactBoxDistanceInsideAndOutside) {
+  const EmbreeSignedDistance sdf(testing::box_mesh(kLo, kHi));
+  const auto points = random_points(kLo.array() - 1.0, kHi.array() + 1.0, 2000, 11);
+  std::vector<double> values(points.size());
+  std::vector<Eigen::Vector3d> gradients(points.size());
+  sdf.query(points.data(), points.size(), values.data(), gradients.data());
+  int inside = 0;
+  for (size_t i = 0; i < points.size(); ++i) {
+    Eigen::Vector3d g;
+    const double exact = testing::box_sdf(kLo, kHi, points[i], &g);
+    inside += exact < 0.0;
+    EXPECT_NEAR(values[i], exact, 1e-12) << points[i].transpose();
+    EXPECT_NEAR((gradients[i] - g).norm(), 0.0, 1e-9) << points[i].transpose();
+  }
+  EXPECT_GT(inside, 50);  // the sample covers the interior too
+}
+
+TEST(EmbreeSignedDistance, GradientMatchesCentralDifferences) {
+  const EmbreeSignedDistance sdf(testing::l_prism_mesh());
+  const double h = 1e-6;
+  int checked = 0;
+  for (const Eigen::Vector3d& p :
+       random_points(Eigen::Vector3d(-1, -1, -1), Eigen::Vector3d(3, 2, 3), 500, 5)) {
+    double v;
+    Eigen::Vector3d g;
+    sdf.query(&p, 1, &v, &g);
+    Eigen::Vector3d fd;
+    for (int k = 0; k < 3; ++k) {
+      Eigen::Vector3d a = p, b = p;
+      a[k] += h;
+      b[k] -= h;
+      fd[k] = (sdf.value(a) - sdf.value(b)) / (2 * h);
+    }
+    // Skip the medial axis and the surface, where phi has a kink.
+    if (std::abs(fd.norm() - 1.0) > 1e-4 || std::abs(v) < 1e-3) continue;
+    ++checked;
+    EXPECT_NEAR((g - fd).norm(), 0.0, 1e-5) << p.transpose();
+  }
+  EXPECT_GT(checked, 400);
+}
+
+TEST(EmbreeSignedDistance, SignsTheConcaveEdgeOfAnLPrism) {
+  const EmbreeSignedDistance sdf(testing::l_prism_mesh());
+  // Just outside the concave edge (1, y, 1), on its bisector (two faces 0.1 away), and
+  // just inside (the air quadrant x > 1, z > 1 is sqrt(0.02) away).
+  EXPECT_NEAR(sdf.value(Eigen::Vector3d(1.1, 0.5, 1.1)), 0.1, 1e-12);
+  EXPECT_NEAR(sdf.value(Eigen::Vector3d(0.9, 0.5, 0.9)), -std::sqrt(0.02), 1e-12);
+  // Convex vertex (2, 0, 1) region, outside.
+  EXPECT_NEAR(sdf.value(Eigen::Vector3d(2.1, -0.1, 1.1)), std::sqrt(0.03), 1e-12);
+}
+
+TEST(EmbreeSignedDistance, SignsAnEdgeSharedByFourTriangles) {
+  // Boxes [0,1]^2 x [0,1] and [1,2]^2 x [0,1] meet along x = y = 1.
+  const EmbreeSignedDistance sdf(testing::edge_touching_boxes_mesh());
+  const double e = 0.05;
+  EXPECT_NEAR(sdf.value(Eigen::Vector3d(1 - e, 1 - e, 0.5)), -e, 1e-12);  // in box 1
+  EXPECT_NEAR(sdf.value(Eigen::Vector3d(1 + e, 1 + e, 0.5)), -e, 1e-12);  // in box 2
+  EXPECT_NEAR(sdf.value(Eigen::Vector3d(1 + e, 1 - e, 0.5)), e, 1e-12);   // air
+  EXPECT_NEAR(sdf.value(Eigen::Vector3d(1 - e, 1 + e, 0.5)), e, 1e-12);   // air
+  EXPECT_NEAR(sdf.value(Eigen::Vector3d(1 + 2 * e, 1 - e, 0.5)), e, 1e-12);
+  EXPECT_NEAR(sdf.value(Eigen::Vector3d(1 + e, 1 - 2 * e, 0.5)), e, 1e-12);
+}
+
+TEST(EmbreeSignedDistance, DeterministicAcrossBatchesAndThreads) {
+  const EmbreeSignedDistance sdf(testing::icosphere_mesh(Eigen::Vector3d(0.1, 0, 0), 1.0, 3));
+  const auto points = random_points(Eigen::Vector3d(-2, -2, -2), Eigen::Vector3d(2, 2, 2), 4000, 9);
+  std::vector<double> batch(points.size()), threaded(points.size());
+  std::vector<Eigen::Vector3d> gb(points.size()), gt(points.size());
+  sdf.query(points.data(), points.size(), batch.data(), gb.data());
+  std::vector<std::thread> threads;
+  const size_t chunk = 97;
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      for (size_t begin = t * chunk; begin < points.size(); begin += 4 * chunk) {
+        const size_t n = std::min(chunk, points.size() - begin);
+        sdf.query(points.data() + begin, n, threaded.data() + begin, gt.data() + begin);
+      }
+    });
+  for (auto& th : threads) th.join();
+  for (size_t i = 0; i < points.size(); ++i) {
+    EXPECT_EQ(batch[i], threaded[i]);
+    EXPECT_EQ(gb[i], gt[i]);
+    EXPECT_EQ(batch[i], sdf.value(points[i]));
+  }
+}
+
+TEST(EmbreeSignedDistance, NameAndMemory) {
+  const EmbreeSignedDistance sdf(testing::box_mesh(kLo, kHi));
+  EXPECT_EQ(sdf.name(), "embree");
+  EXPECT_GT(sdf.memory_bytes(), 12 * sizeof(Eigen::Vector3d));
+}
+
+}  // namespace
+}  // namespace motionopt

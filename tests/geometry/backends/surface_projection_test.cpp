@@ -1,0 +1,54 @@
+#include "geometry/surface_projection.h"
+
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "tests/geometry/backends/backend_test_meshes.h"
+
+namespace motionopt {
+namespace {
+
+TEST(SurfaceProjector, ClosestPointIsOnTheSurfaceAndAtTheExactDistance) {
+  const Eigen::Vector3d lo(0, 0, -1), hi(2, 2, 0.5);
+  const SurfaceProjector projector(testing::box_mesh(lo, hi));
+  for (const Eigen::Vector3d& p :
+       testing::random_points(Eigen::Vector3d(-1, -1, -2), Eigen::Vector3d(3, 3, 1.5), 500, 1)) {
+    const Eigen::Vector3d c = projector.closest_point(p);
+    EXPECT_NEAR(testing::box_sdf(lo, hi, c), 0.0, 1e-12);
+    EXPECT_NEAR((p - c).norm(), std::abs(testing::box_sdf(lo, hi, p)), 1e-12);
+  }
+}
+
+TEST(SurfaceProjector, DropsToTheGroundBelow) {
+  // The L prism: a step at z = 1 for x in [1, 2], a tower to z = 2 for x in [0, 1].
+  const SurfaceProjector projector(testing::l_prism_mesh());
+  auto hit = projector.drop_to_ground(Eigen::Vector3d(1.5, 0.5, 3.0));
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_NEAR((*hit - Eigen::Vector3d(1.5, 0.5, 1.0)).norm(), 0.0, 1e-12);
+  hit = projector.drop_to_ground(Eigen::Vector3d(0.25, 0.75, 2.5));
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_NEAR((*hit - Eigen::Vector3d(0.25, 0.75, 2.0)).norm(), 0.0, 1e-12);
+  // Nothing below a point beside the terrain.
+  EXPECT_FALSE(projector.drop_to_ground(Eigen::Vector3d(2.5, 0.5, 3.0)).has_value());
+  // From inside the solid the floor (facing down) is not ground.
+  EXPECT_FALSE(projector.drop_to_ground(Eigen::Vector3d(1.5, 0.5, 0.5)).has_value());
+}
+
+TEST(SurfaceProjector, ConcurrentQueriesAgreeWithSequentialOnes) {
+  const SurfaceProjector projector(testing::icosphere_mesh(Eigen::Vector3d::Zero(), 1.0, 3));
+  const auto points =
+      testing::random_points(Eigen::Vector3d(-2, -2, -2), Eigen::Vector3d(2, 2, 2), 2000, 4);
+  std::vector<Eigen::Vector3d> sequential, threaded(points.size());
+  for (const auto& p : points) sequential.push_back(projector.closest_point(p));
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 3; ++t)
+    threads.emplace_back([&, t] {
+      for (size_t i = t; i < points.size(); i += 3) threaded[i] = projector.closest_point(points[i]);
+    });
+  for (auto& th : threads) th.join();
+  for (size_t i = 0; i < points.size(); ++i) EXPECT_EQ(sequential[i], threaded[i]);
+}
+
+}  // namespace
+}  // namespace motionopt

@@ -1,0 +1,162 @@
+#include "geometry/vdb/vdb_signed_distance.h"
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "geometry/embree/embree_signed_distance.h"
+#include "tests/geometry/backends/backend_test_meshes.h"
+
+namespace motionopt {
+namespace {
+
+using testing::random_points;
+
+const Eigen::Vector3d kLo(0.0, 0.0, -0.3), kHi(1.0, 0.8, 0.2);
+
+SdfOptions vdb_options(double voxel, double exterior, double interior) {
+  SdfOptions o;
+  o.backend = "vdb";
+  o.voxel_size = voxel;
+  o.exterior_band = exterior;
+  o.interior_band = interior;
+  return o;
+}
+
+TEST(VdbSignedDistance, StaysWithinOneVoxelOfTheExactDistanceAtTwoCentimetres) {
+  const TriangleMesh mesh = testing::box_mesh(kLo, kHi);
+  const VdbSignedDistance sdf(mesh, vdb_options(0.02, 0.16, 0.1), nullptr);
+  int in_band = 0;
+  double max_error = 0.0;
+  for (const Eigen::Vector3d& p :
+       random_points(kLo.array() - 0.2, kHi.array() + 0.2, 3000, 21)) {
+    const double exact = testing::box_sdf(kLo, kHi, p);
+    if (exact > 0.12 || exact < -0.06) continue;  // the trusted band, less a stencil
+    ++in_band;
+    const double v = sdf.value(p);
+    max_error = std::max(max_error, std::abs(v - exact));
+  }
+  EXPECT_GT(in_band, 1000);
+  EXPECT_LE(max_error, 0.02);
+}
+
+TEST(VdbSignedDistance, GradientIsTheGradientOfTheInterpolatedValue) {
+  const TriangleMesh sphere = testing::icosphere_mesh(Eigen::Vector3d(0.5, 0.4, 0.3), 0.4, 3);
+  const VdbSignedDistance sdf(sphere, vdb_options(0.02, 0.1, 0.1), nullptr);
+  const EmbreeSignedDistance exact(sphere);
+  double min_cos = 1.0, sum_cos = 0.0;
+  const double h = 1e-7;
+  int checked = 0;
+  for (const Eigen::Vector3d& p :
+       random_points(Eigen::Vector3d(0, 0, -0.2), Eigen::Vector3d(1, 0.8, 0.8), 2000, 22)) {
+    double v;
+    Eigen::Vector3d g;
+    sdf.query(&p, 1, &v, &g);
+    if (std::abs(v) > 0.06) continue;
+    Eigen::Vector3d fd;
+    for (int k = 0; k < 3; ++k) {
+      Eigen::Vector3d a = p, b = p;
+      a[k] += h;
+      b[k] -= h;
+      fd[k] = (sdf.value(a) - sdf.value(b)) / (2 * h);
+    }
+    ++checked;
+    // Float voxel values: the difference quotient carries ~1e-9 / 1e-7 of noise.
+    EXPECT_NEAR((g - fd).norm(), 0.0, 1e-3) << p.transpose();
+    // And it points about like the exact gradient.
+    double ve;
+    Eigen::Vector3d ge;
+    exact.query(&p, 1, &ve, &ge);
+    const double c = g.normalized().dot(ge);
+    min_cos = std::min(min_cos, c);
+    sum_cos += c;
+  }
+  EXPECT_GT(checked, 100);
+  std::printf("vdb gradient vs exact on a sphere of 1280 triangles, 2 cm voxels: mean angle %.2f "
+              "deg, max %.2f deg\n",
+              std::acos(std::min(1.0, sum_cos / checked)) * 180 / M_PI,
+              std::acos(min_cos) * 180 / M_PI);
+  EXPECT_GT(sum_cos / checked, std::cos(3.0 * M_PI / 180));
+  EXPECT_GT(min_cos, std::cos(25.0 * M_PI / 180));
+}
+
+TEST(VdbSignedDistance, FarFieldAnswersBeyondTheBand) {
+  const TriangleMesh mesh = testing::box_mesh(kLo, kHi);
+  auto exact = std::make_shared<EmbreeSignedDistance>(mesh);
+  const VdbSignedDistance with(mesh, vdb_options(0.02, 0.1, 0.1), exact);
+  const VdbSignedDistance without(mesh, vdb_options(0.02, 0.1, 0.1), nullptr);
+  EXPECT_NEAR(with.exterior_limit(), 0.08, 1e-6);
+  // 1 m above the top face: exact value and gradient from the far field.
+  const Eigen::Vector3d high(0.5, 0.4, kHi.z() + 1.0);
+  double v;
+  Eigen::Vector3d g;
+  with.query(&high, 1, &v, &g);
+  EXPECT_EQ(v, exact->value(high));
+  EXPECT_NEAR((g - Eigen::Vector3d::UnitZ()).norm(), 0.0, 1e-12);
+  // Deep inside (0.25 m below the top, interior band 0.1 m): exact too.
+  const Eigen::Vector3d deep(0.5, 0.4, kHi.z() - 0.25);
+  EXPECT_NEAR(with.value(deep), -0.25, 1e-12);
+  // Without a far field the value is clamped at the band and the gradient vanishes.
+  without.query(&high, 1, &v, &g);
+  EXPECT_NEAR(v, 0.1, 1e-6);
+  EXPECT_EQ(g.norm(), 0.0);
+  // Across the switch the two agree within a voxel.
+  for (double z = kHi.z() + 0.05; z < kHi.z() + 0.12; z += 0.001) {
+    const Eigen::Vector3d p(0.37, 0.41, z);
+    EXPECT_NEAR(with.value(p), z - kHi.z(), 0.02) << z;
+  }
+}
+
+TEST(VdbSignedDistance, CachesGridsKeyedByMeshAndSettings) {
+  const std::filesystem::path dir =
+      std::filesystem::path(MOTIONOPT_BINARY_DIR) / "test-vdb-cache" /
+      std::to_string(::testing::UnitTest::GetInstance()->random_seed());
+  std::filesystem::remove_all(dir);
+  const TriangleMesh mesh = testing::box_mesh(kLo, kHi);
+  SdfOptions o = vdb_options(0.04, 0.2, 0.12);
+  o.cache_dir = dir.string();
+  const VdbSignedDistance first(mesh, o, nullptr);
+  EXPECT_FALSE(first.loaded_from_cache());
+  ASSERT_TRUE(std::filesystem::exists(first.cache_file())) << first.cache_file();
+  const VdbSignedDistance second(mesh, o, nullptr);
+  EXPECT_TRUE(second.loaded_from_cache());
+  EXPECT_EQ(first.cache_file(), second.cache_file());
+  for (const Eigen::Vector3d& p : random_points(kLo.array() - 0.2, kHi.array() + 0.2, 500, 23)) {
+    double v1, v2;
+    Eigen::Vector3d g1, g2;
+    first.query(&p, 1, &v1, &g1);
+    second.query(&p, 1, &v2, &g2);
+    EXPECT_EQ(v1, v2);
+    EXPECT_EQ(g1, g2);
+  }
+  SdfOptions finer = o;
+  finer.voxel_size = 0.03;
+  const VdbSignedDistance third(mesh, finer, nullptr);
+  EXPECT_FALSE(third.loaded_from_cache());
+  EXPECT_NE(third.cache_file(), first.cache_file());
+  TriangleMesh moved = mesh;
+  moved.vertices[0].x() -= 0.01;
+  const VdbSignedDistance fourth(moved, o, nullptr);
+  EXPECT_FALSE(fourth.loaded_from_cache());
+  std::filesystem::remove_all(dir);
+}
+
+TEST(VdbSignedDistance, RejectsBadSettings) {
+  const TriangleMesh mesh = testing::box_mesh(kLo, kHi);
+  EXPECT_THROW(VdbSignedDistance(mesh, vdb_options(0.0, 0.1, 0.1), nullptr),
+               std::invalid_argument);
+  EXPECT_THROW(VdbSignedDistance(mesh, vdb_options(0.02, 0.05, 0.1), nullptr),
+               std::invalid_argument);
+  EXPECT_THROW(VdbSignedDistance(TriangleMesh{}, vdb_options(0.02, 0.1, 0.1), nullptr),
+               std::invalid_argument);
+}
+
+TEST(VdbSignedDistance, NameAndMemory) {
+  const VdbSignedDistance sdf(testing::box_mesh(kLo, kHi), vdb_options(0.05, 0.2, 0.2), nullptr);
+  EXPECT_EQ(sdf.name(), "vdb");
+  EXPECT_GT(sdf.active_voxel_count(), 1000u);
+  EXPECT_GE(sdf.grid_memory_bytes(), 4 * sdf.active_voxel_count());
+}
+
+}  // namespace
+}  // namespace motionopt
