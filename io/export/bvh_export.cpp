@@ -97,14 +97,15 @@ class BvhWriter {
 }  // namespace
 
 Vec3 euler_zyx_from_rotation(const Mat3& r) {
-  // R = Rz(z) Ry(y) Rx(x): R(2,0) = -sin y, R(2,1) = cos y sin x, R(1,0) = cos y sin z.
-  const double sy = std::clamp(-r(2, 0), -1.0, 1.0);
-  const double y = std::asin(sy);
-  if (std::abs(sy) < 1.0 - 1e-12) {
-    return Vec3(std::atan2(r(2, 1), r(2, 2)), y, std::atan2(r(1, 0), r(0, 0)));
-  }
-  // Gimbal lock: only x - z (or x + z) is defined; put it all in z.
-  return Vec3(0.0, y, std::atan2(-r(0, 1), r(1, 1)));
+  // R = Rz(z) Ry(y) Rx(x): first column (cy cz, cy sz, -sy). z comes from it, and x from
+  // Rz(z)^T R = Ry Rx, whose row 1 is (0, cos x, -sin x): x stays exact where z is
+  // ill-defined (|y| near 90 deg), so the product reproduces R near gimbal lock too.
+  const double cy = std::hypot(r(0, 0), r(1, 0));
+  const double y = std::atan2(-r(2, 0), cy);
+  const double z = std::atan2(r(1, 0), r(0, 0));
+  const double cz = std::cos(z), sz = std::sin(z);
+  const double x = std::atan2(sz * r(0, 2) - cz * r(1, 2), cz * r(1, 1) - sz * r(0, 1));
+  return Vec3(x, y, z);
 }
 
 Mat3 rotation_from_euler_zyx(const Vec3& xyz) {

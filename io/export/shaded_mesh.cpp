@@ -96,7 +96,7 @@ ShadedMesh capsule_mesh(double radius, double half_length, int segments) {
     const double c = std::cos(theta), s = std::sin(theta);
     profile.emplace_back(radius * c, -half_length + radius * s, c, s);
   }
-  for (int i = 0; i <= half_rings; ++i) {
+  for (int i = half_length > 0.0 ? 0 : 1; i <= half_rings; ++i) {  // a sphere has one equator
     const double theta = 0.5 * kPi * i / half_rings;
     const double c = std::cos(theta), s = std::sin(theta);
     profile.emplace_back(radius * c, half_length + radius * s, c, s);
