@@ -1,0 +1,22 @@
+// Triangle mesh files (OpenMesh readers and writers behind a small interface).
+#pragma once
+
+#include <string>
+
+#include "geometry/triangle_mesh.h"
+
+namespace motionopt {
+
+// Reads OBJ, PLY, STL (ASCII or binary) or OFF, chosen by extension; polygons are fanned into
+// triangles. Coordinates are read in double precision where the format has them.
+// OpenMesh keeps only edge-manifold connectivity: a face that would make an edge
+// non-manifold is added with duplicated vertices (check_mesh then reports boundary edges).
+// Throws std::runtime_error naming the file when it cannot be read, holds no faces or has
+// a vertex that is not finite.
+TriangleMesh load_mesh(const std::string& path);
+
+// Writes OBJ or PLY (ASCII, 17 significant digits, any connectivity), chosen by extension.
+// Throws std::runtime_error naming the file on an unknown extension or a write failure.
+void save_mesh(const TriangleMesh& mesh, const std::string& path);
+
+}  // namespace motionopt
