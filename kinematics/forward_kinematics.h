@@ -41,12 +41,16 @@ struct BodyAdjoints {
 
 // Parallel over frames (TBB); results do not depend on the thread count.
 void forward_kinematics(const Model& model, const MotionParams& params, BodyStates& states);
-// Same from stored quaternions (root_rot and joint_rot of a motion file).
+// Same from stored quaternions (root_rot and joint_rot of a motion file, normalised first;
+// hinge rotations are used as stored, not projected onto the axis).
 void forward_kinematics(const Model& model, const MotionFrames& motion, BodyStates& states);
 
 // Gradient of the scalar with respect to params, given adjoints on the FK output of
 // `params` (`states` must be forward_kinematics(model, params)). Overwrites `grad`
 // (resized like params). Parallel over frames, bit-identical for any thread count.
+// Exact derivative of forward_kinematics(model, params): it includes the exp map ->
+// quaternion Jacobian of the root and spherical joints (zero inside PARC's identity cut-off,
+// as PyTorch gives, also where a wrapped angle near 2 pi k falls inside it).
 void forward_kinematics_vjp(const Model& model, const MotionParams& params,
                             const BodyStates& states, const BodyAdjoints& adjoints,
                             MotionParams& grad);

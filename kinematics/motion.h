@@ -37,12 +37,15 @@ struct MotionParams {
 Quat joint_rotation_from_dofs(const Body& body, const double* dofs);
 void dofs_from_joint_rotation(const Body& body, const Quat& rotation, double* dofs);
 
+// Root exp map and joint dofs from the stored rotations (validates the motion first).
 MotionParams params_from_motion(const Model& model, const MotionFrames& motion);
 // Root and joint rotations from the params; fps, loop mode and contacts from `like`.
 MotionFrames motion_from_params(const Model& model, const MotionParams& params,
                                 const MotionFrames& like);
 
-// Checks shapes against the model; throws std::invalid_argument naming `what` and the field.
+// Checks shapes against the model (contacts, when present, one value per body: expand
+// per-contact-body columns first); finite values and non-zero quaternions. Throws
+// std::invalid_argument whose message starts with `what` and the field.
 void validate_motion(const Model& model, const MotionFrames& motion, const std::string& what);
 
 }  // namespace motionopt

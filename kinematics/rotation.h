@@ -22,11 +22,13 @@ Eigen::Matrix<double, 4, 3> quat_from_exp_map_jacobian(const Vec3& omega);
 // Vector-Jacobian product of quat_from_exp_map: quat_adjoint^T * d(x, y, z, w)/d(omega),
 // without forming the 4 by 3 matrix (quat_adjoint in (x, y, z, w) order).
 Vec3 quat_from_exp_map_vjp(const Vec3& omega, const Eigen::Vector4d& quat_adjoint);
-// Quaternion -> exp map: axis * angle after flipping to w >= 0.
+// Quaternion -> exp map: axis * angle after flipping to w >= 0 (so |result| <= pi); zero
+// when |v| <= kSmallAngle * |q| (PARC's cut-off on sin(angle / 2)). q need not be unit.
 Vec3 exp_map_from_quat(const Quat& q);
 
 Quat quat_from_axis_angle(const Vec3& unit_axis, double angle);
-// Axis-angle of q after flipping to w >= 0; angle in [0, pi]. Axis is (1, 0, 0) for identity.
+// Axis-angle of q after flipping to w >= 0; angle in [0, pi]. Axis is (1, 0, 0) and angle 0
+// for the identity and below the same cut-off as exp_map_from_quat.
 void axis_angle_from_quat(const Quat& q, Vec3& unit_axis, double& angle);
 
 // Rotation angle of b * conj(a), in [0, pi]; 0 when |v| <= kSmallAngle (PARC).
@@ -36,7 +38,9 @@ double angle_between(const Quat& a, const Quat& b);
 // Zero where angle_between returns 0.
 Vec3 angle_between_grad_b(const Quat& a, const Quat& b);
 
-// Hinge joint: rotation about the joint axis; back: signed angle about that axis (SPEC).
+// Hinge joint: rotation about the joint axis; back (SPEC): the axis-angle angle of q, negated
+// where its axis points against the joint axis (0 when perpendicular, as torch.sign). Any
+// off-axis part of q is not projected out: PARC reads the full angle.
 Quat hinge_rotation(const Vec3& unit_axis, double theta);
 double hinge_angle(const Vec3& unit_axis, const Quat& q);
 
