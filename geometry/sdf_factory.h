@@ -15,10 +15,18 @@ struct SdfOptions {
   double exterior_band = 1.0;           // vdb: metres of exact-ish distance above the surface
   double interior_band = 0.3;           // vdb: metres below the surface
   std::string cache_dir;                // vdb: where .vdb grids are cached; empty: no cache
+  // Mesh backends on a heightfield terrain without a mesh: floor of heightfield_to_mesh,
+  // this far below the lowest cell (the heightfield's columns are unbounded below).
+  double mesh_floor_depth = 2.0;
+  // vdb: refuse grids whose estimated size exceeds this (the band costs ~8 B per voxel of
+  // surface area x band thickness; 2 cm voxels over a whole PARC terrain take gigabytes).
+  double vdb_max_gigabytes = 4.0;
 };
 
 // Throws std::invalid_argument when the backend is unknown or cannot take this terrain
-// (e.g. "heightfield" for a mesh terrain), naming both.
+// (e.g. "heightfield" for a mesh terrain, a mesh backend for an open mesh), naming both.
+// "vdb" answers beyond its band with an exact far field: the heightfield SDF for heightfield
+// terrains, Embree for meshes (geometry/vdb/vdb_signed_distance.h).
 std::unique_ptr<SignedDistance> make_signed_distance(const Terrain& terrain,
                                                      const SdfOptions& options);
 

@@ -13,7 +13,11 @@ motionopt_test(motionopt_geometry_vdb_tests
   SOURCES ${BACKEND_TEST_DIR}/vdb_signed_distance_test.cpp
   LIBS motionopt_geometry_vdb motionopt_geometry_embree)
 if(TARGET motionopt_sdf)
-  file(GLOB SDF_TEST_SOURCES CONFIGURE_DEPENDS ${BACKEND_TEST_DIR}/sdf_*_test.cpp)
-  motionopt_test(motionopt_sdf_tests SOURCES ${SDF_TEST_SOURCES} LIBS motionopt_sdf
-    $<TARGET_NAME_IF_EXISTS:motionopt_io>)
+  motionopt_test(motionopt_sdf_tests SOURCES ${BACKEND_TEST_DIR}/sdf_factory_test.cpp
+    LIBS motionopt_sdf motionopt_geometry_vdb motionopt_geometry_embree motionopt_geometry_cgal)
+  # Reads PARC's terrains through io.
+  motionopt_test(motionopt_sdf_accuracy_tests
+    SOURCES ${BACKEND_TEST_DIR}/sdf_backend_accuracy_test.cpp
+    LIBS motionopt_sdf motionopt_geometry_vdb motionopt_geometry_embree motionopt_geometry_cgal
+         motionopt_io)
 endif()

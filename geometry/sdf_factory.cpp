@@ -1,0 +1,95 @@
+#include "geometry/sdf_factory.h"
+
+#include <stdexcept>
+
+#include <Eigen/Geometry>
+
+#include "geometry/cgal/cgal_signed_distance.h"
+#include "geometry/embree/embree_signed_distance.h"
+#include "geometry/heightfield_mesh.h"
+#include "geometry/heightfield_sdf.h"
+#include "geometry/mesh_check.h"
+#include "geometry/vdb/vdb_signed_distance.h"
+
+namespace motionopt {
+namespace {
+
+std::string terrain_name(const Terrain& terrain) {
+  if (!terrain.source.empty()) return terrain.source;
+  if (!terrain.mesh.source.empty()) return terrain.mesh.source;
+  return terrain.heightfield ? "<heightfield>" : "<mesh>";
+}
+
+std::string where(const Terrain& terrain, const SdfOptions& options) {
+  return "make_signed_distance (backend \"" + options.backend + "\", terrain '" +
+         terrain_name(terrain) + "')";
+}
+
+// The closed mesh the mesh backends work on: the terrain's own, else the heightfield's.
+TriangleMesh terrain_mesh(const Terrain& terrain, const SdfOptions& options) {
+  if (!terrain.mesh.triangles.empty()) {
+    const MeshReport report = check_mesh(terrain.mesh);
+    if (!report.watertight())
+      throw std::invalid_argument(
+          where(terrain, options) +
+          ": needs a closed, edge-manifold, outward-oriented mesh to sign distances; got " +
+          report.summary() + ". Use backend \"heightfield\" for heightfield terrains.");
+    return terrain.mesh;
+  }
+  if (!terrain.heightfield)
+    throw std::invalid_argument(where(terrain, options) +
+                                ": terrain has neither a mesh nor a heightfield");
+  TriangleMesh mesh = heightfield_to_mesh(*terrain.heightfield, options.mesh_floor_depth);
+  mesh.source = terrain_name(terrain) + " (heightfield mesh)";
+  return mesh;
+}
+
+void check_vdb_size(const Terrain& terrain, const TriangleMesh& mesh, const SdfOptions& o) {
+  double area = 0.0;
+  for (const Eigen::Vector3i& t : mesh.triangles)
+    area += 0.5 * (mesh.vertices[t[1]] - mesh.vertices[t[0]])
+                      .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]])
+                      .norm();
+  const double voxels = area * (o.exterior_band + o.interior_band) /
+                        (o.voxel_size * o.voxel_size * o.voxel_size);
+  const double gigabytes = 8.0 * voxels / 1e9;
+  if (gigabytes > o.vdb_max_gigabytes)
+    throw std::invalid_argument(
+        where(terrain, o) + ": the grid would take about " + std::to_string(gigabytes) +
+        " GB (surface " + std::to_string(area) + " m^2, voxel_size " +
+        std::to_string(o.voxel_size) + " m, bands " + std::to_string(o.exterior_band) + " + " +
+        std::to_string(o.interior_band) + " m), above vdb_max_gigabytes " +
+        std::to_string(o.vdb_max_gigabytes) +
+        "; use a coarser voxel_size or thinner bands (beyond the band an exact far field "
+        "answers anyway)");
+}
+
+}  // namespace
+
+std::unique_ptr<SignedDistance> make_signed_distance(const Terrain& terrain,
+                                                     const SdfOptions& options) {
+  const std::string& name = options.backend;
+  if (name == "heightfield") {
+    if (!terrain.heightfield)
+      throw std::invalid_argument(where(terrain, options) +
+                                  ": needs a heightfield terrain, but this terrain is a "
+                                  "triangle mesh; use \"vdb\", \"embree\" or \"mesh-exact\"");
+    return std::make_unique<HeightfieldSignedDistance>(*terrain.heightfield);
+  }
+  if (name != "vdb" && name != "mesh-exact" && name != "embree")
+    throw std::invalid_argument(where(terrain, options) +
+                                ": unknown backend; expected one of \"heightfield\", \"vdb\", "
+                                "\"mesh-exact\", \"embree\"");
+  const TriangleMesh mesh = terrain_mesh(terrain, options);
+  if (name == "embree") return std::make_unique<EmbreeSignedDistance>(mesh);
+  if (name == "mesh-exact") return std::make_unique<CgalSignedDistance>(mesh);
+  check_vdb_size(terrain, mesh, options);
+  std::shared_ptr<const SignedDistance> far_field;
+  if (terrain.heightfield)  // exact for the terrain as defined (unbounded columns)
+    far_field = std::make_shared<HeightfieldSignedDistance>(*terrain.heightfield);
+  else
+    far_field = std::make_shared<EmbreeSignedDistance>(mesh);
+  return std::make_unique<VdbSignedDistance>(mesh, options, std::move(far_field));
+}
+
+}  // namespace motionopt

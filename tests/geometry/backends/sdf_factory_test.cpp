@@ -1,0 +1,107 @@
+#include "geometry/sdf_factory.h"
+
+#include <gtest/gtest.h>
+
+#include "geometry/heightfield_sdf.h"
+#include "geometry/procedural_terrain.h"
+#include "tests/geometry/backends/backend_test_meshes.h"
+
+namespace motionopt {
+namespace {
+
+Terrain stairs_terrain() {
+  Terrain t;
+  t.heightfield = stairs_heightfield(HeightfieldGrid{12, 10, 0.1, Eigen::Vector2d(0, 0)}, 0.15, 3);
+  t.source = "test stairs";
+  return t;
+}
+
+Terrain box_terrain() {
+  Terrain t;
+  t.mesh = testing::box_mesh(Eigen::Vector3d(0, 0, -0.5), Eigen::Vector3d(1, 1, 0.2));
+  t.source = "test box terrain";
+  return t;
+}
+
+SdfOptions backend(const std::string& name) {
+  SdfOptions o;
+  o.backend = name;
+  o.voxel_size = 0.02;
+  o.exterior_band = 0.1;
+  o.interior_band = 0.06;
+  return o;
+}
+
+std::string error_of(const Terrain& terrain, const SdfOptions& options) {
+  try {
+    make_signed_distance(terrain, options);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(MakeSignedDistance, BuildsEveryBackendByName) {
+  const Terrain stairs = stairs_terrain();
+  for (const std::string name : {"heightfield", "vdb", "mesh-exact", "embree"}) {
+    const auto sdf = make_signed_distance(stairs, backend(name));
+    EXPECT_EQ(sdf->name(), name);
+    EXPECT_GT(sdf->memory_bytes(), 0u);
+    for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.1, 0.5, 0.3), Eigen::Vector3d(0.6, 0.4, 0.21),
+                                     Eigen::Vector3d(0.33, 0.52, 0.1)}) {
+      const double exact = heightfield_sdf_brute_force(*stairs.heightfield, p).value;
+      EXPECT_NEAR(sdf->value(p), exact, name == "vdb" ? 0.02 : 1e-9) << name;
+    }
+  }
+  for (const std::string name : {"vdb", "mesh-exact", "embree"}) {
+    const auto sdf = make_signed_distance(box_terrain(), backend(name));
+    EXPECT_EQ(sdf->name(), name);
+    const Eigen::Vector3d p(0.5, 0.45, 0.25);
+    EXPECT_NEAR(sdf->value(p),
+                testing::box_sdf(Eigen::Vector3d(0, 0, -0.5), Eigen::Vector3d(1, 1, 0.2), p),
+                name == "vdb" ? 0.02 : 1e-9);
+  }
+}
+
+TEST(MakeSignedDistance, VdbOnAHeightfieldFallsBackToTheExactHeightfieldSdf) {
+  const Terrain terrain = stairs_terrain();
+  const auto vdb = make_signed_distance(terrain, backend("vdb"));
+  const HeightfieldSignedDistance exact(*terrain.heightfield);
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.3, 0.4, 1.5), Eigen::Vector3d(0.75, 0.5, -0.4)}) {
+    double v, ve;
+    Eigen::Vector3d g, ge;
+    vdb->query(&p, 1, &v, &g);
+    exact.query(&p, 1, &ve, &ge);
+    EXPECT_EQ(v, ve);
+    EXPECT_EQ(g, ge);
+  }
+}
+
+TEST(MakeSignedDistance, RejectsABackendThatCannotTakeTheTerrain) {
+  std::string what = error_of(box_terrain(), backend("heightfield"));
+  EXPECT_NE(what.find("heightfield"), std::string::npos) << what;
+  EXPECT_NE(what.find("test box terrain"), std::string::npos) << what;
+
+  Terrain open = box_terrain();
+  open.mesh.triangles.pop_back();
+  for (const std::string name : {"vdb", "mesh-exact", "embree"}) {
+    what = error_of(open, backend(name));
+    EXPECT_NE(what.find(name), std::string::npos) << what;
+    EXPECT_NE(what.find("closed"), std::string::npos) << what;
+  }
+  what = error_of(box_terrain(), backend("octree"));
+  EXPECT_NE(what.find("octree"), std::string::npos) << what;
+  EXPECT_NE(what.find("embree"), std::string::npos) << what;  // lists the valid names
+  EXPECT_NE(error_of(Terrain{}, backend("embree")), "");
+}
+
+TEST(MakeSignedDistance, RefusesAVdbGridAboveTheMemoryLimit) {
+  SdfOptions o = backend("vdb");
+  o.vdb_max_gigabytes = 1e-4;
+  const std::string what = error_of(box_terrain(), o);
+  EXPECT_NE(what.find("GB"), std::string::npos) << what;
+  EXPECT_NE(what.find("voxel_size"), std::string::npos) << what;
+}
+
+}  // namespace
+}  // namespace motionopt
