@@ -1,6 +1,7 @@
 #include "optim/contact_term.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "optim/parallel_frames.h"
 
@@ -20,17 +21,19 @@ double contact_term(const TermInputs& in, double weight, TermScratch& scratch,
       const int end = t * P + in.layout.body_offset[b + 1];
       if (c == 0.0 || begin == end) continue;
       // First index of the minimum of max(0, phi), as torch.min reports it.
+      // A NaN phi wins (torch.min propagates NaN), so it cannot vanish.
+      auto clamped = [](double phi) { return phi < 0.0 ? 0.0 : phi; };
       int best = begin;
-      double best_value = std::max(0.0, in.points.phi[begin]);
-      for (int i = begin + 1; i < end; ++i) {
-        const double v = std::max(0.0, in.points.phi[i]);
-        if (v < best_value) {
+      double best_value = clamped(in.points.phi[begin]);
+      for (int i = begin + 1; i < end && !std::isnan(best_value); ++i) {
+        const double v = clamped(in.points.phi[i]);
+        if (v < best_value || std::isnan(v)) {
           best_value = v;
           best = i;
         }
       }
       sum += best_value * c;
-      if (adjoints && in.points.phi[best] >= 0.0) {
+      if (adjoints && !(in.points.phi[best] < 0.0)) {
         adjoints->point[best] += (weight * c) * in.points.phi_grad[best];
       }
     }

@@ -13,8 +13,9 @@ double penetration_term(const TermInputs& in, double weight, TermScratch& scratc
     double sum = 0.0;
     for (int i = t * P; i < (t + 1) * P; ++i) {
       const double phi = in.points.phi[i];
-      if (phi < 0.0) sum -= phi;
-      if (adjoints && phi <= 0.0) adjoints->point[i] -= weight * in.points.phi_grad[i];
+      // Written so that a NaN phi propagates (as PyTorch's clamp does) instead of vanishing.
+      if (!(phi >= 0.0)) sum -= phi;
+      if (adjoints && !(phi > 0.0)) adjoints->point[i] -= weight * in.points.phi_grad[i];
     }
     scratch.frame_sum[t] = sum;
   });

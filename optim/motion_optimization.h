@@ -1,0 +1,74 @@
+// PARC's optimization entry points, under PARC's names (optimization/motion_optimization.py):
+// the loss functions and the Adam drivers. Weights and options use PARC's keys.
+#pragma once
+
+#include <string>
+
+#include "geometry/signed_distance.h"
+#include "kinematics/body_constraint.h"
+#include "kinematics/motion.h"
+#include "optim/adam.h"
+#include "optim/body_point_layout.h"
+#include "optim/loss_type.h"
+#include "optim/loss_weights.h"
+
+namespace motionopt {
+
+struct LossResult {
+  double total = 0.0;
+  LossMap losses;  // every term the problem defines (unweighted) and TOTAL
+};
+
+// SPEC terms 1-9 of `target` against `source` (its params, FK and contacts), gradient of
+// TOTAL into `gradient` when not null. Throws std::runtime_error on a non-finite result.
+LossResult motion_terrain_contact_loss(const MotionParams& target, const MotionFrames& source,
+                                       const BodyPoints& body_points, const SignedDistance& terrain,
+                                       const Model& char_model, const LossWeights& weights,
+                                       const BodyConstraints& body_constraints,
+                                       MotionParams* gradient = nullptr);
+// PARC's localized variant only restricts its brute-force SDF to a patch under the character
+// for speed; with an exact SDF backend it is the same function.
+LossResult motion_terrain_contact_loss_localized(
+    const MotionParams& target, const MotionFrames& source, const BodyPoints& body_points,
+    const SignedDistance& terrain, const Model& char_model, const LossWeights& weights,
+    const BodyConstraints& body_constraints, MotionParams* gradient = nullptr);
+// Terms 1-3 and JERK_SIMPLE (weights w_root_pos, w_root_rot, w_joint_rot, w_jerk).
+LossResult simplified_motion_loss(const MotionParams& target, const MotionFrames& source,
+                                  const Model& char_model, const LossWeights& weights,
+                                  MotionParams* gradient = nullptr);
+
+struct OptimizationOptions {
+  int num_iters = 200;
+  double step_size = 1e-3;
+  LossWeights weights;
+  std::string exp_name;   // names the run in logs
+  bool use_wandb = false; // see optimization_logger.h
+  std::string log_file;   // JSON lines; empty: none
+  bool print_progress = true;
+  int log_every = 25;
+};
+
+struct OptimizationReport {
+  AdamSummary adam;
+  LossValues initial_losses;  // at the source
+  LossValues final_losses;    // at the returned motion
+  MotionParams params;        // the returned motion's params
+  std::string error;          // non-empty after a numerical failure (names the term)
+  bool ok() const { return error.empty(); }
+};
+
+// Adam from the source for num_iters steps at step_size; returns the optimized frames with the
+// source's contacts, fps and loop mode. On a NaN/Inf the run stops, the error (naming the
+// term) goes to stderr and `report`, and the last finite iterate is returned.
+MotionFrames motion_contact_optimization(const MotionFrames& src_motion_frames,
+                                         const BodyPoints& body_points,
+                                         const SignedDistance& terrain, const Model& char_model,
+                                         const OptimizationOptions& options,
+                                         const BodyConstraints& body_constraints = {},
+                                         OptimizationReport* report = nullptr);
+MotionFrames simplified_motion_optimization(const MotionFrames& src_motion_frames,
+                                            const Model& char_model,
+                                            const OptimizationOptions& options,
+                                            OptimizationReport* report = nullptr);
+
+}  // namespace motionopt

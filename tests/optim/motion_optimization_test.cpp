@@ -1,0 +1,136 @@
+// The drivers: PARC's optimization reaches PARC's result on its own cases; logs; simplified
+// optimization; numerical failure handling.
+#include "optim/motion_optimization.h"
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "geometry/heightfield_sdf.h"
+#include "optim/motion_problem.h"
+#include "optim_test_support.h"
+
+namespace motionopt {
+namespace {
+
+class ParcOptimization : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ParcOptimization, ReachesPARCsLoss) {
+  const testing::ParcCase c = testing::load_parc_case(GetParam());
+  const HeightfieldSignedDistance sdf(c.heightfield);
+  OptimizationOptions o;
+  o.num_iters = static_cast<int>(c.yaml.at("num_iters"));
+  o.step_size = c.yaml.at("step_size");
+  o.weights = c.weights;
+  o.exp_name = c.name;
+  o.print_progress = false;
+  OptimizationReport report;
+  const MotionFrames result =
+      motion_contact_optimization(c.input, c.body_points, sdf, c.model, o, c.constraints, &report);
+  ASSERT_TRUE(report.ok()) << report.error;
+  EXPECT_EQ(report.adam.iterations, o.num_iters);
+  const double parc_total = c.reference["losses_opt"]["TOTAL"].get<double>();
+  std::cout << "  " << c.name << ": TOTAL " << report.initial_losses.total() << " -> "
+            << report.final_losses.total() << " after " << o.num_iters << " iterations; PARC "
+            << parc_total << "\n";
+  EXPECT_LE(report.final_losses.total(), 1.01 * parc_total);
+  // The returned frames are the returned params; contacts are the input's.
+  const LossResult again = motion_terrain_contact_loss(params_from_motion(c.model, result), c.input,
+                                                       c.body_points, sdf, c.model, c.weights,
+                                                       c.constraints);
+  EXPECT_NEAR(again.total, report.final_losses.total(), 1e-6 * again.total);
+  EXPECT_EQ(result.contacts, c.input.contacts);
+  EXPECT_EQ(result.num_frames(), c.input.num_frames());
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, ParcOptimization, ::testing::Values("teaser", "sfu"));
+
+TEST(MotionContactOptimization, WritesOneJsonLinePerLoggedIteration) {
+  const Model model = testing::make_test_model();
+  const Heightfield hf = testing::make_test_heightfield();
+  const HeightfieldSignedDistance sdf(hf);
+  const MotionFrames source = testing::random_motion(model, 10, 3);
+  OptimizationOptions o;
+  o.num_iters = 60;
+  o.exp_name = "unit";
+  o.log_file = std::string(MOTIONOPT_BINARY_DIR) + "/optim_log_test.jsonl";
+  o.print_progress = false;
+  OptimizationReport report;
+  motion_contact_optimization(source, testing::make_test_body_points(model), sdf, model, o,
+                              testing::make_test_constraints(model, 10), &report);
+  std::ifstream in(o.log_file);
+  std::string line;
+  std::vector<int> iterations;
+  while (std::getline(in, line)) {
+    const nlohmann::json j = nlohmann::json::parse(line);
+    iterations.push_back(j["Iteration"].get<int>());
+    EXPECT_EQ(j["exp_name"], "unit");
+    for (const char* key : {"Time (min)", "TOTAL WEIGHTED LOSS", "ROOT_POS_LOSS", "PENETRATION_LOSS",
+                            "CONTACT_LOSS", "SLIDING_LOSS", "BODY_CONSTRAINT_LOSS", "JERK_LOSS"})
+      EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(iterations, (std::vector<int>{0, 25, 50}));
+  EXPECT_LT(report.final_losses.total(), report.initial_losses.total());
+  std::remove(o.log_file.c_str());
+}
+
+TEST(SimplifiedMotionOptimization, LowersItsLossAndKeepsContacts) {
+  const Model model = testing::make_test_model();
+  const MotionFrames source = testing::random_motion(model, 12, 5);
+  OptimizationOptions o;
+  o.num_iters = 50;
+  o.step_size = 0.01;
+  o.print_progress = false;
+  OptimizationReport report;
+  const MotionFrames out = simplified_motion_optimization(source, model, o, &report);
+  ASSERT_TRUE(report.ok());
+  EXPECT_GT(report.initial_losses[LossType::kJerkSimple], 0.0);
+  EXPECT_LT(report.final_losses.total(), report.initial_losses.total());
+  EXPECT_EQ(report.final_losses[LossType::kPenetration], 0.0);
+  EXPECT_EQ(out.contacts, source.contacts);
+  const LossResult r = simplified_motion_loss(report.params, source, model, o.weights);
+  EXPECT_EQ(r.losses.count(LossType::kPenetration), 0u);
+  EXPECT_EQ(r.losses.count(LossType::kJerkSimple), 1u);
+  EXPECT_DOUBLE_EQ(r.total, report.final_losses.total());
+}
+
+// Finite everywhere except above z = `ceiling`, where it answers NaN.
+class CeilingNanSdf : public SignedDistance {
+ public:
+  explicit CeilingNanSdf(double ceiling) : ceiling_(ceiling) {}
+  void query(const Vec3* p, std::size_t count, double* v, Vec3* g) const override {
+    for (std::size_t i = 0; i < count; ++i) {
+      v[i] = p[i].z() > ceiling_ ? std::nan("") : p[i].z();
+      if (g) g[i] = Vec3::UnitZ();
+    }
+  }
+  std::string name() const override { return "ceiling-nan"; }
+  std::size_t memory_bytes() const override { return 0; }
+
+ private:
+  double ceiling_;
+};
+
+TEST(MotionContactOptimization, NaNStopsTheRunNamingTheTermAndReturnsTheLastFiniteIterate) {
+  const Model model = testing::make_test_model();
+  MotionFrames source = testing::random_motion(model, 8, 3, /*height=*/-0.5, /*noise=*/0.0);
+  // Everything starts below the ground; penetration pushes up until a point crosses z = 0.2.
+  CeilingNanSdf sdf(0.2);
+  OptimizationOptions o;
+  o.num_iters = 5000;
+  o.step_size = 0.01;
+  o.weights = LossWeights::none();
+  o.weights.w_penetration = 1;
+  o.print_progress = false;
+  OptimizationReport report;
+  const MotionFrames out =
+      motion_contact_optimization(source, testing::make_test_body_points(model), sdf, model, o, {}, &report);
+  ASSERT_FALSE(report.ok());
+  EXPECT_NE(report.error.find("PENETRATION_LOSS"), std::string::npos) << report.error;
+  EXPECT_LT(report.adam.iterations, o.num_iters);
+  EXPECT_TRUE(std::isfinite(report.final_losses.total()));
+  for (const Vec3& p : out.root_pos) EXPECT_TRUE(p.allFinite());
+}
+
+}  // namespace
+}  // namespace motionopt
