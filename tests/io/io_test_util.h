@@ -10,6 +10,9 @@
 
 #include <gtest/gtest.h>
 
+#include "kinematics/mjcf_loader.h"
+#include "kinematics/model.h"
+
 namespace motionopt::test {
 
 inline std::string shared_dir() { return MOTIONOPT_SHARED_DIR; }
@@ -45,6 +48,12 @@ inline std::string read_text(const std::string& path) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// PARC's humanoid, loaded once.
+inline const Model& humanoid() {
+  static const Model model = load_mjcf(parc_dir() + "/humanoid.xml");
+  return model;
 }
 
 inline const char* kPython = "/usr/bin/python3";

@@ -1,0 +1,136 @@
+#include "io/json_motion_file.h"
+
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+#include "io/parc_motion_file.h"
+#include "io/pickle_reader.h"
+#include "tests/io/io_test_util.h"
+
+namespace motionopt {
+namespace {
+
+void expect_same_content(const MotionFile& a, const MotionFile& b) {
+  ASSERT_EQ(a.motion.num_frames(), b.motion.num_frames());
+  for (int t = 0; t < a.motion.num_frames(); ++t) {
+    EXPECT_EQ(a.motion.root_pos[t], b.motion.root_pos[t]);
+    EXPECT_EQ(a.motion.root_rot[t].coeffs(), b.motion.root_rot[t].coeffs());
+    for (size_t j = 0; j < a.motion.joint_rot[t].size(); ++j) {
+      EXPECT_EQ(a.motion.joint_rot[t][j].coeffs(), b.motion.joint_rot[t][j].coeffs());
+    }
+  }
+  EXPECT_EQ(a.motion.contacts, b.motion.contacts);
+  EXPECT_EQ(a.motion.fps, b.motion.fps);
+  EXPECT_EQ(a.motion.loop_mode, b.motion.loop_mode);
+  ASSERT_EQ(a.terrain.has_value(), b.terrain.has_value());
+  if (a.terrain) {
+    EXPECT_EQ(a.terrain->heights, b.terrain->heights);
+    EXPECT_EQ(a.terrain->maxmin, b.terrain->maxmin);
+    EXPECT_EQ(a.terrain->min_point, b.terrain->min_point);
+    EXPECT_EQ(a.terrain->dx, b.terrain->dx);
+  }
+  ASSERT_EQ(a.has_body_constraints, b.has_body_constraints);
+  ASSERT_EQ(a.body_constraints.size(), b.body_constraints.size());
+  for (size_t i = 0; i < a.body_constraints.size(); ++i) {
+    ASSERT_EQ(a.body_constraints[i].size(), b.body_constraints[i].size());
+    for (size_t k = 0; k < a.body_constraints[i].size(); ++k) {
+      EXPECT_EQ(a.body_constraints[i][k].start_frame, b.body_constraints[i][k].start_frame);
+      EXPECT_EQ(a.body_constraints[i][k].end_frame, b.body_constraints[i][k].end_frame);
+      EXPECT_EQ(a.body_constraints[i][k].point, b.body_constraints[i][k].point);
+    }
+  }
+}
+
+TEST(JsonMotionFile, CaseJsonEqualsCasePickle) {
+  for (const char* name : {"sfu", "teaser"}) {
+    for (const char* stem : {"input", "parc_opt"}) {
+      const std::string base = test::parc_dir() + "/cases/" + name + "/" + stem;
+      SCOPED_TRACE(base);
+      const MotionFile json = read_json_motion_file(base + ".json", test::humanoid());
+      const MotionFile pkl = read_parc_motion_file(base + ".pkl", test::humanoid());
+      expect_same_content(json, pkl);
+    }
+  }
+}
+
+TEST(JsonMotionFile, WrittenJsonHasTheCaseLayout) {
+  const std::string base = test::parc_dir() + "/cases/sfu/input";
+  const MotionFile f = read_parc_motion_file(base + ".pkl", test::humanoid());
+  const std::string ours = json_from_motion_file(f, test::humanoid());
+  // Same keys in the same order as PARC's dump, values as nested lists.
+  EXPECT_EQ(ours.find("{\"misc_data\":{\"opt:body_constraints\":[[],"), 0u) << ours.substr(0, 80);
+  EXPECT_NE(ours.find("\"motion_data\":{\"root_pos\":[[10.799199104309082,1.479589819908142,0.6779353022575378]"),
+            std::string::npos);
+  EXPECT_NE(ours.find("\"dx\":0.4000000059604645}}"), std::string::npos);
+  expect_same_content(motion_file_from_json(ours, test::humanoid(), "ours"), f);
+}
+
+TEST(JsonMotionFile, BodyPointsRoundTrip) {
+  const std::string path = test::parc_dir() + "/cases/sfu/body_points.json";
+  const BodyPoints points = read_body_points_json(path, &test::humanoid());
+  ASSERT_EQ(points.size(), 15u);
+  size_t total = 0;
+  for (const auto& body : points) total += body.size();
+  EXPECT_GT(total, 100u);
+  test::ScratchDir dir;
+  write_body_points_json(dir.file("p.json"), points);
+  EXPECT_EQ(read_body_points_json(dir.file("p.json")), points);
+  ModelSpec spec = test::humanoid().spec();
+  spec.bodies.pop_back();
+  const Model fewer(spec);
+  EXPECT_THROW(read_body_points_json(path, &fewer), std::invalid_argument);
+}
+
+TEST(JsonMotionFile, ConstraintsJsonEqualsTheMsConstraints) {
+  for (const char* name : {"sfu", "teaser"}) {
+    const std::string base = test::parc_dir() + "/cases/" + name;
+    const MotionFile f = read_parc_motion_file(base + "/input.pkl", test::humanoid());
+    const BodyConstraints c = read_body_constraints_json(base + "/constraints.json", test::humanoid(), f.motion.num_frames());
+    ASSERT_EQ(c.size(), f.body_constraints.size());
+    size_t total = 0;
+    for (size_t b = 0; b < c.size(); ++b) {
+      ASSERT_EQ(c[b].size(), f.body_constraints[b].size());
+      for (size_t k = 0; k < c[b].size(); ++k) {
+        EXPECT_EQ(c[b][k].start_frame, f.body_constraints[b][k].start_frame);
+        EXPECT_EQ(c[b][k].end_frame, f.body_constraints[b][k].end_frame);
+        EXPECT_EQ(c[b][k].point, f.body_constraints[b][k].point);
+        ++total;
+      }
+    }
+    EXPECT_GT(total, 0u);
+    test::ScratchDir dir;
+    write_body_constraints_json(dir.file("c.json"), c);
+    const BodyConstraints back = read_body_constraints_json(dir.file("c.json"), test::humanoid());
+    for (size_t b = 0; b < c.size(); ++b) {
+      ASSERT_EQ(back[b].size(), c[b].size());
+      for (size_t k = 0; k < c[b].size(); ++k) EXPECT_EQ(back[b][k].point, c[b][k].point);
+    }
+  }
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    motion_file_from_json(text, test::humanoid(), "bad.json");
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(JsonMotionFile, MalformedJsonIsRejectedWithFileAndField) {
+  EXPECT_NE(error_of("{\"motion_data\": [1,").find("bad.json: invalid JSON"), std::string::npos);
+  EXPECT_NE(error_of("[]").find("bad.json: motion_data: missing"), std::string::npos);
+  EXPECT_NE(error_of(std::string(500, '[') + std::string(500, ']')).find("bad.json"), std::string::npos);
+  std::string deep = "{\"motion_data\": {\"root_pos\": " + std::string(300, '[') + std::string(300, ']') + "}}";
+  EXPECT_NE(error_of(deep).find("JSON nested deeper than 100 levels"), std::string::npos) << error_of(deep);
+  EXPECT_NE(error_of("{\"motion_data\": {\"root_pos\": [[0, 0, 1]], \"root_rot\": [[0, 0, 0, 1]]}}")
+                .find("bad.json: motion_data.joint_rot: missing"),
+            std::string::npos);
+  EXPECT_NE(error_of("{\"motion_data\": {\"root_pos\": [[0, 0, 1, 2]]}}")
+                .find("bad.json: motion_data.root_pos: expected shape (any, 3) (frames, xyz), got (1, 4)"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace motionopt
