@@ -5,7 +5,7 @@ import { drawFramePlot, drawLossPlot } from './plots.js';
 import { MotionScene } from './scene.js';
 
 const CSS = `
-html, body { margin: 0; height: 100%; font: 13px sans-serif; color: #222; }
+html, body, #motionopt-app { margin: 0; height: 100%; font: 13px sans-serif; color: #222; }
 #mo-root { display: flex; height: 100%; }
 #mo-view { flex: 1; position: relative; min-width: 0; }
 #mo-view canvas { display: block; }

@@ -19,16 +19,19 @@ function terrainObject(terrain) {
   const geometry = bufferGeometry(terrain).toNonIndexed();
   geometry.computeVertexNormals();
   const position = geometry.getAttribute('position');
-  let zmin = Infinity, zmax = -Infinity;
-  for (let i = 0; i < position.count; ++i) {
-    zmin = Math.min(zmin, position.getZ(i));
-    zmax = Math.max(zmax, position.getZ(i));
-  }
-  const low = new THREE.Color('#6f8f5f'), high = new THREE.Color('#d8cfb8');
+  // Colour range: 30th to 98th percentile height of the upward faces (a closed mesh also
+  // has walls and a floor, and deep pits would wash out the rest).
+  const normal = geometry.getAttribute('normal');
+  const tops = [];
+  for (let i = 0; i < position.count; ++i) if (normal.getZ(i) > 0.5) tops.push(position.getZ(i));
+  tops.sort((a, b) => a - b);
+  const zmin = tops.length ? tops[Math.floor(0.3 * (tops.length - 1))] : 0;
+  const zmax = tops.length ? tops[Math.floor(0.98 * (tops.length - 1))] : 0;
+  const low = new THREE.Color('#5f7f9f'), high = new THREE.Color('#e8dcc0');
   const colors = new Float32Array(position.count * 3);
   const color = new THREE.Color();
   for (let i = 0; i < position.count; ++i) {
-    const s = zmax > zmin ? (position.getZ(i) - zmin) / (zmax - zmin) : 0;
+    const s = zmax > zmin ? Math.min(Math.max((position.getZ(i) - zmin) / (zmax - zmin), 0), 1) : 0;
     color.copy(low).lerp(high, s);
     color.toArray(colors, 3 * i);
   }
@@ -53,8 +56,8 @@ export class MotionScene {
     this.scene.background = new THREE.Color('#eef2f6');
     this.camera = new THREE.PerspectiveCamera(45, 1, 0.02, 500);
     this.camera.up.set(0, 0, 1);
-    this.scene.add(new THREE.HemisphereLight('#ffffff', '#667755', 1.6));
-    const sun = new THREE.DirectionalLight('#ffffff', 1.8);
+    this.scene.add(new THREE.HemisphereLight('#ffffff', '#556677', 0.9));
+    const sun = new THREE.DirectionalLight('#ffffff', 1.3);
     sun.position.set(3, -2, 6);
     this.scene.add(sun);
     this.sun = sun;
@@ -63,9 +66,10 @@ export class MotionScene {
 
     const geometries = data.body_meshes.map((mesh) =>
       mesh.indices.length ? bufferGeometry(mesh) : null);
-    const markerGeometry = new THREE.SphereGeometry(0.03, 12, 8);
-    const markerMaterial = new THREE.MeshStandardMaterial({
-      color: '#e02020', emissive: '#801010', roughness: 0.4 });
+    // Contact markers are drawn on top of everything so a foot cannot hide its own marker.
+    const markerGeometry = new THREE.SphereGeometry(0.045, 16, 10);
+    const markerMaterial = new THREE.MeshBasicMaterial({
+      color: '#ff2020', transparent: true, opacity: 0.85, depthTest: false });
     this.figures = data.motions.map((motion) => {
       const group = new THREE.Group();
       group.name = motion.label;
@@ -77,6 +81,7 @@ export class MotionScene {
         const marker = new THREE.Mesh(markerGeometry, markerMaterial);
         if (geometry) marker.position.copy(geometry.boundingSphere.center);
         marker.visible = false;
+        marker.renderOrder = 10;
         body.add(marker);
         group.add(body);
         return { body, material, marker };

@@ -15,7 +15,6 @@
 namespace motionopt {
 namespace {
 
-using testing::heightfield_top_faces;
 using testing::humanoid;
 using testing::teaser_heightfield;
 using testing::teaser_motion;
@@ -76,7 +75,7 @@ class GltfExportTest : public ::testing::Test {
     input_ = teaser_motion("input");
     optimized_ = teaser_motion("parc_opt");
     terrain_.heightfield = teaser_heightfield();
-    terrain_.mesh = heightfield_top_faces(*terrain_.heightfield);
+    terrain_.mesh = testing::teaser_terrain_mesh();
   }
   std::unique_ptr<Model> model_;
   MotionFrames input_, optimized_;

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "geometry/heightfield.h"
+#include "geometry/heightfield_mesh.h"
 #include "geometry/triangle_mesh.h"
 #include "kinematics/mjcf_loader.h"
 #include "kinematics/motion.h"
@@ -64,24 +65,7 @@ inline Heightfield teaser_heightfield() {
   return hf;
 }
 
-// The top faces of the heightfield's cells as a mesh (enough for display tests).
-inline TriangleMesh heightfield_top_faces(const Heightfield& hf) {
-  TriangleMesh mesh;
-  mesh.source = "heightfield top faces";
-  for (int i = 0; i < hf.nx; ++i) {
-    for (int j = 0; j < hf.ny; ++j) {
-      const double x = hf.min_point.x() + i * hf.dx, y = hf.min_point.y() + j * hf.dx;
-      const double z = hf.height(i, j), r = 0.5 * hf.dx;
-      const int base = static_cast<int>(mesh.vertices.size());
-      mesh.vertices.emplace_back(x - r, y - r, z);
-      mesh.vertices.emplace_back(x + r, y - r, z);
-      mesh.vertices.emplace_back(x + r, y + r, z);
-      mesh.vertices.emplace_back(x - r, y + r, z);
-      mesh.triangles.emplace_back(base, base + 1, base + 2);
-      mesh.triangles.emplace_back(base, base + 2, base + 3);
-    }
-  }
-  return mesh;
-}
+// The teaser terrain as geometry's closed blocky mesh.
+inline TriangleMesh teaser_terrain_mesh() { return heightfield_to_mesh(teaser_heightfield(), 1.0); }
 
 }  // namespace motionopt::testing

@@ -48,7 +48,7 @@ class ViewerPageTest : public ::testing::Test {
     model_ = std::make_unique<Model>(testing::humanoid());
     input_ = testing::teaser_motion("input");
     optimized_ = testing::teaser_motion("parc_opt");
-    terrain_.mesh = testing::heightfield_top_faces(testing::teaser_heightfield());
+    terrain_.mesh = testing::teaser_terrain_mesh();
   }
   ViewerInputs inputs() const {
     ViewerInputs in;
