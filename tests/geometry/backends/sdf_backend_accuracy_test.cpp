@@ -65,15 +65,16 @@ Errors compare(const SignedDistance& backend, const SignedDistance& reference,
   return e;
 }
 
-// Random points in the box whose reference |phi| <= 1 m (and phi >= min_phi).
+// Random points in the box whose reference phi lies in [min_phi, max_phi].
 std::vector<Eigen::Vector3d> near_surface_points(const SignedDistance& reference,
                                                  const Eigen::Vector3d& lo,
                                                  const Eigen::Vector3d& hi, int count,
-                                                 double min_phi, std::uint64_t seed) {
+                                                 double min_phi, double max_phi,
+                                                 std::uint64_t seed) {
   std::vector<Eigen::Vector3d> out;
-  for (const Eigen::Vector3d& p : testing::random_points(lo, hi, 20 * count, seed)) {
+  for (const Eigen::Vector3d& p : testing::random_points(lo, hi, 200 * count, seed)) {
     const double v = reference.value(p);
-    if (v <= 1.0 && v >= min_phi) out.push_back(p);
+    if (v <= max_phi && v >= min_phi) out.push_back(p);
     if (static_cast<int>(out.size()) == count) break;
   }
   return out;
@@ -109,7 +110,7 @@ void check_heightfield_region(const Heightfield& region, const char* label) {
   const Eigen::Vector3d hi(lo.x() + region.nx * region.dx + 0.6,
                            lo.y() + region.ny * region.dx + 0.6, hi_h + 1.1);
   // phi >= -0.9: the mesh's floor (2 m below the lowest cell) is never the closest surface.
-  const auto points = near_surface_points(reference, lo, hi, 1500, -0.9, 31);
+  const auto points = near_surface_points(reference, lo, hi, 1500, -0.9, 1.0, 31);
   ASSERT_GT(points.size(), 1000u);
 
   const EmbreeSignedDistance embree(mesh);
@@ -131,16 +132,12 @@ void check_heightfield_region(const Heightfield& region, const char* label) {
   EXPECT_LE(v.max_value, kVoxel);
   EXPECT_LT(v.mean_value(), 0.25 * kVoxel);
   EXPECT_LT(v.mean_angle(), 5.0);
-  // Near the surface (inside the grid's own band) still within one voxel.
-  std::vector<Eigen::Vector3d> in_band;
-  for (const Eigen::Vector3d& p : points) {
-    const double r = reference.value(p);
-    if (r < vdb.exterior_limit() - 2 * kVoxel && r > -vdb.interior_limit() + 2 * kVoxel)
-      in_band.push_back(p);
-  }
-  ASSERT_GT(in_band.size(), 30u);
-  const Errors b = compare(vdb, reference, in_band, "  ... grid band only");
+  // Near the surface, where the grid itself answers: still within one voxel.
+  const auto in_band = near_surface_points(reference, lo, hi, 1000, -0.03, 0.05, 32);
+  ASSERT_GT(in_band.size(), 500u);
+  const Errors b = compare(vdb, reference, in_band, "  ... |phi| <= 5 cm (grid band)");
   EXPECT_LE(b.max_value, kVoxel);
+  EXPECT_LT(b.mean_angle(), 5.0);
 }
 
 TEST(SdfBackendAccuracy, ParcTeaserTerrainRegion) {
@@ -156,12 +153,12 @@ TEST(SdfBackendAccuracy, ParcSfuTerrainRegion) {
 
 void check_mesh(const TriangleMesh& mesh, const char* label) {
   const CgalSignedDistance reference(mesh);
+  const EmbreeSignedDistance embree(mesh);  // fast, to pick the sample points
   Eigen::Vector3d lo = mesh.vertices[0], hi = mesh.vertices[0];
   for (const Eigen::Vector3d& v : mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
-  const auto points = near_surface_points(reference, lo.array() - 0.5, hi.array() + 1.0, 1000,
-                                          -1.0, 41);
+  const auto points = near_surface_points(embree, lo.array() - 0.5, hi.array() + 1.0, 1000,
+                                          -1.0, 1.0, 41);
   ASSERT_GT(points.size(), 500u);
-  const EmbreeSignedDistance embree(mesh);
   const Errors e = compare(embree, reference, points, label);
   EXPECT_LT(e.max_value, 1e-9);
   EXPECT_LT(e.max_angle, 1e-3);
@@ -173,22 +170,15 @@ void check_mesh(const TriangleMesh& mesh, const char* label) {
   const Errors v = compare(vdb, reference, points, label);
   EXPECT_LE(v.max_value, kVoxel);
   EXPECT_LT(v.mean_angle(), 5.0);
+  const auto in_band = near_surface_points(embree, lo.array() - 0.5, hi.array() + 1.0, 500,
+                                           -0.03, 0.05, 42);
+  const Errors b = compare(vdb, reference, in_band, "  ... |phi| <= 5 cm (grid band)");
+  EXPECT_LE(b.max_value, kVoxel);
+  EXPECT_LT(b.mean_angle(), 5.0);
 }
 
-TEST(SdfBackendAccuracy, OverhangLedgeMesh) {
-  StructureOptions s;
-  s.size_x = 3.0;
-  s.size_y = 2.0;
-  s.slab_depth = 0.3;
-  check_mesh(overhang_ledge_mesh(s), "overhang ledge");
-}
-
-TEST(SdfBackendAccuracy, TunnelMesh) {
-  StructureOptions s;
-  s.size_x = 3.0;
-  s.size_y = 3.0;
-  s.slab_depth = 0.3;
-  check_mesh(tunnel_mesh(s, 1.0, 1.2, 1.6), "tunnel");
+TEST(SdfBackendAccuracy, LPrismMesh) {
+  check_mesh(testing::l_prism_mesh(Eigen::Vector3d(-0.3, 0.2, 0.1)), "L prism (concave edge)");
 }
 
 TEST(SdfBackendAccuracy, SmoothSphere) {
