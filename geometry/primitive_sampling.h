@@ -17,8 +17,15 @@ struct PointSamplingOptions {  // PARC's char_point_samples keys and defaults
   int box_dim_x = 3;
   int box_dim_y = 6;
   int capsule_num_circle_points = 4;
-  int capsule_num_sphere_subdivisions = 0;  // 0: no hemisphere points (PARC default)
+  // Icosphere level of the hemisphere points, used only when capsule_hemispheres is set.
+  int capsule_num_sphere_subdivisions = 0;
   int capsule_num_cylinder_slices = 4;
+  // PARC never samples the hemispheres (its ignore_hemispheres is always true).
+  bool capsule_hemispheres = false;
+  // Capsule frames as PARC builds them (sample_body_points, character_points.h): its
+  // rotation angle is always pi/2, which tilts oblique capsules off their axis. Off: the
+  // true rotation. Capsules perpendicular or parallel to z come out the same either way.
+  bool parc_capsule_orientation = false;
   // Ours: cylinders and mesh geoms (PARC leaves them out).
   int cylinder_num_circle_points = 8;
   int cylinder_num_slices = 4;
@@ -26,15 +33,26 @@ struct PointSamplingOptions {  // PARC's char_point_samples keys and defaults
   std::uint64_t seed = 0;
 };
 
+// Icosphere vertices (trimesh's order: subdivisions 0 gives the 12 icosahedron vertices;
+// each level appends the edge midpoints, edges sorted by (larger, smaller) vertex index, and
+// pushes every vertex out to the sphere).
 std::vector<Eigen::Vector3d> sample_sphere(double radius, const PointSamplingOptions& o);
+// box_num_slices slices from z = -h to +h; in each a box_dim_x by box_dim_y grid over the
+// full x and y extent, x major (PARC's layout).
 std::vector<Eigen::Vector3d> sample_box(const Eigen::Vector3d& half_sizes,
                                         const PointSamplingOptions& o);
-// Capsule of `radius` whose cylindrical part spans z in [-half_length, half_length].
+// Capsule of `radius` whose cylindrical part spans z in [-half_length, half_length]:
+// optional hemisphere points (upper, then lower), then capsule_num_circle_points ring
+// positions (angle 2 pi k / n from +x), each with capsule_num_cylinder_slices points from
+// z = -half_length to +half_length (PARC's order).
 std::vector<Eigen::Vector3d> sample_capsule(double radius, double half_length,
                                             const PointSamplingOptions& o);
+// Ours: cylinder_num_circle_points x cylinder_num_slices side points in the capsule layout,
+// then the two cap centres (-z first).
 std::vector<Eigen::Vector3d> sample_cylinder(double radius, double half_length,
                                              const PointSamplingOptions& o);
-// Area-weighted surface samples, deterministic for o.seed.
+// Area-weighted surface samples, deterministic for the seed. Throws std::invalid_argument
+// when the mesh has no area or count < 0.
 std::vector<Eigen::Vector3d> sample_mesh_surface(const TriangleMesh& mesh, int count,
                                                  std::uint64_t seed);
 

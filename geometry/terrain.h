@@ -17,4 +17,12 @@ struct Terrain {
   std::string source;
 };
 
+// A heightfield terrain (validated); its mesh is heightfield_to_mesh(hf, floor_depth), the
+// floor floor_depth below the lowest cell. `source` defaults to "heightfield NX x NY".
+Terrain terrain_from_heightfield(Heightfield heightfield, double floor_depth = 1.0,
+                                 std::string source = "");
+// A mesh terrain (no heightfield). Throws std::invalid_argument naming the source when the
+// mesh has no triangles, bad indices or non-finite vertices. `source` defaults to mesh.source.
+Terrain terrain_from_mesh(TriangleMesh mesh, std::string source = "");
+
 }  // namespace motionopt

@@ -1,0 +1,31 @@
+// Body-local sample points of a character, from each body's geoms (the one place geometry
+// reads the character Model). PARC's get_char_point_samples, with its capsule fix optional.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "geometry/primitive_sampling.h"
+#include "kinematics/model.h"
+
+namespace motionopt {
+
+// Per body (Model order), the points of its geoms in geom order, each geom's samples moved
+// by the geom's pos and quat into the body frame. A body without geoms gets one point at its
+// origin (as PARC does). Capsules: the sampling frame maps z to the geom's axis (quat * z);
+// its ring phase follows PARC's construction, and with o.parc_capsule_orientation PARC's
+// pi/2 angle for oblique axes too (those points then lie off the true capsule).
+// Cylinders and mesh geoms (PARC puts a single zero point there) are sampled for real; a
+// mesh geom's file is loaded (mesh_io.h), scaled by mesh_scale and sampled with
+// o.mesh_num_points points from a seed derived from o.seed and the geom's position.
+// Throws std::runtime_error / std::invalid_argument naming the body and geom on bad geoms.
+std::vector<std::vector<Eigen::Vector3d>> sample_body_points(const Model& model,
+                                                             const PointSamplingOptions& o);
+
+// The rotation PARC or we use for a capsule whose axis (from -> to) is `axis`, of total
+// cylinder length `length`: local ring points p map to R * p.
+Eigen::Matrix3d capsule_sampling_frame(const Eigen::Vector3d& unit_axis, double length,
+                                       bool parc_orientation);
+
+}  // namespace motionopt
