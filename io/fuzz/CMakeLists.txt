@@ -1,0 +1,21 @@
+# libFuzzer targets (clang only): configure a separate build dir with
+#   -DCMAKE_CXX_COMPILER=clang++ -DMOTIONOPT_BUILD_FUZZERS=ON
+# and run .ci/fuzz.sh. The codec sources are compiled into the fuzzer itself so that they
+# carry the coverage instrumentation and the sanitizers.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(WARNING "MOTIONOPT_BUILD_FUZZERS needs clang (libFuzzer); io fuzzers skipped")
+  return()
+endif()
+
+set(MOTIONOPT_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
+    -fno-omit-frame-pointer -g)
+
+add_executable(motionopt_pickle_fuzzer
+  pickle_reader_fuzzer.cpp
+  ${PROJECT_SOURCE_DIR}/io/pickle_value.cpp
+  ${PROJECT_SOURCE_DIR}/io/pickle_reader.cpp
+  ${PROJECT_SOURCE_DIR}/io/pickle_writer.cpp)
+target_include_directories(motionopt_pickle_fuzzer PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_options(motionopt_pickle_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
+target_link_options(motionopt_pickle_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
+target_link_libraries(motionopt_pickle_fuzzer PRIVATE motionopt_warnings)
