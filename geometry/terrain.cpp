@@ -21,8 +21,8 @@ Terrain terrain_from_heightfield(Heightfield heightfield, double floor_depth, st
   return t;
 }
 
-Terrain terrain_from_mesh(TriangleMesh mesh, std::string source) {
-  if (source.empty()) source = mesh.source.empty() ? "mesh" : mesh.source;
+Terrain terrain_from_mesh(TriangleMesh mesh) {
+  const std::string source = mesh.source.empty() ? "mesh" : mesh.source;
   const MeshReport r = check_mesh(mesh);
   if (mesh.triangles.empty() || r.invalid_indices > 0 || r.non_finite_vertices > 0) {
     throw std::invalid_argument(source + ": a terrain mesh needs triangles with valid indices and "
@@ -30,8 +30,8 @@ Terrain terrain_from_mesh(TriangleMesh mesh, std::string source) {
   }
   Terrain t;
   t.mesh = std::move(mesh);
-  if (t.mesh.source.empty()) t.mesh.source = source;
-  t.source = std::move(source);
+  t.mesh.source = source;
+  t.source = source;
   return t;
 }
 

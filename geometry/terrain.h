@@ -21,8 +21,10 @@ struct Terrain {
 // floor floor_depth below the lowest cell. `source` defaults to "heightfield NX x NY".
 Terrain terrain_from_heightfield(Heightfield heightfield, double floor_depth = 1.0,
                                  std::string source = "");
-// A mesh terrain (no heightfield). Throws std::invalid_argument naming the source when the
-// mesh has no triangles, bad indices or non-finite vertices. `source` defaults to mesh.source.
-Terrain terrain_from_mesh(TriangleMesh mesh, std::string source = "");
+// A mesh terrain (no heightfield), its source the mesh's (or "mesh"). Throws
+// std::invalid_argument naming the source when the mesh has no triangles, bad indices or
+// non-finite vertices. (One parameter only: experiments/ has a two-parameter helper of the
+// same name that argument-dependent lookup would otherwise make ambiguous.)
+Terrain terrain_from_mesh(TriangleMesh mesh);
 
 }  // namespace motionopt

@@ -25,15 +25,16 @@ TEST(Terrain, FromHeightfieldKeepsItAndBuildsTheClosedMesh) {
 }
 
 TEST(Terrain, FromMeshValidates) {
-  const Terrain t = terrain_from_mesh(bridge_mesh(StructureOptions{}), "bridge");
+  const Terrain t = terrain_from_mesh(bridge_mesh(StructureOptions{}));
   EXPECT_FALSE(t.heightfield.has_value());
-  EXPECT_EQ(t.source, "bridge");
+  EXPECT_EQ(t.source, "bridge_mesh");
   EXPECT_EQ(t.mesh.source, "bridge_mesh");
   EXPECT_THROW(terrain_from_mesh(TriangleMesh{}), std::invalid_argument);
   TriangleMesh broken = bridge_mesh(StructureOptions{});
   broken.triangles[0][0] = 100000;
+  broken.source = "broken.obj";
   try {
-    terrain_from_mesh(broken, "broken.obj");
+    terrain_from_mesh(broken);
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("broken.obj"), std::string::npos);
