@@ -54,7 +54,8 @@ void check_params(const Model& model, const MotionParams& params, const char* wh
       params.joint_dof.cols() != model.num_dofs())
     throw std::invalid_argument(std::string(what) +
                                 ": params: expected root_pos T by 3, root_exp_map T by 3, "
-                                "joint_dof T by " + std::to_string(model.num_dofs()));
+                                "joint_dof T by " +
+                                std::to_string(model.num_dofs()));
 }
 
 }  // namespace

@@ -77,7 +77,8 @@ void forward_kinematics_vjp(const Model& model, const MotionParams& params,
                 break;
               case JointType::kSpherical: {
                 const double* d = dof + link.dof_offset;
-                const Vec3 g = exp_map_gradient(Vec3(d[0], d[1], d[2]), joint_rot[j], rot[j], g_rot[j]);
+                const Vec3 g =
+                    exp_map_gradient(Vec3(d[0], d[1], d[2]), joint_rot[j], rot[j], g_rot[j]);
                 dof_grad[link.dof_offset] = g.x();
                 dof_grad[link.dof_offset + 1] = g.y();
                 dof_grad[link.dof_offset + 2] = g.z();

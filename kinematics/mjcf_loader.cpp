@@ -1,7 +1,5 @@
 #include "kinematics/mjcf_loader.h"
 
-#include <pugixml.hpp>
-
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -10,6 +8,7 @@
 #include <fstream>
 #include <map>
 #include <optional>
+#include <pugixml.hpp>
 #include <sstream>
 #include <stdexcept>
 
@@ -106,11 +105,12 @@ class MjcfParser {
       values.push_back(value);
     }
     if (values.size() < min_count || values.size() > max_count) {
-      const std::string expected = min_count == max_count
-                                       ? std::to_string(min_count)
-                                       : std::to_string(min_count) + " to " + std::to_string(max_count);
-      fail(context, name, "expected " + expected + " numbers, got " + std::to_string(values.size()) +
-                              " (" + in_quotes(text) + ")");
+      const std::string expected =
+          min_count == max_count ? std::to_string(min_count)
+                                 : std::to_string(min_count) + " to " + std::to_string(max_count);
+      fail(context, name,
+           "expected " + expected + " numbers, got " + std::to_string(values.size()) + " (" +
+               in_quotes(text) + ")");
     }
     return values;
   }
@@ -198,14 +198,15 @@ class MjcfParser {
       const std::string value = a.value();
       bool ok = value.size() == 3;
       for (char c : value) ok = ok && std::string("xyzXYZ").find(c) != std::string::npos;
-      if (!ok) fail("<compiler>", "eulerseq", "expected 3 letters of xyzXYZ, got " + in_quotes(value));
+      if (!ok)
+        fail("<compiler>", "eulerseq", "expected 3 letters of xyzXYZ, got " + in_quotes(value));
       eulerseq_ = value;
     }
     if (const pugi::xml_attribute a = node.attribute("meshdir")) meshdir_ = a.value();
     if (const pugi::xml_attribute a = node.attribute("coordinate")) {
       if (std::string(a.value()) != "local")
-        fail("<compiler>", "coordinate", "only 'local' coordinates are supported, got " +
-                                             in_quotes(a.value()));
+        fail("<compiler>", "coordinate",
+             "only 'local' coordinates are supported, got " + in_quotes(a.value()));
     }
   }
 
@@ -280,14 +281,16 @@ class MjcfParser {
         const std::string type = attribute(node, "type", cls).value_or("sphere");
         if (type != "plane")
           fail("<worldbody> geom " + in_quotes(node.attribute("name").as_string()), "type",
-               "only plane geoms (floors, ignored) may sit in the worldbody, got " + in_quotes(type));
+               "only plane geoms (floors, ignored) may sit in the worldbody, got " +
+                   in_quotes(type));
       } else if (tag == "joint" || tag == "freejoint") {
         fail("<worldbody>", "joint", "joints must belong to a body");
       } else {
         check_known_child(node, "<worldbody>");
       }
     }
-    if (roots == 0) fail("<worldbody>", "body", "expected exactly one top body (the root), found none");
+    if (roots == 0)
+      fail("<worldbody>", "body", "expected exactly one top body (the root), found none");
   }
 
   void check_known_child(const pugi::xml_node& node, const std::string& context) const {
@@ -318,7 +321,8 @@ class MjcfParser {
     body.parent = parent;
     body.name = node.attribute("name").as_string();
     if (body.name.empty()) {
-      const std::string parent_name = parent < 0 ? std::string("worldbody") : spec_.bodies[parent].name;
+      const std::string parent_name =
+          parent < 0 ? std::string("worldbody") : spec_.bodies[parent].name;
       fail("body #" + std::to_string(index) + " (child of " + in_quotes(parent_name) + ")", "name",
            "missing; every body needs a name");
     }
@@ -364,8 +368,8 @@ class MjcfParser {
     if (joint.type != "hinge" && joint.type != "ball" && joint.type != "free") {
       if (joint.type == "slide")
         fail(context, "type", "slide joints are not supported (bodies translate only at the root)");
-      fail(context, "type", "unknown joint type " + in_quotes(joint.type) +
-                                "; expected hinge, ball or free");
+      fail(context, "type",
+           "unknown joint type " + in_quotes(joint.type) + "; expected hinge, ball or free");
     }
     if (const std::optional<std::string> pos = attribute(node, "pos", cls)) {
       if (vec3(*pos, context, "pos").norm() != 0.0)
@@ -398,8 +402,9 @@ class MjcfParser {
     }
     if (index == 0) {
       if (hinges + balls > 0 || frees > 1)
-        fail(context, "joint", "the root body must have one free joint (or none), found " +
-                                   std::to_string(joints.size()) + " joints");
+        fail(context, "joint",
+             "the root body must have one free joint (or none), found " +
+                 std::to_string(joints.size()) + " joints");
       body.joint = JointType::kRoot;
       return;
     }
@@ -410,8 +415,9 @@ class MjcfParser {
     }
     if (balls > 0) {
       if (joints.size() != 1)
-        fail(context, "joint", "a ball joint must be the only joint of its body, found " +
-                                   std::to_string(joints.size()) + " joints");
+        fail(context, "joint",
+             "a ball joint must be the only joint of its body, found " +
+                 std::to_string(joints.size()) + " joints");
       body.joint = JointType::kSpherical;
       if (!joints[0].range.empty()) {
         body.limits.lower.push_back(joints[0].range[0]);
@@ -429,9 +435,10 @@ class MjcfParser {
       return;
     }
     if (hinges != 3)
-      fail(context, "joint", std::to_string(hinges) +
-                                 " hinge joints in one body are not supported; expected 1 (hinge) "
-                                 "or 3 (one spherical joint)");
+      fail(context, "joint",
+           std::to_string(hinges) +
+               " hinge joints in one body are not supported; expected 1 (hinge) "
+               "or 3 (one spherical joint)");
     // PARC: three hinges form one spherical joint parameterised by an exp map; axes ignored.
     body.joint = JointType::kSpherical;
     bool all_limited = true;
@@ -457,13 +464,14 @@ class MjcfParser {
       if (!size_text) fail(context, "size", "missing (a " + type + " needs it)");
       const std::vector<double> v = numbers(*size_text, min_count, 3, context, "size");
       for (size_t i = 0; i < min_count; ++i)
-        if (!(v[i] > 0.0)) fail(context, "size", "expected positive sizes, got " + in_quotes(*size_text));
+        if (!(v[i] > 0.0))
+          fail(context, "size", "expected positive sizes, got " + in_quotes(*size_text));
       return v;
     };
 
     if (fromto && type != "capsule" && type != "cylinder")
-      fail(context, "fromto", "only capsule and cylinder geoms may use fromto, this one is " +
-                                  in_quotes(type));
+      fail(context, "fromto",
+           "only capsule and cylinder geoms may use fromto, this one is " + in_quotes(type));
     if (type == "sphere") {
       geom.type = GeomType::kSphere;
       geom.size = Vec3(size(1)[0], 0.0, 0.0);
@@ -491,15 +499,17 @@ class MjcfParser {
       const std::optional<std::string> mesh = attribute(node, "mesh", cls);
       if (!mesh) fail(context, "mesh", "missing (a mesh geom must name an <asset> mesh)");
       const auto asset = meshes_.find(*mesh);
-      if (asset == meshes_.end()) fail(context, "mesh", "no <asset> mesh named " + in_quotes(*mesh));
+      if (asset == meshes_.end())
+        fail(context, "mesh", "no <asset> mesh named " + in_quotes(*mesh));
       geom.mesh_file = asset->second.file;
       geom.mesh_scale = asset->second.scale;
       geom.size = geom.mesh_scale;
     } else if (type == "plane") {
       fail(context, "type", "plane geoms are only allowed in the worldbody");
     } else {
-      fail(context, "type", "unsupported geom type " + in_quotes(type) +
-                                "; expected sphere, box, capsule, cylinder or mesh");
+      fail(context, "type",
+           "unsupported geom type " + in_quotes(type) +
+               "; expected sphere, box, capsule, cylinder or mesh");
     }
     if (const std::optional<std::string> pos = attribute(node, "pos", cls))
       geom.pos = vec3(*pos, context, "pos");

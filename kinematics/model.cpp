@@ -55,16 +55,19 @@ Model::Model(ModelSpec spec) : spec_(std::move(spec)) {
     } else {
       // Parents before children is all forward kinematics needs (depth-first order implies it).
       if (body.parent < 0 || body.parent >= j)
-        fail(j, "parent", "expected a parent index in [0, " + std::to_string(j - 1) + "], got " +
-                              std::to_string(body.parent));
+        fail(j, "parent",
+             "expected a parent index in [0, " + std::to_string(j - 1) + "], got " +
+                 std::to_string(body.parent));
       if (body.joint == JointType::kRoot) fail(j, "joint", "only body 0 may have the root joint");
     }
     if (body.num_dofs != dofs_of(body.joint))
-      fail(j, "num_dofs", "expected " + std::to_string(dofs_of(body.joint)) + " for its joint type, got " +
-                              std::to_string(body.num_dofs));
+      fail(j, "num_dofs",
+           "expected " + std::to_string(dofs_of(body.joint)) + " for its joint type, got " +
+               std::to_string(body.num_dofs));
     if (body.dof_offset != offset)
-      fail(j, "dof_offset", "expected " + std::to_string(offset) + " (bodies in order), got " +
-                                std::to_string(body.dof_offset));
+      fail(j, "dof_offset",
+           "expected " + std::to_string(offset) + " (bodies in order), got " +
+               std::to_string(body.dof_offset));
     offset += body.num_dofs;
     if (!finite(body.local_pos)) fail(j, "local_pos", "expected finite numbers");
     if (!body.local_rot.coeffs().allFinite() || std::abs(body.local_rot.norm() - 1.0) > 1e-9)

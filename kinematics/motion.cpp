@@ -49,7 +49,8 @@ void validate_motion(const Model& model, const MotionFrames& motion, const std::
   };
   const int frames = motion.num_frames();
   const int bodies = model.num_bodies();
-  if (!(motion.fps > 0.0)) fail("fps", "expected a positive number, got " + std::to_string(motion.fps));
+  if (!(motion.fps > 0.0))
+    fail("fps", "expected a positive number, got " + std::to_string(motion.fps));
   if (static_cast<int>(motion.root_rot.size()) != frames)
     fail("root_rot", "expected " + std::to_string(frames) + " frames (as root_pos), got " +
                          std::to_string(motion.root_rot.size()));
@@ -62,8 +63,9 @@ void validate_motion(const Model& model, const MotionFrames& motion, const std::
     if (!motion.root_rot[t].coeffs().allFinite() || motion.root_rot[t].norm() < 1e-6)
       fail("root_rot", "expected a non-zero finite quaternion at" + frame);
     if (static_cast<int>(motion.joint_rot[t].size()) != bodies - 1)
-      fail("joint_rot", "expected " + std::to_string(bodies - 1) + " rotations (bodies minus root) at" +
-                            frame + ", got " + std::to_string(motion.joint_rot[t].size()));
+      fail("joint_rot", "expected " + std::to_string(bodies - 1) +
+                            " rotations (bodies minus root) at" + frame + ", got " +
+                            std::to_string(motion.joint_rot[t].size()));
     for (const Quat& q : motion.joint_rot[t])
       if (!q.coeffs().allFinite() || q.norm() < 1e-6)
         fail("joint_rot", "expected non-zero finite quaternions at" + frame);
@@ -75,7 +77,8 @@ void validate_motion(const Model& model, const MotionFrames& motion, const std::
     for (int t = 0; t < frames; ++t)
       if (static_cast<int>(motion.contacts[t].size()) != bodies)
         fail("contacts", "expected " + std::to_string(bodies) + " values (one per body) at frame " +
-                             std::to_string(t) + ", got " + std::to_string(motion.contacts[t].size()));
+                             std::to_string(t) + ", got " +
+                             std::to_string(motion.contacts[t].size()));
   }
 }
 

@@ -44,8 +44,8 @@ inline Eigen::VectorXd central_difference(const ScalarFunction& f, const Eigen::
   };
   for (Eigen::Index i = 0; i < x.size(); ++i) {
     if (fourth_order) {
-      gradient[i] = (-at(i, 2 * step) + 8 * at(i, step) - 8 * at(i, -step) + at(i, -2 * step)) /
-                    (12 * step);
+      gradient[i] =
+          (-at(i, 2 * step) + 8 * at(i, step) - 8 * at(i, -step) + at(i, -2 * step)) / (12 * step);
     } else {
       gradient[i] = (at(i, step) - at(i, -step)) / (2 * step);
     }
@@ -59,8 +59,8 @@ inline ::testing::AssertionResult check_gradient(
     const FiniteDifferenceOptions& options = {},
     const std::function<std::string(Eigen::Index)>& name_of = nullptr) {
   if (analytic.size() != x.size())
-    return ::testing::AssertionFailure() << "analytic gradient has " << analytic.size()
-                                         << " entries, x has " << x.size();
+    return ::testing::AssertionFailure()
+           << "analytic gradient has " << analytic.size() << " entries, x has " << x.size();
   if (!analytic.allFinite()) return ::testing::AssertionFailure() << "analytic gradient not finite";
   if (analytic.cwiseAbs().maxCoeff() == 0.0)
     return ::testing::AssertionFailure() << "analytic gradient is identically zero (vacuous check)";
@@ -83,9 +83,9 @@ inline ::testing::AssertionResult check_gradient(
     }
   }
   if (failures > 0)
-    return ::testing::AssertionFailure() << failures << " of " << x.size()
-                                         << " coordinates disagree (worst error " << worst << ")"
-                                         << report.str();
+    return ::testing::AssertionFailure()
+           << failures << " of " << x.size() << " coordinates disagree (worst error " << worst
+           << ")" << report.str();
   return ::testing::AssertionSuccess();
 }
 
@@ -95,11 +95,12 @@ inline ::testing::AssertionResult expect_zero_gradient(const ScalarFunction& f,
                                                        const Eigen::VectorXd& analytic,
                                                        double step = 1e-7) {
   if (analytic.cwiseAbs().maxCoeff() != 0.0)
-    return ::testing::AssertionFailure() << "analytic gradient is not zero: " << analytic.transpose();
+    return ::testing::AssertionFailure()
+           << "analytic gradient is not zero: " << analytic.transpose();
   const Eigen::VectorXd numeric = central_difference(f, x, step, false);
   if (numeric.cwiseAbs().maxCoeff() != 0.0)
-    return ::testing::AssertionFailure() << "the function is not flat here: numeric "
-                                         << numeric.transpose();
+    return ::testing::AssertionFailure()
+           << "the function is not flat here: numeric " << numeric.transpose();
   return ::testing::AssertionSuccess();
 }
 

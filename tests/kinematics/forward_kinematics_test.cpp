@@ -43,10 +43,10 @@ void expect_matches_reference_fk(const Model& model, const BodyStates& states,
   double worst_pos = 0.0, worst_rot = 0.0;
   for (int t = 0; t < states.num_frames; ++t) {
     for (int b = 0; b < model.num_bodies(); ++b) {
-      worst_pos = std::max(worst_pos, (states.position(t, b) - testing::vec3(body_pos[t][b]))
-                                          .cwiseAbs()
-                                          .maxCoeff());
-      worst_rot = std::max(worst_rot, max_abs(states.rotation(t, b), testing::quat_xyzw(body_rot[t][b])));
+      worst_pos = std::max(
+          worst_pos, (states.position(t, b) - testing::vec3(body_pos[t][b])).cwiseAbs().maxCoeff());
+      worst_rot =
+          std::max(worst_rot, max_abs(states.rotation(t, b), testing::quat_xyzw(body_rot[t][b])));
     }
   }
   EXPECT_LT(worst_pos, 1e-5);
@@ -102,10 +102,12 @@ TEST(ForwardKinematics, ChainRuleHoldsForEveryBody) {
   BodyStates states;
   forward_kinematics(model, params, states);
   for (int t = 0; t < 3; ++t) {
-    EXPECT_TRUE(states.rotation(t, 0).isApprox(quat_from_exp_map(params.root_exp_map.row(t).transpose())));
+    EXPECT_TRUE(
+        states.rotation(t, 0).isApprox(quat_from_exp_map(params.root_exp_map.row(t).transpose())));
     for (int j = 1; j < model.num_bodies(); ++j) {
       const Body& body = model.body(j);
-      const Quat joint = joint_rotation_from_dofs(body, params.joint_dof.row(t).data() + body.dof_offset);
+      const Quat joint =
+          joint_rotation_from_dofs(body, params.joint_dof.row(t).data() + body.dof_offset);
       const Quat expected_rot = states.rotation(t, body.parent) * body.local_rot * joint;
       const Vec3 expected_pos =
           states.position(t, body.parent) + states.rotation(t, body.parent) * body.local_pos;

@@ -80,7 +80,8 @@ class VjpTest : public ::testing::Test {
   }
   std::string name_of(Eigen::Index i) const {
     const int d = model_.num_dofs();
-    if (i < 3 * kFrames) return "root_pos[" + std::to_string(i / 3) + "][" + std::to_string(i % 3) + "]";
+    if (i < 3 * kFrames)
+      return "root_pos[" + std::to_string(i / 3) + "][" + std::to_string(i % 3) + "]";
     if (i < 6 * kFrames) {
       const int k = static_cast<int>(i) - 3 * kFrames;
       return "root_exp_map[" + std::to_string(k / 3) + "][" + std::to_string(k % 3) + "]";

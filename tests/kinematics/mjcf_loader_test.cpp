@@ -1,11 +1,10 @@
 #include "kinematics/mjcf_loader.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
-
-#include <unistd.h>
 
 #include "parc_case.h"
 
@@ -101,27 +100,33 @@ TEST(MjcfLoader, BodyOrientations) {
   ASSERT_EQ(spec.bodies.size(), 6u);
   // MJCF writes w x y z.
   EXPECT_LT(rotation_error(spec.bodies[1].local_rot, Quat(0, 1, 0, 0)), 1e-12);
-  EXPECT_LT(rotation_error(spec.bodies[2].local_rot, Quat(Eigen::AngleAxisd(kPi / 2, Vec3::UnitZ()))), 1e-12);
+  EXPECT_LT(
+      rotation_error(spec.bodies[2].local_rot, Quat(Eigen::AngleAxisd(kPi / 2, Vec3::UnitZ()))),
+      1e-12);
   // Default eulerseq xyz: intrinsic, R = Rx(a) Ry(b) Rz(c).
   const Quat euler = Quat(Eigen::AngleAxisd(kPi / 2, Vec3::UnitX())) *
                      Quat(Eigen::AngleAxisd(kPi / 2, Vec3::UnitZ()));
   EXPECT_LT(rotation_error(spec.bodies[3].local_rot, euler), 1e-12);
   EXPECT_LT((spec.bodies[4].local_rot * Vec3::UnitZ() - Vec3::UnitX()).norm(), 1e-12);
-  EXPECT_LT(rotation_error(spec.bodies[5].local_rot, Quat(Eigen::AngleAxisd(kPi / 2, Vec3::UnitZ()))), 1e-12);
+  EXPECT_LT(
+      rotation_error(spec.bodies[5].local_rot, Quat(Eigen::AngleAxisd(kPi / 2, Vec3::UnitZ()))),
+      1e-12);
 }
 
 TEST(MjcfLoader, CompilerAngleAndEulerSequence) {
   const std::string head = "<compiler angle=\"radian\" eulerseq=\"XYZ\"/>";
-  const ModelSpec spec = parse(mjcf(
-      "<body name=\"e\" euler=\"0.5 0 1\"><joint range=\"-1 2\"/></body>"
-      "<body name=\"aa\" axisangle=\"1 0 0 0.25\"/>", head));
+  const ModelSpec spec =
+      parse(mjcf("<body name=\"e\" euler=\"0.5 0 1\"><joint range=\"-1 2\"/></body>"
+                 "<body name=\"aa\" axisangle=\"1 0 0 0.25\"/>",
+                 head));
   // Upper case: fixed axes, R = Rz(c) Ry(b) Rx(a).
-  const Quat expected = Quat(Eigen::AngleAxisd(1.0, Vec3::UnitZ())) *
-                        Quat(Eigen::AngleAxisd(0.5, Vec3::UnitX()));
+  const Quat expected =
+      Quat(Eigen::AngleAxisd(1.0, Vec3::UnitZ())) * Quat(Eigen::AngleAxisd(0.5, Vec3::UnitX()));
   EXPECT_LT(rotation_error(spec.bodies[1].local_rot, expected), 1e-12);
   EXPECT_EQ(spec.bodies[1].limits.lower[0], -1.0);
   EXPECT_EQ(spec.bodies[1].limits.upper[0], 2.0);
-  EXPECT_LT(rotation_error(spec.bodies[2].local_rot, Quat(Eigen::AngleAxisd(0.25, Vec3::UnitX()))), 1e-12);
+  EXPECT_LT(rotation_error(spec.bodies[2].local_rot, Quat(Eigen::AngleAxisd(0.25, Vec3::UnitX()))),
+            1e-12);
 }
 
 TEST(MjcfLoader, DefaultClassesCascade) {
@@ -131,17 +136,18 @@ TEST(MjcfLoader, DefaultClassesCascade) {
       "    <default class=\"tip\"><geom type=\"box\" size=\"1 2 3\"/></default>"
       "  </default>"
       "</default>";
-  const ModelSpec spec = parse(mjcf(
-      "<geom/>"
-      "<body name=\"a\" childclass=\"limb\"><joint/><geom/><geom class=\"tip\"/>"
-      "  <body name=\"b\"><joint class=\"main\"/><geom type=\"sphere\" size=\"0.3\"/></body>"
-      "</body>", head));
+  const ModelSpec spec = parse(
+      mjcf("<geom/>"
+           "<body name=\"a\" childclass=\"limb\"><joint/><geom/><geom class=\"tip\"/>"
+           "  <body name=\"b\"><joint class=\"main\"/><geom type=\"sphere\" size=\"0.3\"/></body>"
+           "</body>",
+           head));
   ASSERT_EQ(spec.bodies.size(), 3u);
   // Main class: default geom type sphere, size from the main default.
   EXPECT_EQ(spec.bodies[0].geoms[0].type, GeomType::kSphere);
   EXPECT_EQ(spec.bodies[0].geoms[0].size[0], 0.5);
   const Body& a = spec.bodies[1];
-  EXPECT_EQ(a.joint, JointType::kHinge);  // MuJoCo's default joint type
+  EXPECT_EQ(a.joint, JointType::kHinge);   // MuJoCo's default joint type
   EXPECT_EQ(a.hinge_axis, Vec3::UnitY());  // inherited from the main class
   EXPECT_NEAR(a.limits.upper[0], 10 * kDeg, 1e-15);
   EXPECT_EQ(a.geoms[0].type, GeomType::kCapsule);
@@ -156,8 +162,9 @@ TEST(MjcfLoader, DefaultClassesCascade) {
 }
 
 TEST(MjcfLoader, BallJointsAndLimits) {
-  const ModelSpec spec = parse(mjcf("<body name=\"b\"><joint type=\"ball\" range=\"0 45\"/></body>"
-                                    "<body name=\"off\"><joint limited=\"false\" range=\"0 1\"/></body>"));
+  const ModelSpec spec =
+      parse(mjcf("<body name=\"b\"><joint type=\"ball\" range=\"0 45\"/></body>"
+                 "<body name=\"off\"><joint limited=\"false\" range=\"0 1\"/></body>"));
   EXPECT_EQ(spec.bodies[1].joint, JointType::kSpherical);
   EXPECT_EQ(spec.bodies[1].num_dofs, 3);
   EXPECT_NEAR(spec.bodies[1].limits.upper[0], kPi / 4, 1e-15);
@@ -166,15 +173,16 @@ TEST(MjcfLoader, BallJointsAndLimits) {
 }
 
 TEST(MjcfLoader, MeshGeomsResolveMeshdir) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("motionopt_mjcf_test_" + std::to_string(::getpid()));
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("motionopt_mjcf_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir / "meshes");
   std::ofstream(dir / "meshes" / "head.obj") << "v 0 0 0\n";
   const std::string head =
       "<compiler meshdir=\"meshes\"/><asset><mesh name=\"head_mesh\" file=\"head.obj\" "
       "scale=\"2 2 3\"/><mesh file=\"head.obj\"/></asset>";
   const ModelSpec spec = parse(mjcf("<geom type=\"mesh\" mesh=\"head_mesh\" pos=\"0 0 1\"/>"
-                                    "<geom type=\"mesh\" mesh=\"head\"/>", head),
+                                    "<geom type=\"mesh\" mesh=\"head\"/>",
+                                    head),
                                dir.string());
   const Geom& g = spec.bodies[0].geoms[0];
   EXPECT_EQ(g.type, GeomType::kMesh);
@@ -219,57 +227,83 @@ TEST_P(MalformedMjcf, ErrorNamesFileAndProblem) {
 INSTANTIATE_TEST_SUITE_P(
     Table, MalformedMjcf,
     ::testing::Values(
-        MalformedCase{"missing_body_name", mjcf("<body pos=\"0 0 1\"/>"),
+        MalformedCase{"missing_body_name",
+                      mjcf("<body pos=\"0 0 1\"/>"),
                       {"child of 'root'", "'name'", "missing"}},
-        MalformedCase{"unknown_joint_type", mjcf("<body name=\"b\"><joint name=\"j\" type=\"screw\"/></body>"),
+        MalformedCase{"unknown_joint_type",
+                      mjcf("<body name=\"b\"><joint name=\"j\" type=\"screw\"/></body>"),
                       {"body 'b'", "joint 'j'", "'type'", "screw"}},
-        MalformedCase{"bad_number", mjcf("<body name=\"b\" pos=\"0 x1 0\"/>"),
+        MalformedCase{"bad_number",
+                      mjcf("<body name=\"b\" pos=\"0 x1 0\"/>"),
                       {"body 'b'", "'pos'", "0 x1 0"}},
-        MalformedCase{"two_hinges", mjcf("<body name=\"b\"><joint axis=\"1 0 0\"/><joint axis=\"0 1 0\"/></body>"),
-                      {"body 'b'", "'joint'", "2 hinge joints"}},
-        MalformedCase{"joint_pos_offset", mjcf("<body name=\"b\"><joint name=\"j\" pos=\"0 0 0.1\"/></body>"),
+        MalformedCase{
+            "two_hinges",
+            mjcf("<body name=\"b\"><joint axis=\"1 0 0\"/><joint axis=\"0 1 0\"/></body>"),
+            {"body 'b'", "'joint'", "2 hinge joints"}},
+        MalformedCase{"joint_pos_offset",
+                      mjcf("<body name=\"b\"><joint name=\"j\" pos=\"0 0 0.1\"/></body>"),
                       {"body 'b'", "joint 'j'", "'pos'", "offsets"}},
-        MalformedCase{"slide_joint", mjcf("<body name=\"b\"><joint name=\"s\" type=\"slide\"/></body>"),
+        MalformedCase{"slide_joint",
+                      mjcf("<body name=\"b\"><joint name=\"s\" type=\"slide\"/></body>"),
                       {"body 'b'", "joint 's'", "slide"}},
         MalformedCase{"missing_mesh_file",
-                      mjcf("<geom type=\"mesh\" mesh=\"m\"/>", "<asset><mesh name=\"m\" file=\"nope.obj\"/></asset>"),
+                      mjcf("<geom type=\"mesh\" mesh=\"m\"/>",
+                           "<asset><mesh name=\"m\" file=\"nope.obj\"/></asset>"),
                       {"mesh asset 'm'", "'file'", "not found", "nope.obj"}},
-        MalformedCase{"bad_quat_length", mjcf("<body name=\"b\" quat=\"1 0 0\"/>"),
+        MalformedCase{"bad_quat_length",
+                      mjcf("<body name=\"b\" quat=\"1 0 0\"/>"),
                       {"body 'b'", "'quat'", "expected 4 numbers, got 3"}},
-        MalformedCase{"two_top_bodies",
-                      "<mujoco><worldbody><body name=\"a\"/><body name=\"c\"/></worldbody></mujoco>",
-                      {"<worldbody>", "exactly one top body", "'c'"}},
-        MalformedCase{"no_top_body", "<mujoco><worldbody/></mujoco>", {"<worldbody>", "found none"}},
-        MalformedCase{"free_joint_below_root", mjcf("<body name=\"b\"><freejoint/></body>"),
+        MalformedCase{
+            "two_top_bodies",
+            "<mujoco><worldbody><body name=\"a\"/><body name=\"c\"/></worldbody></mujoco>",
+            {"<worldbody>", "exactly one top body", "'c'"}},
+        MalformedCase{
+            "no_top_body", "<mujoco><worldbody/></mujoco>", {"<worldbody>", "found none"}},
+        MalformedCase{"free_joint_below_root",
+                      mjcf("<body name=\"b\"><freejoint/></body>"),
                       {"body 'b'", "free joints are only allowed in the root"}},
-        MalformedCase{"unknown_class", mjcf("<body name=\"b\" childclass=\"nope\"/>"),
+        MalformedCase{"unknown_class",
+                      mjcf("<body name=\"b\" childclass=\"nope\"/>"),
                       {"body 'b'", "'class'", "unknown default class 'nope'"}},
-        MalformedCase{"fromto_box", mjcf("<geom name=\"g\" type=\"box\" fromto=\"0 0 0 0 0 1\" size=\"1 1 1\"/>"),
+        MalformedCase{"fromto_box",
+                      mjcf("<geom name=\"g\" type=\"box\" fromto=\"0 0 0 0 0 1\" size=\"1 1 1\"/>"),
                       {"geom 'g'", "'fromto'", "box"}},
-        MalformedCase{"plane_in_body", mjcf("<geom name=\"p\" type=\"plane\" size=\"1 1 1\"/>"),
+        MalformedCase{"plane_in_body",
+                      mjcf("<geom name=\"p\" type=\"plane\" size=\"1 1 1\"/>"),
                       {"geom 'p'", "plane"}},
-        MalformedCase{"sphere_without_size", mjcf("<geom name=\"g\"/>"), {"geom 'g'", "'size'", "missing"}},
-        MalformedCase{"unsupported_geom_type", mjcf("<geom name=\"e\" type=\"ellipsoid\" size=\"1 1 1\"/>"),
+        MalformedCase{
+            "sphere_without_size", mjcf("<geom name=\"g\"/>"), {"geom 'g'", "'size'", "missing"}},
+        MalformedCase{"unsupported_geom_type",
+                      mjcf("<geom name=\"e\" type=\"ellipsoid\" size=\"1 1 1\"/>"),
                       {"geom 'e'", "ellipsoid"}},
-        MalformedCase{"bad_compiler_angle", mjcf("", "<compiler angle=\"grad\"/>"),
+        MalformedCase{"bad_compiler_angle",
+                      mjcf("", "<compiler angle=\"grad\"/>"),
                       {"<compiler>", "'angle'", "grad"}},
-        MalformedCase{"zero_axis", mjcf("<body name=\"b\"><joint name=\"j\" axis=\"0 0 0\"/></body>"),
+        MalformedCase{"zero_axis",
+                      mjcf("<body name=\"b\"><joint name=\"j\" axis=\"0 0 0\"/></body>"),
                       {"joint 'j'", "'axis'", "non-zero"}},
-        MalformedCase{"hinge_in_root", "<mujoco><worldbody><body name=\"r\"><joint/></body></worldbody></mujoco>",
+        MalformedCase{"hinge_in_root",
+                      "<mujoco><worldbody><body name=\"r\"><joint/></body></worldbody></mujoco>",
                       {"body 'r'", "root body must have one free joint"}},
-        MalformedCase{"two_orientations", mjcf("<body name=\"b\" quat=\"1 0 0 0\" euler=\"0 0 1\"/>"),
+        MalformedCase{"two_orientations",
+                      mjcf("<body name=\"b\" quat=\"1 0 0 0\" euler=\"0 0 1\"/>"),
                       {"body 'b'", "more than one orientation"}},
         MalformedCase{"xml_syntax", "<mujoco><worldbody>", {"XML parse error"}},
-        MalformedCase{"unsupported_element", mjcf("<frame pos=\"0 0 1\"/>"), {"body 'root'", "<frame>"}},
-        MalformedCase{"unknown_mesh", mjcf("<geom name=\"g\" type=\"mesh\" mesh=\"ghost\"/>"),
+        MalformedCase{
+            "unsupported_element", mjcf("<frame pos=\"0 0 1\"/>"), {"body 'root'", "<frame>"}},
+        MalformedCase{"unknown_mesh",
+                      mjcf("<geom name=\"g\" type=\"mesh\" mesh=\"ghost\"/>"),
                       {"geom 'g'", "'mesh'", "ghost"}},
-        MalformedCase{"inverted_range", mjcf("<body name=\"b\"><joint name=\"j\" range=\"10 -10\"/></body>"),
+        MalformedCase{"inverted_range",
+                      mjcf("<body name=\"b\"><joint name=\"j\" range=\"10 -10\"/></body>"),
                       {"joint 'j'", "'range'", "lower <= upper"}}),
-    [](const ::testing::TestParamInfo<MalformedCase>& info) { return std::string(info.param.label); });
+    [](const ::testing::TestParamInfo<MalformedCase>& info) {
+      return std::string(info.param.label);
+    });
 
 TEST(MjcfLoader, LoadMjcfReportsModelErrorsWithTheFileName) {
-  const std::filesystem::path path =
-      std::filesystem::temp_directory_path() / ("motionopt_dup_" + std::to_string(::getpid()) + ".xml");
+  const std::filesystem::path path = std::filesystem::temp_directory_path() /
+                                     ("motionopt_dup_" + std::to_string(::getpid()) + ".xml");
   std::ofstream(path) << mjcf("<body name=\"x\"/><body name=\"x\"/>");
   try {
     load_mjcf(path.string());

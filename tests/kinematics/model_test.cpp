@@ -82,30 +82,42 @@ TEST_P(BrokenSpecTest, IsRejectedWithBodyAndField) {
     FAIL() << "accepted";
   } catch (const std::invalid_argument& e) {
     for (const std::string& part : GetParam().expected)
-      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << part << " not in " << e.what();
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos)
+          << part << " not in " << e.what();
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Table, BrokenSpecTest,
     ::testing::Values(
-        BrokenSpec{"duplicate_name", [](ModelSpec& s) { s.bodies[3].name = "a"; }, {"'a'", "duplicate"}},
-        BrokenSpec{"empty_name", [](ModelSpec& s) { s.bodies[2].name.clear(); }, {"body 2", "name"}},
-        BrokenSpec{"child_before_parent", [](ModelSpec& s) { s.bodies[1].parent = 2; }, {"'a'", "parent"}},
-        BrokenSpec{"root_with_parent", [](ModelSpec& s) { s.bodies[0].parent = 0; }, {"'root'", "parent"}},
-        BrokenSpec{"root_joint_below", [](ModelSpec& s) { s.bodies[3].joint = JointType::kRoot; },
+        BrokenSpec{
+            "duplicate_name", [](ModelSpec& s) { s.bodies[3].name = "a"; }, {"'a'", "duplicate"}},
+        BrokenSpec{
+            "empty_name", [](ModelSpec& s) { s.bodies[2].name.clear(); }, {"body 2", "name"}},
+        BrokenSpec{
+            "child_before_parent", [](ModelSpec& s) { s.bodies[1].parent = 2; }, {"'a'", "parent"}},
+        BrokenSpec{
+            "root_with_parent", [](ModelSpec& s) { s.bodies[0].parent = 0; }, {"'root'", "parent"}},
+        BrokenSpec{"root_joint_below",
+                   [](ModelSpec& s) { s.bodies[3].joint = JointType::kRoot; },
                    {"'c'", "joint"}},
-        BrokenSpec{"wrong_dof_offset", [](ModelSpec& s) { s.bodies[2].dof_offset = 0; },
+        BrokenSpec{"wrong_dof_offset",
+                   [](ModelSpec& s) { s.bodies[2].dof_offset = 0; },
                    {"'b'", "dof_offset", "expected 1"}},
-        BrokenSpec{"wrong_dof_count", [](ModelSpec& s) { s.bodies[1].num_dofs = 3; },
+        BrokenSpec{"wrong_dof_count",
+                   [](ModelSpec& s) { s.bodies[1].num_dofs = 3; },
                    {"'a'", "num_dofs", "expected 1"}},
-        BrokenSpec{"non_unit_axis", [](ModelSpec& s) { s.bodies[1].hinge_axis = Vec3(0, 2, 0); },
+        BrokenSpec{"non_unit_axis",
+                   [](ModelSpec& s) { s.bodies[1].hinge_axis = Vec3(0, 2, 0); },
                    {"'a'", "hinge_axis"}},
-        BrokenSpec{"non_unit_rotation", [](ModelSpec& s) { s.bodies[2].local_rot = Quat(2, 0, 0, 0); },
+        BrokenSpec{"non_unit_rotation",
+                   [](ModelSpec& s) { s.bodies[2].local_rot = Quat(2, 0, 0, 0); },
                    {"'b'", "local_rot"}},
-        BrokenSpec{"unknown_contact_body", [](ModelSpec& s) { s.contact_bodies = {"tail"}; },
+        BrokenSpec{"unknown_contact_body",
+                   [](ModelSpec& s) { s.contact_bodies = {"tail"}; },
                    {"contact_bodies", "'tail'"}},
-        BrokenSpec{"no_bodies", [](ModelSpec& s) { s.bodies.clear(); }, {"small.xml", "no bodies"}}),
+        BrokenSpec{
+            "no_bodies", [](ModelSpec& s) { s.bodies.clear(); }, {"small.xml", "no bodies"}}),
     [](const ::testing::TestParamInfo<BrokenSpec>& info) { return std::string(info.param.label); });
 
 }  // namespace

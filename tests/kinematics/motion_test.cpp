@@ -20,14 +20,17 @@ class MotionTest : public ::testing::Test {
     std::mt19937 rng(seed);
     std::normal_distribution<double> n(0.0, 1.0);
     std::uniform_real_distribution<double> angle(-3.0, 3.0);
-    auto exp_map = [&]() { return Vec3(Vec3(n(rng), n(rng), n(rng)).normalized() * std::abs(angle(rng))); };
+    auto exp_map = [&]() {
+      return Vec3(Vec3(n(rng), n(rng), n(rng)).normalized() * std::abs(angle(rng)));
+    };
     MotionParams p = MotionParams::zeros(frames, model_.num_dofs());
     for (int t = 0; t < frames; ++t) {
       p.root_pos.row(t) = Vec3(n(rng), n(rng), n(rng)).transpose();
       p.root_exp_map.row(t) = exp_map().transpose();
       for (const Body& b : model_.bodies()) {
         if (b.joint == JointType::kHinge) p.joint_dof(t, b.dof_offset) = angle(rng);
-        if (b.joint == JointType::kSpherical) p.joint_dof.row(t).segment<3>(b.dof_offset) = exp_map().transpose();
+        if (b.joint == JointType::kSpherical)
+          p.joint_dof.row(t).segment<3>(b.dof_offset) = exp_map().transpose();
       }
     }
     return p;
@@ -48,7 +51,8 @@ TEST_F(MotionTest, ParamsRoundTripThroughMotionFrames) {
   EXPECT_EQ(motion.contacts, like.contacts);
   ASSERT_EQ(motion.joint_rot[0].size(), 14u);
   // Fixed bodies (the hands) get the identity.
-  EXPECT_EQ(motion.joint_rot[3][model_.require_body("right_hand") - 1].coeffs(), Quat::Identity().coeffs());
+  EXPECT_EQ(motion.joint_rot[3][model_.require_body("right_hand") - 1].coeffs(),
+            Quat::Identity().coeffs());
   const MotionParams back = params_from_motion(model_, motion);
   EXPECT_LT((back.root_pos - params.root_pos).cwiseAbs().maxCoeff(), 1e-15);
   EXPECT_LT((back.root_exp_map - params.root_exp_map).cwiseAbs().maxCoeff(), 1e-12);
@@ -58,8 +62,9 @@ TEST_F(MotionTest, ParamsRoundTripThroughMotionFrames) {
 TEST_F(MotionTest, JointRotationFromDofsPerJointType) {
   const Body& elbow = model_.body(model_.require_body("right_lower_arm"));
   const double theta = 0.7;
-  EXPECT_LT(joint_rotation_from_dofs(elbow, &theta).angularDistance(
-                Quat(Eigen::AngleAxisd(0.7, Vec3::UnitZ()))), 1e-15);
+  EXPECT_LT(joint_rotation_from_dofs(elbow, &theta)
+                .angularDistance(Quat(Eigen::AngleAxisd(0.7, Vec3::UnitZ()))),
+            1e-15);
   const Body& torso = model_.body(model_.require_body("torso"));
   const double omega[3] = {0.0, 4.0, 0.0};  // wraps to 4 - 2 pi about y
   const Quat q = joint_rotation_from_dofs(torso, omega);
@@ -121,7 +126,8 @@ TEST_F(MotionTest, ParamsFromParcMotionKeepRootPositions) {
   for (int t = 0; t < params.num_frames(); ++t) {
     EXPECT_EQ(Vec3(params.root_pos.row(t).transpose()), motion.root_pos[t]);
     EXPECT_LT(quat_from_exp_map(params.root_exp_map.row(t).transpose())
-                  .angularDistance(motion.root_rot[t].normalized()), 1e-6);
+                  .angularDistance(motion.root_rot[t].normalized()),
+              1e-6);
   }
 }
 

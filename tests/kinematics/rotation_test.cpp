@@ -48,7 +48,8 @@ TEST(ExpMap, RoundTripsBelowPi) {
     EXPECT_NEAR(q.norm(), 1.0, 1e-14);
     EXPECT_GE(q.w(), 0.0);
     EXPECT_LT((exp_map_from_quat(q) - omega).norm(), 1e-12) << omega.transpose();
-    EXPECT_LT(rotation_distance(q, Quat(Eigen::AngleAxisd(omega.norm(), omega.normalized()))), 1e-12);
+    EXPECT_LT(rotation_distance(q, Quat(Eigen::AngleAxisd(omega.norm(), omega.normalized()))),
+              1e-12);
   }
 }
 
@@ -77,7 +78,8 @@ TEST(ExpMap, IdentityInsideTheCutOff) {
   EXPECT_EQ(quat_from_exp_map(u * (2 * kPi + 5e-6)).coeffs(), Quat::Identity().coeffs());
   EXPECT_NE(quat_from_exp_map(u * 2e-5).coeffs(), Quat::Identity().coeffs());
   EXPECT_EQ(quat_from_exp_map_jacobian(u * 5e-6), (Eigen::Matrix<double, 4, 3>::Zero()));
-  EXPECT_EQ(quat_from_exp_map_jacobian(u * (2 * kPi - 5e-6)), (Eigen::Matrix<double, 4, 3>::Zero()));
+  EXPECT_EQ(quat_from_exp_map_jacobian(u * (2 * kPi - 5e-6)),
+            (Eigen::Matrix<double, 4, 3>::Zero()));
   EXPECT_EQ(exp_map_from_quat(Quat::Identity()), Vec3::Zero());
 }
 
