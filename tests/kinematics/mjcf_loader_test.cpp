@@ -64,6 +64,13 @@ TEST(MjcfLoader, LoadsParcHumanoid) {
   EXPECT_NEAR(clavicle.size[1], 0.5 * (b - a).norm(), 1e-15);
   EXPECT_LT((clavicle.quat * Vec3::UnitZ() - (b - a).normalized()).norm(), 1e-12);
 
+  // A segment pointing down -z (anti-parallel to the capsule axis) still maps z onto it.
+  const Geom& thigh = model.body(model.require_body("right_thigh")).geoms[0];
+  EXPECT_LT((thigh.quat * Vec3::UnitZ() - Vec3(0, 0, -1)).norm(), 1e-12);
+  EXPECT_NEAR(thigh.size[1], 0.16, 1e-15);
+  EXPECT_LT((thigh.pos - Vec3(0, 0, -0.2)).norm(), 1e-15);
+  EXPECT_NEAR(thigh.quat.norm(), 1.0, 1e-15);
+
   const Body& elbow = model.body(model.require_body("left_lower_arm"));
   EXPECT_EQ(elbow.joint, JointType::kHinge);
   EXPECT_EQ(elbow.num_dofs, 1);
