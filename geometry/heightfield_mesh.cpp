@@ -4,10 +4,8 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <stdexcept>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -24,6 +22,7 @@ class BlockyMeshBuilder {
   }
 
   TriangleMesh build() {
+    create_vertices();
     for (int i = 0; i < hf_.nx; ++i) {
       for (int j = 0; j < hf_.ny; ++j) add_top(i, j);
     }
@@ -67,32 +66,50 @@ class BlockyMeshBuilder {
     return rep;
   }
 
-  struct Key {
-    std::int64_t node;
-    std::uint64_t z_bits;
-    int sheet;
-    bool operator==(const Key& o) const {
-      return node == o.node && z_bits == o.z_bits && sheet == o.sheet;
+  // Node (a, b) owns one vertex per (distinct quadrant height, sheet at that height),
+  // ordered by height, then sheet. Calls f(z, sheet) in that order.
+  template <typename F>
+  static void for_node_vertices(const std::array<double, 4>& h, F&& f) {
+    std::array<double, 4> levels = h;
+    std::sort(levels.begin(), levels.end());
+    const int n = static_cast<int>(std::unique(levels.begin(), levels.end()) - levels.begin());
+    for (int l = 0; l < n; ++l) {
+      bool seen[4] = {false, false, false, false};
+      for (int q = 0; q < 4; ++q) {
+        if (h[q] <= levels[l]) seen[sheet(h, levels[l], q)] = true;
+      }
+      for (int s = 0; s < 4; ++s) {
+        if (seen[s]) f(levels[l], s);
+      }
     }
-  };
-  struct KeyHash {
-    std::size_t operator()(const Key& k) const {
-      std::uint64_t h = static_cast<std::uint64_t>(k.node) * 0x9E3779B97F4A7C15ull;
-      h ^= k.z_bits + 0x7F4A7C159E3779B9ull + (h << 6) + (h >> 2);
-      h ^= static_cast<std::uint64_t>(k.sheet) * 0xC2B2AE3D27D4EB4Full;
-      return static_cast<std::size_t>(h ^ (h >> 29));
+  }
+
+  // Creates every node's vertices up front (all of them are used by some face).
+  void create_vertices() {
+    const int nodes = (hf_.nx + 1) * (hf_.ny + 1);
+    node_base_.assign(static_cast<size_t>(nodes) + 1, 0);
+    for (int a = 0; a <= hf_.nx; ++a) {
+      for (int b = 0; b <= hf_.ny; ++b) {
+        const int node = a * (hf_.ny + 1) + b;
+        node_base_[node] = static_cast<int>(mesh_.vertices.size());
+        const double x = x0_ + a * hf_.dx, y = y0_ + b * hf_.dx;
+        for_node_vertices(quadrant_heights(a, b),
+                          [&](double z, int) { mesh_.vertices.emplace_back(x, y, z); });
+      }
     }
-  };
+    node_base_[nodes] = static_cast<int>(mesh_.vertices.size());
+  }
 
   int vertex(int a, int b, double z, int quadrant) {
     const std::array<double, 4> h = quadrant_heights(a, b);
-    std::uint64_t bits;
-    const double zz = z + 0.0;  // folds -0 into +0
-    std::memcpy(&bits, &zz, sizeof bits);
-    const Key key{static_cast<std::int64_t>(a) * (hf_.ny + 1) + b, bits, sheet(h, z, quadrant)};
-    auto [it, inserted] = index_.emplace(key, static_cast<int>(mesh_.vertices.size()));
-    if (inserted) mesh_.vertices.emplace_back(x0_ + a * hf_.dx, y0_ + b * hf_.dx, z);
-    return it->second;
+    const int wanted = sheet(h, z, quadrant);
+    int local = 0, found = -1;
+    for_node_vertices(h, [&](double level, int s) {
+      if (level == z && s == wanted) found = local;
+      ++local;
+    });
+    if (found < 0) throw std::logic_error("heightfield_to_mesh: missing node vertex");
+    return node_base_[a * (hf_.ny + 1) + b] + found;
   }
 
   void add_triangle(int a, int b, int c, const Eigen::Vector3d& outward) {
@@ -201,7 +218,7 @@ class BlockyMeshBuilder {
   const Heightfield& hf_;
   double floor_z_, x0_ = 0.0, y0_ = 0.0;
   TriangleMesh mesh_;
-  std::unordered_map<Key, int, KeyHash> index_;
+  std::vector<int> node_base_;  // first vertex of each node
   std::vector<int> ids_a_, ids_b_;
   std::vector<double> ts_a_, ts_b_;
 };
