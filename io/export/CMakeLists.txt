@@ -8,7 +8,7 @@ endif()
 
 file(GLOB EXPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 motionopt_library(motionopt_export SOURCES ${EXPORT_SOURCES}
-  PUBLIC_LIBS motionopt_kinematics motionopt_geometry
+  PUBLIC_LIBS motionopt_kinematics motionopt_geometry motionopt_io
   PRIVATE_LIBS TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
 # Where the viewer bundle is looked for (experiments/viewer/CMakeLists.txt builds the first).
 target_compile_definitions(motionopt_export PRIVATE

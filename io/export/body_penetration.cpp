@@ -2,40 +2,15 @@
 
 #include <algorithm>
 
-namespace motionopt {
+#include "geometry/character_points.h"
 
-std::vector<Vec3> body_sample_points(const Body& body, const PointSamplingOptions& options) {
-  std::vector<Vec3> points;
-  for (const Geom& geom : body.geoms) {
-    std::vector<Eigen::Vector3d> local;
-    switch (geom.type) {
-      case GeomType::kSphere:
-        local = sample_sphere(geom.size[0], options);
-        break;
-      case GeomType::kBox:
-        local = sample_box(geom.size, options);
-        break;
-      case GeomType::kCapsule:
-        local = sample_capsule(geom.size[0], geom.size[1], options);
-        break;
-      case GeomType::kCylinder:
-        local = sample_cylinder(geom.size[0], geom.size[1], options);
-        break;
-      case GeomType::kMesh:
-        break;
-    }
-    const Quat q = geom.quat.normalized();
-    for (const Eigen::Vector3d& p : local) points.push_back(geom.pos + q * p);
-  }
-  return points;
-}
+namespace motionopt {
 
 std::vector<double> body_penetration_depths(const Model& model, const BodyStates& states,
                                             const SignedDistance& sdf,
                                             const PointSamplingOptions& options) {
   const int frames = states.num_frames, bodies = states.num_bodies;
-  std::vector<std::vector<Vec3>> local(bodies);
-  for (int b = 0; b < bodies; ++b) local[b] = body_sample_points(model.body(b), options);
+  const std::vector<std::vector<Eigen::Vector3d>> local = sample_body_points(model, options);
   std::vector<double> depths(static_cast<size_t>(frames) * bodies, 0.0);
   std::vector<Vec3> world;
   std::vector<double> phi;

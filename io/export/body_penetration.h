@@ -11,11 +11,8 @@
 
 namespace motionopt {
 
-// Body-local sample points of every geom of `body` (geom pos/quat applied), PARC's
-// layouts. Mesh geoms are left out (no mesh reader here).
-std::vector<Vec3> body_sample_points(const Body& body, const PointSamplingOptions& options);
-
-// #T * B depths in metres (>= 0), index t * B + b, for FK output `states`.
+// #T * B depths in metres (>= 0), index t * B + b, for FK output `states`; the body points
+// are geometry's sample_body_points(model, options), the ones the optimizer uses.
 std::vector<double> body_penetration_depths(const Model& model, const BodyStates& states,
                                             const SignedDistance& sdf,
                                             const PointSamplingOptions& options);

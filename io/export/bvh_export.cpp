@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "io/export/output_file.h"
+#include "io/atomic_file.h"
 
 namespace motionopt {
 namespace {
@@ -126,7 +126,7 @@ std::string bvh_text(const Model& model, const MotionFrames& motion,
 
 void write_bvh_file(const std::string& path, const Model& model, const MotionFrames& motion,
                     const BvhExportOptions& options) {
-  write_output_file(path, bvh_text(model, motion, options));
+  write_file_atomically(path, bvh_text(model, motion, options));
 }
 
 }  // namespace motionopt

@@ -8,7 +8,7 @@
 
 #include <tiny_gltf.h>
 
-#include "io/export/output_file.h"
+#include "io/atomic_file.h"
 #include "io/export/shaded_mesh.h"
 #include "kinematics/forward_kinematics.h"
 
@@ -287,7 +287,7 @@ std::string gltf_binary(const Model& model, const std::vector<GltfCharacter>& ch
 void write_gltf_file(const std::string& path, const Model& model,
                      const std::vector<GltfCharacter>& characters, const Terrain* terrain,
                      const GltfExportOptions& options) {
-  write_output_file(path, gltf_binary(model, characters, terrain, options));
+  write_file_atomically(path, gltf_binary(model, characters, terrain, options));
 }
 
 }  // namespace motionopt

@@ -5,6 +5,8 @@
 
 #include <Eigen/Geometry>
 
+#include "geometry/mesh_io.h"
+
 namespace motionopt {
 namespace {
 
@@ -179,9 +181,17 @@ ShadedMesh geom_mesh(const Geom& geom, int segments) {
     case GeomType::kCylinder:
       local = cylinder_mesh(geom.size[0], geom.size[1], segments);
       break;
-    case GeomType::kMesh:
-      throw std::runtime_error("geom '" + geom.name + "': mesh geom file '" + geom.mesh_file +
-                               "' cannot be exported yet (no mesh reader linked)");
+    case GeomType::kMesh: {
+      TriangleMesh file;
+      try {
+        file = load_mesh(geom.mesh_file);
+      } catch (const std::exception& e) {
+        throw std::runtime_error("geom '" + geom.name + "': " + e.what());
+      }
+      for (Eigen::Vector3d& v : file.vertices) v = v.cwiseProduct(geom.mesh_scale);
+      local = flat_shaded(file);
+      break;
+    }
   }
   return transformed(std::move(local), geom.pos, geom.quat);
 }

@@ -33,7 +33,8 @@ ShadedMesh cylinder_mesh(double radius, double half_length, int segments);
 ShadedMesh flat_shaded(const TriangleMesh& mesh);
 
 // A geom's surface in its body's frame (geom pos/quat applied). Mesh geoms read
-// geom.mesh_file through geometry's mesh reader; throws naming the geom when it fails.
+// geom.mesh_file with geometry's load_mesh, scaled by mesh_scale and flat shaded; throws
+// std::runtime_error naming the geom when the file cannot be read.
 ShadedMesh geom_mesh(const Geom& geom, int segments);
 // All geoms of a body, merged, in the body frame (empty for bodies without geoms).
 ShadedMesh body_mesh(const Body& body, int segments);

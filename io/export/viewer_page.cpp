@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/export/body_penetration.h"
-#include "io/export/output_file.h"
+#include "io/atomic_file.h"
 #include "io/export/shaded_mesh.h"
 #include "kinematics/forward_kinematics.h"
 
@@ -218,7 +218,7 @@ std::string write_viewer_page(const std::string& out_path, const ViewerInputs& i
   const std::string bundle = find_viewer_bundle();
   if (bundle.empty()) throw std::runtime_error(viewer_bundle_missing_message());
   const std::string html = viewer_page_html(inputs.title, viewer_data_json(inputs), read_text(bundle));
-  write_output_file(out_path, html);
+  write_file_atomically(out_path, html);
   return std::filesystem::absolute(out_path).lexically_normal().string();
 }
 

@@ -6,10 +6,6 @@ endif()
 
 find_package(TinyGLTF CONFIG REQUIRED)  # imported targets are per directory
 file(GLOB VIEWER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-# Until geometry's point sampling lands the page (penetration) cannot link.
-if(NOT EXISTS ${PROJECT_SOURCE_DIR}/geometry/primitive_sampling.cpp)
-  list(FILTER VIEWER_TEST_SOURCES EXCLUDE REGEX "viewer_page_test\\.cpp$")
-endif()
 motionopt_test(motionopt_viewer_tests SOURCES ${VIEWER_TEST_SOURCES}
   LIBS motionopt_export TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
 
@@ -29,9 +25,6 @@ if(NOT EXISTS ${VIEWER_DIR}/node_modules/playwright-core/package.json)
 endif()
 if(NOT TARGET motionopt_viewer_bundle)
   list(APPEND VIEWER_MISSING "the viewer bundle target")
-endif()
-if(NOT EXISTS ${PROJECT_SOURCE_DIR}/geometry/primitive_sampling.cpp)
-  list(APPEND VIEWER_MISSING "geometry point sampling")
 endif()
 if(VIEWER_MISSING)
   message(STATUS "motionopt: browser test of the viewer skipped; missing: ${VIEWER_MISSING}")

@@ -39,6 +39,7 @@ const context = await chromium.launchPersistentContext(userDataDir, {
          // WebGL on the CPU (SwiftShader) since there is no GPU.
          '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
 });
+context.setDefaultTimeout(120000);  // two shared cores and software WebGL can be slow
 try {
   const page = context.pages()[0] || await context.newPage();
   const errors = [], external = [];

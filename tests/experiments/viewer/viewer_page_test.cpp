@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "io/export/body_penetration.h"
+#include "geometry/character_points.h"
 #include "kinematics/forward_kinematics.h"
 #include "teaser_data.h"
 
@@ -101,11 +101,12 @@ TEST_F(ViewerPageTest, PenetrationIsTheDeepestSamplePointBelowThePlane) {
   forward_kinematics(*model_, input_, states);
   const int bodies = model_->num_bodies();
   ASSERT_EQ(depth.size(), static_cast<size_t>(input_.num_frames() * bodies));
+  const auto points = sample_body_points(*model_, in.sampling);
   double deepest = 0.0;
   for (int t = 0; t < input_.num_frames(); ++t) {
     for (int b = 0; b < bodies; ++b) {
       double expected = 0.0;
-      for (const Vec3& p : body_sample_points(model_->body(b), in.sampling)) {
+      for (const Vec3& p : points[b]) {
         const Vec3 world = states.position(t, b) + states.rotation(t, b) * p;
         expected = std::max(expected, height - world.z());
       }
