@@ -1,11 +1,10 @@
 #include "geometry/character_points.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
-
-#include <Eigen/Geometry>
 
 #include "geometry/mesh_io.h"
 

@@ -2,9 +2,8 @@
 // reads the character Model). PARC's get_char_point_samples, with its capsule fix optional.
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "geometry/primitive_sampling.h"
 #include "kinematics/model.h"

@@ -22,20 +22,19 @@ void Heightfield::validate(const char* what) const {
   const size_t cells = static_cast<size_t>(nx) * static_cast<size_t>(ny);
   if (heights.size() != cells) {
     throw std::invalid_argument(name + ": heightfield heights holds " +
-                                std::to_string(heights.size()) + " values, expected nx*ny=" +
-                                std::to_string(cells));
+                                std::to_string(heights.size()) +
+                                " values, expected nx*ny=" + std::to_string(cells));
   }
   for (size_t k = 0; k < cells; ++k) {
     if (!std::isfinite(heights[k])) {
-      throw std::invalid_argument(name + ": heightfield height of cell (" +
-                                  std::to_string(k / ny) + ", " + std::to_string(k % ny) +
-                                  ") is not finite");
+      throw std::invalid_argument(name + ": heightfield height of cell (" + std::to_string(k / ny) +
+                                  ", " + std::to_string(k % ny) + ") is not finite");
     }
   }
   if (!maxmin.empty() && maxmin.size() != 2 * cells) {
-    throw std::invalid_argument(name + ": heightfield maxmin holds " +
-                                std::to_string(maxmin.size()) + " values, expected 2*nx*ny=" +
-                                std::to_string(2 * cells) + " or none");
+    throw std::invalid_argument(
+        name + ": heightfield maxmin holds " + std::to_string(maxmin.size()) +
+        " values, expected 2*nx*ny=" + std::to_string(2 * cells) + " or none");
   }
 }
 

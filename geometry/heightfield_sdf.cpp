@@ -1,12 +1,12 @@
 #include "geometry/heightfield_sdf.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 namespace motionopt {
 namespace {
@@ -20,7 +20,9 @@ struct Column {
   double xlo, xhi, ylo, yhi, h;
 };
 
-inline double gap(double v, double lo, double hi) { return std::max(0.0, std::max(lo - v, v - hi)); }
+inline double gap(double v, double lo, double hi) {
+  return std::max(0.0, std::max(lo - v, v - hi));
+}
 
 // Squared distance from p to a solid column (kInside = false) or an air column (true).
 template <bool kInside>
@@ -75,8 +77,9 @@ inline VoidCandidate void_distance(double x, double y, double xlo, double xhi, d
 }
 
 void finish_void(const VoidCandidate& v, const Eigen::Vector3d& p, HeightfieldSdfSample& s) {
-  static const Eigen::Vector3d kDirections[4] = {-Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitX(),
-                                                 -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitY()};
+  static const Eigen::Vector3d kDirections[4] = {
+      -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitY(),
+      Eigen::Vector3d::UnitY()};
   s.value = -v.d;
   s.gradient = kDirections[v.side];
   s.closest = p + v.d * kDirections[v.side];
@@ -94,11 +97,11 @@ HeightfieldSdfSample not_a_number_sample() {
 
 void check_region(const Heightfield& hf, const HeightfieldCellRect& r) {
   if (r.empty() || r.i_begin < 0 || r.j_begin < 0 || r.i_end > hf.nx || r.j_end > hf.ny) {
-    throw std::invalid_argument(
-        "HeightfieldSignedDistance: region [" + std::to_string(r.i_begin) + ", " +
-        std::to_string(r.i_end) + ") x [" + std::to_string(r.j_begin) + ", " +
-        std::to_string(r.j_end) + ") must be a non-empty cell rectangle inside the " +
-        std::to_string(hf.nx) + " x " + std::to_string(hf.ny) + " grid");
+    throw std::invalid_argument("HeightfieldSignedDistance: region [" + std::to_string(r.i_begin) +
+                                ", " + std::to_string(r.i_end) + ") x [" +
+                                std::to_string(r.j_begin) + ", " + std::to_string(r.j_end) +
+                                ") must be a non-empty cell rectangle inside the " +
+                                std::to_string(hf.nx) + " x " + std::to_string(hf.ny) + " grid");
   }
 }
 
@@ -156,9 +159,8 @@ HeightfieldCellRect HeightfieldSignedDistance::cells_overlapping(const Eigen::Ve
 
 template <bool kInside>
 HeightfieldSdfSample HeightfieldSignedDistance::search(const Eigen::Vector3d& p,
-                                                       const HeightfieldCellRect& region,
-                                                       int own_i, int own_j,
-                                                       int hint_cell) const {
+                                                       const HeightfieldCellRect& region, int own_i,
+                                                       int own_j, int hint_cell) const {
   const double x = p.x(), y = p.y(), z = p.z();
   const double dx = hf_.dx;
   const int ny = hf_.ny;
@@ -199,9 +201,11 @@ HeightfieldSdfSample HeightfieldSignedDistance::search(const Eigen::Vector3d& p,
   }
   // Every cell outside that window is at least this far away.
   double free_radius = kInf;
-  if (own_i - 2 >= region.i_begin) free_radius = std::min(free_radius, x - (x0_ + (own_i - 1) * dx));
+  if (own_i - 2 >= region.i_begin)
+    free_radius = std::min(free_radius, x - (x0_ + (own_i - 1) * dx));
   if (own_i + 2 < region.i_end) free_radius = std::min(free_radius, x0_ + (own_i + 2) * dx - x);
-  if (own_j - 2 >= region.j_begin) free_radius = std::min(free_radius, y - (y0_ + (own_j - 1) * dx));
+  if (own_j - 2 >= region.j_begin)
+    free_radius = std::min(free_radius, y - (y0_ + (own_j - 1) * dx));
   if (own_j + 2 < region.j_end) free_radius = std::min(free_radius, y0_ + (own_j + 2) * dx - y);
   const bool settled = free_radius >= 0.0 && best_d2 <= free_radius * free_radius;
 
@@ -252,8 +256,8 @@ HeightfieldSdfSample HeightfieldSignedDistance::search(const Eigen::Vector3d& p,
       int bi0 = bmin_i, bi1 = bmax_i, bj0 = bmin_j, bj1 = bmax_j;
       if (std::isfinite(radius)) {
         auto clamp_index = [](double v, int lo, int hi) {
-          return static_cast<int>(std::clamp(std::floor(v), static_cast<double>(lo),
-                                             static_cast<double>(hi)));
+          return static_cast<int>(
+              std::clamp(std::floor(v), static_cast<double>(lo), static_cast<double>(hi)));
         };
         bi0 = clamp_index((x - radius - x0_) / block, bmin_i, bmax_i);
         bi1 = clamp_index((x + radius - x0_) / block, bmin_i, bmax_i);
@@ -331,12 +335,12 @@ HeightfieldSdfSample HeightfieldSignedDistance::sample_in_region(const Eigen::Ve
                                                                  int hint_cell) const {
   if (!p.allFinite()) return not_a_number_sample();
   // Clamped before the cast so that far-away points cannot overflow an int.
-  const double fi = std::clamp(std::floor((p.x() - x0_) / hf_.dx),
-                               static_cast<double>(region.i_begin - 1),
-                               static_cast<double>(region.i_end));
-  const double fj = std::clamp(std::floor((p.y() - y0_) / hf_.dx),
-                               static_cast<double>(region.j_begin - 1),
-                               static_cast<double>(region.j_end));
+  const double fi =
+      std::clamp(std::floor((p.x() - x0_) / hf_.dx), static_cast<double>(region.i_begin - 1),
+                 static_cast<double>(region.i_end));
+  const double fj =
+      std::clamp(std::floor((p.y() - y0_) / hf_.dx), static_cast<double>(region.j_begin - 1),
+                 static_cast<double>(region.j_end));
   const int own_i = static_cast<int>(fi), own_j = static_cast<int>(fj);
   const bool over_region = own_i >= region.i_begin && own_i < region.i_end &&
                            own_j >= region.j_begin && own_j < region.j_end;

@@ -13,12 +13,11 @@
 // box. Near the surface this costs a handful of box evaluations per point.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <cstddef>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "geometry/heightfield.h"
 #include "geometry/signed_distance.h"
@@ -61,8 +60,7 @@ class HeightfieldSignedDistance : public SignedDistance {
 
   // PARC's localized variant (motion_terrain_contact_loss_localized): only the cells of
   // `region` are terrain; everything outside it is air. Same exact search, clipped.
-  HeightfieldSdfSample sample_in_region(const Eigen::Vector3d& p,
-                                        const HeightfieldCellRect& region,
+  HeightfieldSdfSample sample_in_region(const Eigen::Vector3d& p, const HeightfieldCellRect& region,
                                         int hint_cell = -1) const;
   void query_in_region(const HeightfieldCellRect& region, const Eigen::Vector3d* points,
                        std::size_t count, double* values, Eigen::Vector3d* gradients) const;

@@ -1,12 +1,11 @@
 #include "geometry/mesh_check.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <sstream>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 namespace motionopt {
 namespace {
@@ -68,7 +67,8 @@ MeshReport check_mesh(const TriangleMesh& mesh) {
   for (std::size_t begin = 0; begin < uses.size();) {
     std::size_t end = begin;
     int direction_sum = 0;
-    while (end < uses.size() && uses[end].key == uses[begin].key) direction_sum += uses[end++].direction;
+    while (end < uses.size() && uses[end].key == uses[begin].key)
+      direction_sum += uses[end++].direction;
     const std::size_t count = end - begin;
     ++r.num_edges;
     if (count == 1) {
@@ -87,12 +87,11 @@ MeshReport check_mesh(const TriangleMesh& mesh) {
 std::string MeshReport::summary() const {
   std::ostringstream s;
   s << num_vertices << " vertices, " << num_triangles << " triangles, " << num_edges
-    << " edges; boundary edges " << boundary_edges << ", non-manifold edges "
-    << non_manifold_edges << ", inconsistently oriented edges " << inconsistent_edges
-    << ", degenerate triangles " << degenerate_triangles << ", invalid indices "
-    << invalid_indices << ", non-finite vertices " << non_finite_vertices
-    << ", unreferenced vertices " << unreferenced_vertices << ", signed volume "
-    << signed_volume;
+    << " edges; boundary edges " << boundary_edges << ", non-manifold edges " << non_manifold_edges
+    << ", inconsistently oriented edges " << inconsistent_edges << ", degenerate triangles "
+    << degenerate_triangles << ", invalid indices " << invalid_indices << ", non-finite vertices "
+    << non_finite_vertices << ", unreferenced vertices " << unreferenced_vertices
+    << ", signed volume " << signed_volume;
   return s.str();
 }
 

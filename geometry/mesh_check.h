@@ -11,14 +11,14 @@ namespace motionopt {
 
 struct MeshReport {
   std::size_t num_vertices = 0, num_triangles = 0, num_edges = 0;
-  std::size_t invalid_indices = 0;        // triangles referring to a missing vertex
-  std::size_t non_finite_vertices = 0;    // NaN or infinite coordinates
-  std::size_t degenerate_triangles = 0;   // repeated index or zero (finite) area
-  std::size_t boundary_edges = 0;         // used by exactly one triangle (open surface)
-  std::size_t non_manifold_edges = 0;     // used by three or more triangles
-  std::size_t inconsistent_edges = 0;     // two triangles traverse it in the same direction
+  std::size_t invalid_indices = 0;       // triangles referring to a missing vertex
+  std::size_t non_finite_vertices = 0;   // NaN or infinite coordinates
+  std::size_t degenerate_triangles = 0;  // repeated index or zero (finite) area
+  std::size_t boundary_edges = 0;        // used by exactly one triangle (open surface)
+  std::size_t non_manifold_edges = 0;    // used by three or more triangles
+  std::size_t inconsistent_edges = 0;    // two triangles traverse it in the same direction
   std::size_t unreferenced_vertices = 0;
-  double signed_volume = 0.0;             // > 0 when closed and oriented outward
+  double signed_volume = 0.0;  // > 0 when closed and oriented outward
 
   bool closed() const { return boundary_edges == 0 && non_manifold_edges == 0; }
   bool consistently_oriented() const { return inconsistent_edges == 0; }

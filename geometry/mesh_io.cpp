@@ -57,7 +57,8 @@ TriangleMesh load_mesh(const std::string& path) {
   for (const auto& f : poly.faces()) {
     std::vector<int> ids;
     for (const auto& v : poly.fv_range(f)) ids.push_back(v.idx());
-    for (size_t k = 1; k + 1 < ids.size(); ++k) mesh.triangles.emplace_back(ids[0], ids[k], ids[k + 1]);
+    for (size_t k = 1; k + 1 < ids.size(); ++k)
+      mesh.triangles.emplace_back(ids[0], ids[k], ids[k + 1]);
   }
   if (mesh.triangles.empty()) {
     throw std::runtime_error(path + ": mesh has no faces (" + std::to_string(mesh.vertices.size()) +

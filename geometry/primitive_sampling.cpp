@@ -1,13 +1,12 @@
 #include "geometry/primitive_sampling.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
 #include <string>
 #include <utility>
-
-#include <Eigen/Geometry>
 
 namespace motionopt {
 namespace {
@@ -27,15 +26,17 @@ double linspace_point(int k, int n, double h) {
 // Unit icosphere in trimesh's vertex order.
 std::vector<Eigen::Vector3d> unit_icosphere(int subdivisions) {
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0},   {-1, -t, 0}, {1, -t, 0},
-                                    {0, -1, t}, {0, 1, t},   {0, -1, -t}, {0, 1, -t},
-                                    {t, 0, -1}, {t, 0, 1},   {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
+                                    {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
+                                    {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
   for (auto& p : v) p.normalize();
   // The icosahedron's faces: triples of mutually adjacent vertices (edge length 2 before
   // normalizing); orientation does not matter for the vertex order.
   std::vector<Eigen::Vector3i> faces;
   const double edge2 = (v[0] - v[1]).squaredNorm();
-  auto adjacent = [&](int a, int b) { return std::abs((v[a] - v[b]).squaredNorm() - edge2) < 1e-9; };
+  auto adjacent = [&](int a, int b) {
+    return std::abs((v[a] - v[b]).squaredNorm() - edge2) < 1e-9;
+  };
   for (int a = 0; a < 12; ++a) {
     for (int b = a + 1; b < 12; ++b) {
       for (int c = b + 1; c < 12; ++c) {
@@ -57,7 +58,8 @@ std::vector<Eigen::Vector3d> unit_icosphere(int subdivisions) {
     const int base = static_cast<int>(v.size());
     auto midpoint = [&](int a, int b) {
       const std::pair<int, int> key(std::max(a, b), std::min(a, b));
-      return base + static_cast<int>(std::lower_bound(edges.begin(), edges.end(), key) - edges.begin());
+      return base +
+             static_cast<int>(std::lower_bound(edges.begin(), edges.end(), key) - edges.begin());
     };
     for (const auto& e : edges) v.push_back(0.5 * (v[e.first] + v[e.second]));
     std::vector<Eigen::Vector3i> finer;

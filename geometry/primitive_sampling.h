@@ -2,10 +2,9 @@
 // capsule/cylinder axis along z), with PARC's layouts where PARC has them.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "geometry/triangle_mesh.h"
 

@@ -1,5 +1,6 @@
 #include "geometry/procedural_terrain.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -8,15 +9,14 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Geometry>
-
-
 namespace motionopt {
 namespace {
 
 // Uniform in [0, 1) from the top 53 bits: the same on every platform, unlike std distributions.
 double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
-double uniform(std::mt19937_64& rng, double lo, double hi) { return lo + (hi - lo) * uniform01(rng); }
+double uniform(std::mt19937_64& rng, double lo, double hi) {
+  return lo + (hi - lo) * uniform01(rng);
+}
 int uniform_int(std::mt19937_64& rng, int lo, int hi) {  // inclusive
   return lo + static_cast<int>(rng() % static_cast<std::uint64_t>(hi - lo + 1));
 }
@@ -49,7 +49,6 @@ void for_random_rectangles(const HeightfieldGrid& grid, int count, int max_cells
     per_rectangle(i0, j0, w, h);
   }
 }
-
 
 struct Box {
   Eigen::Vector3d lo, hi;
@@ -86,7 +85,8 @@ TriangleMesh boxes_mesh(const std::vector<Box>& solid, const std::vector<Box>& h
                     static_cast<int>(axes[2].size()) - 1};
   auto filled = [&](int i, int j, int k) {
     if (i < 0 || j < 0 || k < 0 || i >= n[0] || j >= n[1] || k >= n[2]) return false;
-    const Eigen::Vector3d c(0.5 * (axes[0][i] + axes[0][i + 1]), 0.5 * (axes[1][j] + axes[1][j + 1]),
+    const Eigen::Vector3d c(0.5 * (axes[0][i] + axes[0][i + 1]),
+                            0.5 * (axes[1][j] + axes[1][j + 1]),
                             0.5 * (axes[2][k] + axes[2][k + 1]));
     bool in = false;
     for (const Box& b : solid) in = in || b.contains(c);
@@ -141,7 +141,8 @@ Box ground_slab(const StructureOptions& o) {
   if (!(o.size_x > 0 && o.size_y > 0 && o.slab_depth > 0)) {
     throw std::invalid_argument("StructureOptions: size_x, size_y and slab_depth must be positive");
   }
-  return Box{{-0.5 * o.size_x, -0.5 * o.size_y, -o.slab_depth}, {0.5 * o.size_x, 0.5 * o.size_y, 0.0}};
+  return Box{{-0.5 * o.size_x, -0.5 * o.size_y, -o.slab_depth},
+             {0.5 * o.size_x, 0.5 * o.size_y, 0.0}};
 }
 
 void require_positive(std::initializer_list<double> values, const char* what) {
@@ -200,43 +201,45 @@ Heightfield random_heightfield(const HeightfieldGrid& grid, double min_height, d
   return hf;
 }
 
-
 TriangleMesh overhang_ledge_mesh(const StructureOptions& o, double clearance, double thickness) {
   require_positive({clearance, thickness}, "overhang_ledge_mesh");
   const double top = clearance + thickness;
   // A pillar near -x carries a slab that reaches out over open ground towards +x.
   const double x0 = -0.3 * o.size_x, wy = 0.3 * o.size_y;
-  return boxes_mesh({ground_slab(o),
-                     Box{{x0, -0.5 * wy, 0.0}, {x0 + 0.1 * o.size_x, 0.5 * wy, top}},
-                     Box{{x0, -wy, clearance}, {x0 + 0.6 * o.size_x, wy, top}}},
-                    {}, "overhang_ledge_mesh");
+  return boxes_mesh(
+      {ground_slab(o), Box{{x0, -0.5 * wy, 0.0}, {x0 + 0.1 * o.size_x, 0.5 * wy, top}},
+       Box{{x0, -wy, clearance}, {x0 + 0.6 * o.size_x, wy, top}}},
+      {}, "overhang_ledge_mesh");
 }
 
 TriangleMesh tunnel_mesh(const StructureOptions& o, double tunnel_width, double tunnel_height,
                          double block_height) {
   require_positive({tunnel_width, tunnel_height, block_height}, "tunnel_mesh");
   if (tunnel_height >= block_height || tunnel_width >= 0.8 * o.size_y) {
-    throw std::invalid_argument("tunnel_mesh: the tunnel must be lower than the block and "
-                                "narrower than 0.8 * size_y");
+    throw std::invalid_argument(
+        "tunnel_mesh: the tunnel must be lower than the block and "
+        "narrower than 0.8 * size_y");
   }
   const double half_len = 0.25 * o.size_x, half_w = 0.4 * o.size_y;
-  return boxes_mesh({ground_slab(o), Box{{-half_len, -half_w, 0.0}, {half_len, half_w, block_height}}},
-                    {Box{{-half_len - 1.0, -0.5 * tunnel_width, -1.0},
-                         {half_len + 1.0, 0.5 * tunnel_width, tunnel_height}}},
-                    "tunnel_mesh");
+  return boxes_mesh(
+      {ground_slab(o), Box{{-half_len, -half_w, 0.0}, {half_len, half_w, block_height}}},
+      {Box{{-half_len - 1.0, -0.5 * tunnel_width, -1.0},
+           {half_len + 1.0, 0.5 * tunnel_width, tunnel_height}}},
+      "tunnel_mesh");
 }
 
 TriangleMesh bridge_mesh(const StructureOptions& o, double clearance, double deck_thickness,
                          double deck_width) {
   require_positive({clearance, deck_thickness, deck_width}, "bridge_mesh");
-  if (deck_width >= o.size_y) throw std::invalid_argument("bridge_mesh: deck_width must be < size_y");
+  if (deck_width >= o.size_y)
+    throw std::invalid_argument("bridge_mesh: deck_width must be < size_y");
   const double half_span = 0.35 * o.size_x, abutment = 0.1 * o.size_x, hw = 0.5 * deck_width;
   const double top = clearance + deck_thickness;
-  return boxes_mesh({ground_slab(o),
-                     Box{{-half_span, -hw, 0.0}, {-half_span + abutment, hw, clearance}},
-                     Box{{half_span - abutment, -hw, 0.0}, {half_span, hw, clearance}},
-                     Box{{-half_span, -hw, clearance}, {half_span, hw, top}}},
-                    {}, "bridge_mesh");
+  return boxes_mesh(
+      {ground_slab(o), Box{{-half_span, -hw, 0.0}, {-half_span + abutment, hw, clearance}},
+       Box{{half_span - abutment, -hw, 0.0}, {half_span, hw, clearance}},
+       Box{{-half_span, -hw, clearance}, {half_span, hw, top}}},
+      {}, "bridge_mesh");
 }
 
 TriangleMesh bumpy_terrain_mesh(double size, std::size_t target_triangles, double bump_height,
@@ -245,7 +248,8 @@ TriangleMesh bumpy_terrain_mesh(double size, std::size_t target_triangles, doubl
     throw std::invalid_argument("bumpy_terrain_mesh: need size > 0 and depth > bump_height >= 0");
   }
   // 2 n^2 top + 8 n wall + 4 n bottom triangles.
-  const int n = std::max(1, static_cast<int>((-12.0 + std::sqrt(144.0 + 8.0 * target_triangles)) / 4.0));
+  const int n =
+      std::max(1, static_cast<int>((-12.0 + std::sqrt(144.0 + 8.0 * target_triangles)) / 4.0));
   std::mt19937_64 rng(seed);
   constexpr int kWaves = 12;
   double fx[kWaves], fy[kWaves], px[kWaves], py[kWaves];
@@ -283,10 +287,14 @@ TriangleMesh bumpy_terrain_mesh(double size, std::size_t target_triangles, doubl
   // Boundary loop counter-clockwise seen from above, with the outward normal of each side.
   std::vector<int> loop;
   std::vector<Eigen::Vector3d> normals;
-  for (int i = 0; i < n; ++i) loop.push_back(top(i, 0)), normals.push_back(-Eigen::Vector3d::UnitY());
-  for (int j = 0; j < n; ++j) loop.push_back(top(n, j)), normals.push_back(Eigen::Vector3d::UnitX());
-  for (int i = n; i > 0; --i) loop.push_back(top(i, n)), normals.push_back(Eigen::Vector3d::UnitY());
-  for (int j = n; j > 0; --j) loop.push_back(top(0, j)), normals.push_back(-Eigen::Vector3d::UnitX());
+  for (int i = 0; i < n; ++i)
+    loop.push_back(top(i, 0)), normals.push_back(-Eigen::Vector3d::UnitY());
+  for (int j = 0; j < n; ++j)
+    loop.push_back(top(n, j)), normals.push_back(Eigen::Vector3d::UnitX());
+  for (int i = n; i > 0; --i)
+    loop.push_back(top(i, n)), normals.push_back(Eigen::Vector3d::UnitY());
+  for (int j = n; j > 0; --j)
+    loop.push_back(top(0, j)), normals.push_back(-Eigen::Vector3d::UnitX());
   const int bottom0 = static_cast<int>(m.vertices.size());
   for (int t : loop) m.vertices.emplace_back(m.vertices[t].x(), m.vertices[t].y(), -depth);
   const int centre = static_cast<int>(m.vertices.size());
@@ -314,10 +322,14 @@ Heightfield upper_envelope_heightfield(const TriangleMesh& mesh, const Heightfie
     if (std::abs(det) < 1e-300) continue;  // vertical: no area seen from above
     const double xmin = std::min({a.x(), b.x(), c.x()}), xmax = std::max({a.x(), b.x(), c.x()});
     const double ymin = std::min({a.y(), b.y(), c.y()}), ymax = std::max({a.y(), b.y(), c.y()});
-    const int i0 = std::max(0, static_cast<int>(std::ceil((xmin - hf.min_point.x()) / hf.dx - 1e-9)));
-    const int i1 = std::min(hf.nx - 1, static_cast<int>(std::floor((xmax - hf.min_point.x()) / hf.dx + 1e-9)));
-    const int j0 = std::max(0, static_cast<int>(std::ceil((ymin - hf.min_point.y()) / hf.dx - 1e-9)));
-    const int j1 = std::min(hf.ny - 1, static_cast<int>(std::floor((ymax - hf.min_point.y()) / hf.dx + 1e-9)));
+    const int i0 =
+        std::max(0, static_cast<int>(std::ceil((xmin - hf.min_point.x()) / hf.dx - 1e-9)));
+    const int i1 =
+        std::min(hf.nx - 1, static_cast<int>(std::floor((xmax - hf.min_point.x()) / hf.dx + 1e-9)));
+    const int j0 =
+        std::max(0, static_cast<int>(std::ceil((ymin - hf.min_point.y()) / hf.dx - 1e-9)));
+    const int j1 =
+        std::min(hf.ny - 1, static_cast<int>(std::floor((ymax - hf.min_point.y()) / hf.dx + 1e-9)));
     for (int i = i0; i <= i1; ++i) {
       for (int j = j0; j <= j1; ++j) {
         const double x = hf.min_point.x() + i * hf.dx, y = hf.min_point.y() + j * hf.dx;
@@ -328,7 +340,8 @@ Heightfield upper_envelope_heightfield(const TriangleMesh& mesh, const Heightfie
         const double tol = -1e-12;
         if (l0 < tol || l1 < tol || l2 < tol) continue;
         // Relative to a: exact for horizontal triangles.
-        hf.height(i, j) = std::max(hf.height(i, j), a.z() + l1 * (b.z() - a.z()) + l2 * (c.z() - a.z()));
+        hf.height(i, j) =
+            std::max(hf.height(i, j), a.z() + l1 * (b.z() - a.z()) + l2 * (c.z() - a.z()));
       }
     }
   }

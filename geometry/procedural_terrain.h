@@ -3,9 +3,8 @@
 // distributions).
 #pragma once
 
-#include <cstdint>
-
 #include <Eigen/Core>
+#include <cstdint>
 
 #include "geometry/heightfield.h"
 #include "geometry/triangle_mesh.h"

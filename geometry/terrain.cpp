@@ -10,7 +10,8 @@ namespace motionopt {
 
 Terrain terrain_from_heightfield(Heightfield heightfield, double floor_depth, std::string source) {
   if (source.empty()) {
-    source = "heightfield " + std::to_string(heightfield.nx) + " x " + std::to_string(heightfield.ny);
+    source =
+        "heightfield " + std::to_string(heightfield.nx) + " x " + std::to_string(heightfield.ny);
   }
   heightfield.validate(source.c_str());
   Terrain t;
@@ -25,8 +26,10 @@ Terrain terrain_from_mesh(TriangleMesh mesh) {
   const std::string source = mesh.source.empty() ? "mesh" : mesh.source;
   const MeshReport r = check_mesh(mesh);
   if (mesh.triangles.empty() || r.invalid_indices > 0 || r.non_finite_vertices > 0) {
-    throw std::invalid_argument(source + ": a terrain mesh needs triangles with valid indices and "
-                                "finite vertices; got " + r.summary());
+    throw std::invalid_argument(source +
+                                ": a terrain mesh needs triangles with valid indices and "
+                                "finite vertices; got " +
+                                r.summary());
   }
   Terrain t;
   t.mesh = std::move(mesh);

@@ -25,7 +25,8 @@ BENCHMARK(BM_HeightfieldToMesh)->Arg(200)->Arg(1000)->Unit(benchmark::kMilliseco
 
 void BM_BumpyTerrainMesh(benchmark::State& state) {
   for (auto _ : state) {
-    const TriangleMesh m = bumpy_terrain_mesh(50.0, static_cast<size_t>(state.range(0)), 1.0, 5.0, 1);
+    const TriangleMesh m =
+        bumpy_terrain_mesh(50.0, static_cast<size_t>(state.range(0)), 1.0, 5.0, 1);
     benchmark::DoNotOptimize(m.vertices.data());
   }
 }

@@ -1,11 +1,11 @@
 // Exact heightfield SDF throughput, one thread, points in the order the optimizer asks for
 // them (frame by frame, the points of one character together).
+#include <benchmark/benchmark.h>
+
 #include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
-
-#include <benchmark/benchmark.h>
 
 #include "geometry/heightfield_sdf.h"
 #include "geometry/procedural_terrain.h"
@@ -31,7 +31,8 @@ std::vector<Eigen::Vector3d> motion_points(const HeightfieldSignedDistance& sdf,
   std::mt19937_64 rng(2);
   std::vector<Eigen::Vector3d> offsets;
   for (int k = 0; k < 300; ++k) {
-    offsets.emplace_back(uniform(rng, -0.3, 0.3), uniform(rng, -0.3, 0.3), uniform(rng, -0.05, spread));
+    offsets.emplace_back(uniform(rng, -0.3, 0.3), uniform(rng, -0.3, 0.3),
+                         uniform(rng, -0.05, spread));
   }
   std::vector<Eigen::Vector3d> points;
   for (int t = 0; t < 200; ++t) {
@@ -101,11 +102,12 @@ BENCHMARK(BM_WholeBodyWithHints);
 
 // The reference, on a small patch, for scale.
 void BM_BruteForce64x64(benchmark::State& state) {
-  const Heightfield hf = boxes_heightfield(HeightfieldGrid{64, 64, 0.1, Eigen::Vector2d::Zero()},
-                                           40, 0.1, 1.5, 12, 1);
+  const Heightfield hf =
+      boxes_heightfield(HeightfieldGrid{64, 64, 0.1, Eigen::Vector2d::Zero()}, 40, 0.1, 1.5, 12, 1);
   std::mt19937_64 rng(3);
   std::vector<Eigen::Vector3d> points;
-  for (int k = 0; k < 256; ++k) points.emplace_back(uniform(rng, 0, 6.4), uniform(rng, 0, 6.4), uniform(rng, 0, 1.5));
+  for (int k = 0; k < 256; ++k)
+    points.emplace_back(uniform(rng, 0, 6.4), uniform(rng, 0, 6.4), uniform(rng, 0, 1.5));
   for (auto _ : state) {
     for (const auto& p : points) benchmark::DoNotOptimize(heightfield_sdf_brute_force(hf, p).value);
   }

@@ -1,11 +1,11 @@
 #include "geometry/character_points.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <fstream>
-#include <string>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "geometry/mesh_io.h"
 #include "geometry/procedural_terrain.h"
@@ -88,7 +88,8 @@ TEST_F(CharacterPoints, TrueOrientationDiffersOnlyOnObliqueCapsules) {
       const double t = (ours[torso][k] - a).dot(axis);
       EXPECT_GE(t, -1e-12);
       EXPECT_LE(t, 2 * g.size[1] + 1e-12);
-      parc_worst = std::max(parc_worst, std::abs(distance_to_segment(parc[torso][k], a, b) - g.size[0]));
+      parc_worst =
+          std::max(parc_worst, std::abs(distance_to_segment(parc[torso][k], a, b) - g.size[0]));
       EXPECT_GT((ours[torso][k] - parc[torso][k]).norm(), 1e-4) << g.name << " " << n;
     }
   }
@@ -110,7 +111,8 @@ TEST_F(CharacterPoints, FrameMapsZToTheAxis) {
 }
 
 TEST(CharacterPointsGeoms, CylindersMeshesAndEmptyBodies) {
-  const std::string mesh_path = std::string(MOTIONOPT_BINARY_DIR) + "/character_points_test_box.obj";
+  const std::string mesh_path =
+      std::string(MOTIONOPT_BINARY_DIR) + "/character_points_test_box.obj";
   save_mesh(bumpy_terrain_mesh(1.0, 200, 0.0, 0.5, 1), mesh_path);  // a 1 x 1 x 0.5 box
   ModelSpec spec;
   spec.name = "geoms";
@@ -149,8 +151,8 @@ TEST(CharacterPointsGeoms, CylindersMeshesAndEmptyBodies) {
     const Vector3d& p = points[0][k];  // on the scaled box [-1, 1] x [-0.5, 0.5] x [-0.5, 0]
     EXPECT_LE(std::abs(p.x()), 1.0 + 1e-9);
     EXPECT_LE(std::abs(p.y()), 0.5 + 1e-9);
-    const double on_face = std::min({1.0 - std::abs(p.x()), 0.5 - std::abs(p.y()),
-                                     std::abs(p.z()), std::abs(p.z() + 0.5)});
+    const double on_face = std::min(
+        {1.0 - std::abs(p.x()), 0.5 - std::abs(p.y()), std::abs(p.z()), std::abs(p.z() + 0.5)});
     EXPECT_NEAR(on_face, 0.0, 1e-9) << p.transpose();
   }
   ASSERT_EQ(points[1].size(), 1u);

@@ -1,9 +1,9 @@
 #include "geometry/heightfield_mesh.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <gtest/gtest.h>
 
 #include "geometry/heightfield_sdf.h"
 #include "geometry/mesh_check.h"
@@ -39,7 +39,8 @@ void expect_closed_blocky_mesh(const Heightfield& hf, double floor_depth) {
 }
 
 TEST(HeightfieldMesh, RandomHeightsAreClosedWithColumnVolume) {
-  expect_closed_blocky_mesh(random_heightfield(HeightfieldGrid{13, 9, 0.1, {0.2, -0.4}}, -0.3, 0.8, 1), 0.5);
+  expect_closed_blocky_mesh(
+      random_heightfield(HeightfieldGrid{13, 9, 0.1, {0.2, -0.4}}, -0.3, 0.8, 1), 0.5);
 }
 
 TEST(HeightfieldMesh, FewDistinctHeightsAndCheckerboards) {
@@ -65,7 +66,8 @@ TEST(HeightfieldMesh, ProceduralTerrainsAndTinyGrids) {
 }
 
 TEST(HeightfieldMesh, FlatGroundIsAFewTrianglesPerCell) {
-  const TriangleMesh m = heightfield_to_mesh(flat_heightfield(HeightfieldGrid{10, 8, 0.1, {0, 0}}), 1.0);
+  const TriangleMesh m =
+      heightfield_to_mesh(flat_heightfield(HeightfieldGrid{10, 8, 0.1, {0, 0}}), 1.0);
   // Tops: 2 per cell; outer walls: 2 per boundary cell side; floor: one strip per x column,
   // the two outer strips fanned to the 8 + 1 nodes of their side (8 + 1 triangles each).
   const size_t nx = 10, ny = 8;

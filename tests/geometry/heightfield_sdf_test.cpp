@@ -1,10 +1,10 @@
 #include "geometry/heightfield_sdf.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <random>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "geometry/procedural_terrain.h"
 
@@ -37,8 +37,7 @@ void expect_matches_brute_force(const HeightfieldSignedDistance& sdf,
                                 const HeightfieldCellRect* region = nullptr) {
   int inside = 0, outside = 0;
   for (const Vector3d& p : points) {
-    const HeightfieldSdfSample fast =
-        region ? sdf.sample_in_region(p, *region) : sdf.sample(p);
+    const HeightfieldSdfSample fast = region ? sdf.sample_in_region(p, *region) : sdf.sample(p);
     const HeightfieldSdfSample ref = heightfield_sdf_brute_force(sdf.heightfield(), p, region);
     ASSERT_NEAR(fast.value, ref.value, 1e-9) << "p = " << p.transpose();
     // Gradients agree unless two boxes tie (then either one is a valid subgradient).
@@ -110,7 +109,8 @@ TEST(HeightfieldSdf, LargeGridAndThinGrids) {
 }
 
 TEST(HeightfieldSdf, FlatGroundIsHeightDifferenceInTheInterior) {
-  const Heightfield hf = flat_heightfield(HeightfieldGrid{50, 50, 0.1, Eigen::Vector2d::Zero()}, 0.25);
+  const Heightfield hf =
+      flat_heightfield(HeightfieldGrid{50, 50, 0.1, Eigen::Vector2d::Zero()}, 0.25);
   const HeightfieldSignedDistance sdf(hf);
   std::mt19937_64 rng(3);
   for (int k = 0; k < 200; ++k) {

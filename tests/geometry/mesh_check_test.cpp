@@ -1,8 +1,8 @@
 #include "geometry/mesh_check.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace motionopt {
 namespace {

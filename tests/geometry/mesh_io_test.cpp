@@ -1,11 +1,11 @@
 #include "geometry/mesh_io.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "geometry/heightfield_mesh.h"
 #include "geometry/mesh_check.h"
@@ -69,10 +69,14 @@ TEST(MeshIo, PolygonsAreTriangulatedAndOffAndStlRead) {
 
   const std::string stl = write_file("tet.stl",
                                      "solid t\n"
-                                     "facet normal 0 0 -1\nouter loop\nvertex 0 0 0\nvertex 0 1 0\nvertex 1 0 0\nendloop\nendfacet\n"
-                                     "facet normal 0 -1 0\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 0 1\nendloop\nendfacet\n"
-                                     "facet normal -1 0 0\nouter loop\nvertex 0 0 0\nvertex 0 0 1\nvertex 0 1 0\nendloop\nendfacet\n"
-                                     "facet normal 1 1 1\nouter loop\nvertex 1 0 0\nvertex 0 1 0\nvertex 0 0 1\nendloop\nendfacet\n"
+                                     "facet normal 0 0 -1\nouter loop\nvertex 0 0 0\nvertex 0 1 "
+                                     "0\nvertex 1 0 0\nendloop\nendfacet\n"
+                                     "facet normal 0 -1 0\nouter loop\nvertex 0 0 0\nvertex 1 0 "
+                                     "0\nvertex 0 0 1\nendloop\nendfacet\n"
+                                     "facet normal -1 0 0\nouter loop\nvertex 0 0 0\nvertex 0 0 "
+                                     "1\nvertex 0 1 0\nendloop\nendfacet\n"
+                                     "facet normal 1 1 1\nouter loop\nvertex 1 0 0\nvertex 0 1 "
+                                     "0\nvertex 0 0 1\nendloop\nendfacet\n"
                                      "endsolid t\n");
   m = load_mesh(stl);
   EXPECT_EQ(m.triangles.size(), 4u);

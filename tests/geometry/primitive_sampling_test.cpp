@@ -1,9 +1,9 @@
 #include "geometry/primitive_sampling.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <gtest/gtest.h>
 
 namespace motionopt {
 namespace {
@@ -93,7 +93,8 @@ TEST(PrimitiveSampling, CapsuleRingsAndOptionalHemispheres) {
 TEST(PrimitiveSampling, CylinderRingsAndCaps) {
   PointSamplingOptions o;
   const std::vector<Vector3d> p = sample_cylinder(0.1, 0.3, o);
-  ASSERT_EQ(p.size(), static_cast<size_t>(o.cylinder_num_circle_points * o.cylinder_num_slices + 2));
+  ASSERT_EQ(p.size(),
+            static_cast<size_t>(o.cylinder_num_circle_points * o.cylinder_num_slices + 2));
   for (size_t k = 0; k + 2 < p.size(); ++k) {
     EXPECT_NEAR(std::hypot(p[k].x(), p[k].y()), 0.1, 1e-15);
     EXPECT_LE(std::abs(p[k].z()), 0.3 + 1e-15);

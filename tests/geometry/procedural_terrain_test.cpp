@@ -1,10 +1,10 @@
 #include "geometry/procedural_terrain.h"
 
-#include <algorithm>
-#include <cmath>
+#include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
-#include <gtest/gtest.h>
+#include <algorithm>
+#include <cmath>
 
 #include "geometry/heightfield_mesh.h"
 #include "geometry/mesh_check.h"
@@ -54,7 +54,8 @@ TEST(ProceduralTerrain, HeightfieldGenerators) {
   }
   EXPECT_GT(pit_cells, 0);
   const Heightfield flat = flat_heightfield(grid, 0.4);
-  EXPECT_TRUE(std::all_of(flat.heights.begin(), flat.heights.end(), [](double h) { return h == 0.4; }));
+  EXPECT_TRUE(
+      std::all_of(flat.heights.begin(), flat.heights.end(), [](double h) { return h == 0.4; }));
   EXPECT_EQ(flat.min_point, grid.min_point);
   EXPECT_THROW(flat_heightfield(HeightfieldGrid{0, 3, 0.1, {0, 0}}), std::invalid_argument);
 }
@@ -69,7 +70,8 @@ TEST(ProceduralTerrain, LedgeCanBeWalkedUnder) {
   EXPECT_NEAR(winding_number(m, Vector3d(0.5, 0.0, -0.2)), 1.0, 1e-9);  // ground slab
   EXPECT_NEAR(winding_number(m, Vector3d(0.5, 0.0, 1.5)), 0.0, 1e-9);
   // Its upper envelope fills the gap: the ledge top stands where the air was.
-  const Heightfield env = upper_envelope_heightfield(m, HeightfieldGrid{60, 40, 0.1, {-2.95, -1.95}}, -1.0);
+  const Heightfield env =
+      upper_envelope_heightfield(m, HeightfieldGrid{60, 40, 0.1, {-2.95, -1.95}}, -1.0);
   EXPECT_DOUBLE_EQ(env.height(34, 19), 1.2);  // cell centred at (0.45, -0.05)
   EXPECT_DOUBLE_EQ(env.height(55, 19), 0.0);  // open ground
 }
@@ -83,8 +85,8 @@ TEST(ProceduralTerrain, TunnelAndBridgeHaveOpenSpaceInside) {
   EXPECT_NEAR(winding_number(tunnel, Vector3d(0.0, 0.0, 1.9)), 1.0, 1e-9);  // its roof
   const TriangleMesh bridge = bridge_mesh(o, 1.2, 0.2, 1.5);
   expect_watertight(bridge);
-  EXPECT_NEAR(winding_number(bridge, Vector3d(0.0, 0.0, 0.6)), 0.0, 1e-9);  // under the deck
-  EXPECT_NEAR(winding_number(bridge, Vector3d(0.0, 0.0, 1.3)), 1.0, 1e-9);  // the deck
+  EXPECT_NEAR(winding_number(bridge, Vector3d(0.0, 0.0, 0.6)), 0.0, 1e-9);   // under the deck
+  EXPECT_NEAR(winding_number(bridge, Vector3d(0.0, 0.0, 1.3)), 1.0, 1e-9);   // the deck
   EXPECT_NEAR(winding_number(bridge, Vector3d(-1.8, 0.0, 0.6)), 1.0, 1e-9);  // an abutment
 }
 

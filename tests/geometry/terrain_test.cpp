@@ -1,8 +1,8 @@
 #include "geometry/terrain.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "geometry/heightfield_mesh.h"
 #include "geometry/mesh_check.h"
