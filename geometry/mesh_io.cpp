@@ -1,3 +1,7 @@
+// GCC 12 reports a false -Wmaybe-uninitialized inside OpenMesh's property vectors
+// (OpenMesh::PropertyT<Vec2f>::push_back); nothing of ours is affected.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
 #include "geometry/mesh_io.h"
 
 #include <algorithm>
