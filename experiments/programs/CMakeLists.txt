@@ -36,20 +36,24 @@ function(motionopt_experiment name)
 endfunction()
 
 set(TERRAIN_SOURCES experiment_terrains.cpp sample_points.cpp)
-set(TERRAIN_HEADERS geometry/procedural_terrain.h geometry/heightfield_mesh.h io/motion_file.h)
+set(TERRAIN_HEADERS geometry/procedural_terrain.h io/motion_file.h)
 
 motionopt_experiment(compare_sdf_backends
   SOURCES compare_sdf_backends.cpp ${TERRAIN_SOURCES}
   LIBS motionopt_sdf motionopt_geometry motionopt_io
   HEADERS ${TERRAIN_HEADERS})
 
-set(OPTIM_HEADERS optim/motion_contact_optimization.h)
-foreach(program nonheightfield_terrain parc_parity scaling)
+set(MOTION_LIBS motionopt_optim motionopt_geometry motionopt_kinematics)
+motionopt_experiment(parc_parity
+  SOURCES parc_parity.cpp experiment_motions.cpp sample_points.cpp
+  LIBS ${MOTION_LIBS})
+
+foreach(program nonheightfield_terrain scaling)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${program}.cpp)
     motionopt_experiment(${program}
       SOURCES ${program}.cpp ${TERRAIN_SOURCES} experiment_motions.cpp
-      LIBS motionopt_optim motionopt_sdf motionopt_geometry motionopt_io motionopt_kinematics
-      HEADERS ${TERRAIN_HEADERS} ${OPTIM_HEADERS})
+      LIBS motionopt_sdf motionopt_io ${MOTION_LIBS}
+      HEADERS ${TERRAIN_HEADERS})
   endif()
 endforeach()
 

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <Eigen/Geometry>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -34,7 +35,17 @@ struct Options {
   double min_seconds = 0.0;
   std::uint64_t seed = 7;
   std::vector<std::string> only_terrains;
+  double max_voxels = 1e8;  // skip a vdb grid estimated to hold more active voxels
 };
+
+double surface_area(const TriangleMesh& mesh) {
+  double area = 0.0;
+  for (const auto& t : mesh.triangles) {
+    const Eigen::Vector3d& a = mesh.vertices[t[0]];
+    area += 0.5 * (mesh.vertices[t[1]] - a).cross(mesh.vertices[t[2]] - a).norm();
+  }
+  return area;
+}
 
 struct BackendRun {
   std::string backend;
@@ -130,15 +141,19 @@ std::vector<NamedTerrain> terrains_for(const Options& o) {
     }
   };
   auto parc = parc_heightfield_terrains();
-  for (size_t i = 0; i < parc.size(); ++i) {
-    if (!o.quick || i == 0) add(std::move(parc[i]));
+  if (o.quick && !parc.empty()) {  // the smallest one only
+    std::sort(parc.begin(), parc.end(), [](const NamedTerrain& a, const NamedTerrain& b) {
+      return a.terrain.mesh.triangles.size() < b.terrain.mesh.triangles.size();
+    });
+    parc.resize(1);
   }
+  for (auto& t : parc) add(std::move(t));
   auto procedural = procedural_heightfield_terrains();
   for (size_t i = 0; i < procedural.size(); ++i) {
     if (!o.quick || i == 0) add(std::move(procedural[i]));
   }
   const std::vector<int> sizes =
-      o.quick ? std::vector<int>{1000, 10000} : std::vector<int>{1000, 10000, 100000, 1000000};
+      o.quick ? std::vector<int>{1000} : std::vector<int>{1000, 10000, 100000, 1000000};
   for (int n : sizes) add(heavy_mesh_terrain(n));
   for (const auto& name : overhang_terrain_names()) {
     if (!o.quick || name == "tunnel") add(overhang_terrain(name));
@@ -150,7 +165,7 @@ int run(const Options& o) {
   const int num_points = o.points > 0 ? o.points : (o.quick ? 3000 : 20000);
   const std::vector<double> voxels =
       !o.voxel_sizes.empty() ? o.voxel_sizes
-                             : (o.quick ? std::vector<double>{0.1, 0.05}
+                             : (o.quick ? std::vector<double>{0.1}
                                         : std::vector<double>{0.1, 0.05, 0.025});
   const double min_seconds = o.min_seconds > 0 ? o.min_seconds : (o.quick ? 0.05 : 0.5);
   const SdfOptions defaults;
@@ -176,7 +191,9 @@ int run(const Options& o) {
                            {"exterior_band", exterior_reach},
                            {"interior_band", defaults.interior_band},
                            {"threads", {1, 2}},          {"min_seconds", min_seconds},
-                           {"terrains", nlohmann::json::array()}};
+                           {"max_voxels", o.max_voxels},
+                           {"terrains", nlohmann::json::array()},
+                           {"skipped", nlohmann::json::array()}};
 
   for (const auto& named : terrains_for(o)) {
     const Terrain& terrain = named.terrain;
@@ -198,7 +215,18 @@ int run(const Options& o) {
 
     std::vector<BackendRun> runs;
     if (is_hf) runs.push_back({"heightfield", 0.0});
-    for (double v : voxels) runs.push_back({"vdb", v});
+    // Active voxels ~ surface area x band thickness / voxel^3: skip grids too big to build here.
+    const double area = surface_area(terrain.mesh);
+    for (double v : voxels) {
+      const double estimate = area * (exterior_reach + interior_depth + 4 * v) / (v * v * v);
+      if (estimate > o.max_voxels) {
+        std::cerr << "  vdb " << v << ": skipped (about " << estimate << " voxels > --max-voxels)\n";
+        config["skipped"].push_back({{"terrain", named.name}, {"voxel_size", v},
+                                     {"estimated_voxels", estimate}});
+        continue;
+      }
+      runs.push_back({"vdb", v});
+    }
     runs.push_back({"mesh-exact", 0.0});
     runs.push_back({"embree", 0.0});
 
@@ -273,6 +301,7 @@ int main(int argc, char** argv) {
   app.add_option("--min-seconds", o.min_seconds, "timing loop length per measurement");
   app.add_option("--seed", o.seed, "sampling seed");
   app.add_option("--terrains", o.only_terrains, "only these terrains (names)");
+  app.add_option("--max-voxels", o.max_voxels, "skip vdb grids estimated above this many voxels");
   CLI11_PARSE(app, argc, argv);
   try {
     return motionopt::experiments::run(o);

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -17,6 +18,14 @@ namespace motionopt::experiments {
 using Cell = std::variant<std::string, double, std::int64_t>;
 
 struct Table {
+  Table() = default;
+  Table(std::string name_, std::string title_, std::vector<std::string> columns_,
+        std::vector<std::string> timing_columns_ = {})
+      : name(std::move(name_)),
+        title(std::move(title_)),
+        columns(std::move(columns_)),
+        timing_columns(std::move(timing_columns_)) {}
+
   std::string name;                  // file stem: <out>/<name>.csv, <name>.md
   std::string title;                 // Markdown heading
   std::vector<std::string> columns;

@@ -5,27 +5,19 @@
 #include <stdexcept>
 
 #include "experiments/programs/experiment_output.h"
-#include "geometry/heightfield_mesh.h"
 #include "geometry/procedural_terrain.h"
 #include "io/motion_file.h"
+#include "kinematics/mjcf_loader.h"
 
 namespace motionopt::experiments {
 
-Terrain terrain_from_heightfield(const Heightfield& heightfield, const std::string& source) {
-  Terrain t;
-  t.heightfield = heightfield;
-  t.mesh = heightfield_to_mesh(heightfield);
-  t.mesh.source = source;
-  t.source = source;
-  return t;
+Terrain heightfield_terrain(const Heightfield& heightfield, const std::string& source) {
+  return terrain_from_heightfield(heightfield, kFloorDepth, source);
 }
 
-Terrain terrain_from_mesh(const TriangleMesh& mesh, const std::string& source) {
-  Terrain t;
-  t.mesh = mesh;
-  t.mesh.source = source;
-  t.source = source;
-  return t;
+Terrain mesh_terrain(TriangleMesh mesh, const std::string& source) {
+  mesh.source = source;
+  return terrain_from_mesh(std::move(mesh));
 }
 
 std::vector<NamedTerrain> parc_heightfield_terrains() {
@@ -37,12 +29,13 @@ std::vector<NamedTerrain> parc_heightfield_terrains() {
     if (entry.path().extension() == ".pkl") files.push_back(entry.path());
   }
   std::sort(files.begin(), files.end());
+  const Model humanoid = load_mjcf(shared_dir() + "/parc/humanoid.xml");
   for (const auto& f : files) {
-    const MotionFile file = read_motion_file(f.string());
+    const MotionFile file = read_motion_file(f.string(), humanoid);
     if (!file.terrain) continue;
     std::string stem = f.stem().string();
     std::transform(stem.begin(), stem.end(), stem.begin(), ::tolower);
-    out.push_back({"parc-" + stem, "heightfield", terrain_from_heightfield(*file.terrain, f.string())});
+    out.push_back({"parc-" + stem, "heightfield", heightfield_terrain(*file.terrain, f.string())});
   }
   return out;
 }
@@ -55,11 +48,11 @@ std::vector<NamedTerrain> procedural_heightfield_terrains() {
   grid.min_point = Eigen::Vector2d(-5.0 + 0.05, -5.0 + 0.05);
   std::vector<NamedTerrain> out;
   out.push_back({"stairs", "heightfield",
-                 terrain_from_heightfield(stairs_heightfield(grid, 0.15, 3), "stairs")});
+                 heightfield_terrain(stairs_heightfield(grid, 0.15, 3), "stairs")});
   out.push_back({"boxes", "heightfield",
-                 terrain_from_heightfield(boxes_heightfield(grid, 30, 0.1, 1.0, 15, 11), "boxes")});
+                 heightfield_terrain(boxes_heightfield(grid, 30, 0.1, 1.0, 15, 11), "boxes")});
   out.push_back({"pits", "heightfield",
-                 terrain_from_heightfield(pits_heightfield(grid, 20, 0.6, 12, 13), "pits")});
+                 heightfield_terrain(pits_heightfield(grid, 20, 0.6, 12, 13), "pits")});
   return out;
 }
 
@@ -68,16 +61,16 @@ NamedTerrain heavy_mesh_terrain(int triangles) {
                                                       : std::to_string(triangles / 1000) + "k");
   const TriangleMesh mesh = bumpy_terrain_mesh(10.0, static_cast<std::size_t>(triangles), 0.5,
                                                2.0, 17);
-  return {name, "mesh", terrain_from_mesh(mesh, name)};
+  return {name, "mesh", mesh_terrain(mesh, name)};
 }
 
 std::vector<std::string> overhang_terrain_names() { return {"ledge", "tunnel", "bridge"}; }
 
 NamedTerrain overhang_terrain(const std::string& name) {
   StructureOptions options;
-  if (name == "ledge") return {name, "mesh", terrain_from_mesh(overhang_ledge_mesh(options), name)};
-  if (name == "tunnel") return {name, "mesh", terrain_from_mesh(tunnel_mesh(options), name)};
-  if (name == "bridge") return {name, "mesh", terrain_from_mesh(bridge_mesh(options), name)};
+  if (name == "ledge") return {name, "mesh", mesh_terrain(overhang_ledge_mesh(options), name)};
+  if (name == "tunnel") return {name, "mesh", mesh_terrain(tunnel_mesh(options), name)};
+  if (name == "bridge") return {name, "mesh", mesh_terrain(bridge_mesh(options), name)};
   throw std::invalid_argument("overhang_terrain: unknown name '" + name +
                               "', expected ledge, tunnel or bridge");
 }

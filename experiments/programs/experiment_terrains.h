@@ -15,9 +15,11 @@ struct NamedTerrain {
   Terrain terrain;
 };
 
-// A heightfield terrain (the blocky closed mesh built beside it).
-Terrain terrain_from_heightfield(const Heightfield& heightfield, const std::string& source);
-Terrain terrain_from_mesh(const TriangleMesh& mesh, const std::string& source);
+// A heightfield terrain whose blocky mesh has its floor kFloorDepth below the lowest cell,
+// far from the points the experiments sample (the heightfield itself has no floor).
+inline constexpr double kFloorDepth = 2.0;
+Terrain heightfield_terrain(const Heightfield& heightfield, const std::string& source);
+Terrain mesh_terrain(TriangleMesh mesh, const std::string& source);
 
 // The heightfields of PARC's motion files in <shared>/parc/motions/ (empty when absent).
 std::vector<NamedTerrain> parc_heightfield_terrains();

@@ -1,0 +1,296 @@
+#include "experiments/programs/experiment_motions.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include "experiments/programs/experiment_output.h"
+#include "experiments/programs/sample_points.h"
+#include "kinematics/forward_kinematics.h"
+#include "kinematics/mjcf_loader.h"
+
+namespace motionopt::experiments {
+namespace {
+
+Vec3 vec3(const nlohmann::json& j) {
+  return Vec3(j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>());
+}
+Quat quat_xyzw(const nlohmann::json& j) {
+  return Quat(j.at(3).get<double>(), j.at(0).get<double>(), j.at(1).get<double>(),
+              j.at(2).get<double>());
+}
+
+// weights.yaml is flat "key: number" lines.
+std::map<std::string, double> read_flat_yaml(const std::string& path) {
+  std::ifstream file(path);
+  if (!file) throw std::runtime_error(path + ": cannot open");
+  std::map<std::string, double> out;
+  std::string line;
+  while (std::getline(file, line)) {
+    const auto colon = line.find(':');
+    if (colon == std::string::npos || line[0] == '#') continue;
+    try {
+      out[line.substr(0, colon)] = std::stod(line.substr(colon + 1));
+    } catch (const std::exception&) {
+      throw std::runtime_error(path + ": key '" + line.substr(0, colon) + "': expected a number");
+    }
+  }
+  return out;
+}
+
+double need(const std::map<std::string, double>& y, const std::string& key,
+            const std::string& path) {
+  const auto it = y.find(key);
+  if (it == y.end()) throw std::runtime_error(path + ": missing key '" + key + "'");
+  return it->second;
+}
+
+}  // namespace
+
+nlohmann::json read_json_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+}
+
+MotionFrames motion_from_json(const nlohmann::json& md) {
+  MotionFrames m;
+  m.fps = md.at("fps").get<double>();
+  if (md.contains("loop_mode") && md["loop_mode"].is_string() && md["loop_mode"] == "WRAP") {
+    m.loop_mode = LoopMode::kWrap;
+  }
+  for (const auto& p : md.at("root_pos")) m.root_pos.push_back(vec3(p));
+  for (const auto& q : md.at("root_rot")) m.root_rot.push_back(quat_xyzw(q));
+  for (const auto& frame : md.at("joint_rot")) {
+    std::vector<Quat> rots;
+    for (const auto& q : frame) rots.push_back(quat_xyzw(q));
+    m.joint_rot.push_back(rots);
+  }
+  if (md.contains("body_contacts") && !md["body_contacts"].is_null()) {
+    for (const auto& frame : md["body_contacts"]) {
+      m.contacts.push_back(frame.get<std::vector<double>>());
+    }
+  }
+  return m;
+}
+
+BodyPoints body_points_from_json(const nlohmann::json& j) {
+  BodyPoints points;
+  for (const auto& body : j) {
+    points.emplace_back();
+    for (const auto& p : body) points.back().push_back(vec3(p));
+  }
+  return points;
+}
+
+ParcCase load_parc_case(const std::string& dir) {
+  ParcCase c;
+  c.dir = dir;
+  c.name = std::filesystem::path(dir).filename().string();
+  if (c.name.empty()) c.name = std::filesystem::path(dir).parent_path().filename().string();
+  const nlohmann::json input = read_json_file(dir + "/input.json");
+  c.input = motion_from_json(input.at("motion_data"));
+  c.parc_opt = motion_from_json(read_json_file(dir + "/parc_opt.json").at("motion_data"));
+  const auto& td = input.at("terrain_data");
+  const auto& rows = td.at("hf");
+  c.heightfield.nx = static_cast<int>(rows.size());
+  c.heightfield.ny = static_cast<int>(rows.at(0).size());
+  for (const auto& row : rows) {
+    for (const auto& h : row) c.heightfield.heights.push_back(h.get<double>());
+  }
+  c.heightfield.min_point =
+      Eigen::Vector2d(td.at("min_point")[0].get<double>(), td.at("min_point")[1].get<double>());
+  c.heightfield.dx = td.at("dx").get<double>();
+  c.heightfield.validate((dir + "/input.json terrain_data").c_str());
+  c.body_points = body_points_from_json(read_json_file(dir + "/body_points.json"));
+  for (const auto& body : read_json_file(dir + "/constraints.json")) {
+    c.constraints.emplace_back();
+    for (const auto& e : body) {
+      c.constraints.back().push_back(
+          {e.at("start_frame").get<int>(), e.at("end_frame").get<int>(), vec3(e.at("point"))});
+    }
+  }
+  const std::string yaml_path = dir + "/weights.yaml";
+  const auto y = read_flat_yaml(yaml_path);
+  LossWeights& w = c.weights;
+  w.w_root_pos = need(y, "w_root_pos", yaml_path);
+  w.w_root_rot = need(y, "w_root_rot", yaml_path);
+  w.w_joint_rot = need(y, "w_joint_rot", yaml_path);
+  w.w_smoothness = need(y, "w_smoothness", yaml_path);
+  w.w_penetration = need(y, "w_penetration", yaml_path);
+  w.w_contact = need(y, "w_contact", yaml_path);
+  w.w_sliding = need(y, "w_sliding", yaml_path);
+  w.w_body_constraints = need(y, "w_body_constraints", yaml_path);
+  w.w_jerk = need(y, "w_jerk", yaml_path);
+  w.max_jerk = need(y, "max_jerk", yaml_path);
+  c.num_iters = static_cast<int>(need(y, "num_iters", yaml_path));
+  c.step_size = need(y, "step_size", yaml_path);
+  c.reference = read_json_file(dir + "/reference.json");
+  return c;
+}
+
+std::vector<std::string> shared_case_dirs() {
+  std::vector<std::string> dirs;
+  const auto root = std::filesystem::path(shared_dir()) / "parc" / "cases";
+  if (!std::filesystem::is_directory(root)) return dirs;
+  for (const auto& e : std::filesystem::directory_iterator(root)) {
+    if (std::filesystem::exists(e.path() / "reference.json")) dirs.push_back(e.path().string());
+  }
+  std::sort(dirs.begin(), dirs.end());
+  return dirs;
+}
+
+Model load_humanoid() { return load_mjcf(shared_dir() + "/parc/humanoid.xml"); }
+
+BodyPoints humanoid_body_points() {
+  return body_points_from_json(
+      read_json_file(shared_dir() + "/parc/cases/sfu/body_points.json"));
+}
+
+MotionFrames ping_pong(const MotionFrames& motion, int frames) {
+  const int n = motion.num_frames();
+  if (n == 0) throw std::invalid_argument("ping_pong: empty motion");
+  MotionFrames out;
+  out.fps = motion.fps;
+  out.loop_mode = LoopMode::kClamp;
+  const int period = n > 1 ? 2 * (n - 1) : 1;
+  for (int t = 0; t < frames; ++t) {
+    int k = t % period;
+    if (k >= n) k = period - k;
+    out.root_pos.push_back(motion.root_pos[k]);
+    out.root_rot.push_back(motion.root_rot[k]);
+    out.joint_rot.push_back(motion.joint_rot[k]);
+    if (!motion.contacts.empty()) out.contacts.push_back(motion.contacts[k]);
+  }
+  return out;
+}
+
+MotionFrames place_motion(const MotionFrames& motion, double yaw, const Eigen::Vector2d& start_xy,
+                          double dz) {
+  MotionFrames out = motion;
+  if (motion.root_pos.empty()) return out;
+  const Quat turn(Eigen::AngleAxisd(yaw, Vec3::UnitZ()));
+  const Vec3 pivot(motion.root_pos[0].x(), motion.root_pos[0].y(), 0.0);
+  const Vec3 target(start_xy.x(), start_xy.y(), dz);
+  for (int t = 0; t < motion.num_frames(); ++t) {
+    out.root_pos[t] = turn * (motion.root_pos[t] - pivot) + target;
+    out.root_rot[t] = (turn * motion.root_rot[t]).normalized();
+  }
+  return out;
+}
+
+BodyPoints densify(const BodyPoints& points, int factor) {
+  BodyPoints out(points.size());
+  Rng rng(12345);
+  for (size_t b = 0; b < points.size(); ++b) {
+    for (int k = 0; k < factor; ++k) {
+      for (const auto& p : points[b]) {
+        out[b].push_back(k == 0 ? p : Vec3(p + 0.01 * rng.uniform() * rng.unit_vector()));
+      }
+    }
+  }
+  return out;
+}
+
+ContactMeasures measure_contacts(const Model& model, const BodyPoints& points,
+                                 const MotionFrames& motion, const SignedDistance& exact) {
+  BodyStates states;
+  forward_kinematics(model, motion, states);
+  const int T = motion.num_frames(), B = model.num_bodies();
+  ContactMeasures m;
+  m.max_depth_per_frame.assign(T, 0.0);
+  std::vector<double> body_min_phi(static_cast<size_t>(T) * B, 1e300);
+  long long total_points = 0, inside = 0;
+  for (int t = 0; t < T; ++t) {
+    std::vector<Vec3> world;
+    std::vector<int> owner;
+    for (int b = 0; b < B && b < static_cast<int>(points.size()); ++b) {
+      for (const auto& q : points[b]) {
+        world.push_back(states.rotation(t, b) * q + states.position(t, b));
+        owner.push_back(b);
+      }
+    }
+    std::vector<double> phi(world.size());
+    exact.query(world.data(), world.size(), phi.data(), nullptr);
+    for (size_t i = 0; i < phi.size(); ++i) {
+      const double depth = std::max(0.0, -phi[i]);
+      m.max_depth_per_frame[t] = std::max(m.max_depth_per_frame[t], depth);
+      m.penetration_sum += depth;
+      inside += phi[i] < 0;
+      double& mn = body_min_phi[static_cast<size_t>(t) * B + owner[i]];
+      mn = std::min(mn, phi[i]);
+    }
+    total_points += static_cast<long long>(phi.size());
+  }
+  for (double d : m.max_depth_per_frame) m.max_depth = std::max(m.max_depth, d);
+  m.penetrating_fraction = total_points ? static_cast<double>(inside) / total_points : 0.0;
+  const auto& c = motion.contacts;
+  const bool per_body = !c.empty() && static_cast<int>(c[0].size()) == B;
+  if (per_body) {
+    double gap = 0.0;
+    for (int t = 0; t < T; ++t) {
+      for (int b = 0; b < B; ++b) {
+        if (c[t][b] <= 0.5 || points[b].empty()) continue;
+        gap += std::max(0.0, body_min_phi[static_cast<size_t>(t) * B + b]);
+        ++m.contact_count;
+        if (t + 1 < T && c[t + 1][b] > 0.5) {
+          const Vec3 step = states.position(t + 1, b) - states.position(t, b);
+          m.sliding_distance += step.head<2>().norm();
+        }
+      }
+    }
+    m.contact_gap_mean = m.contact_count ? gap / m.contact_count : 0.0;
+  }
+  return m;
+}
+
+namespace {
+// The three parameter blocks as one flat view, in a fixed order.
+std::vector<RowMatrix*> blocks(MotionParams& p) {
+  return {&p.root_pos, &p.root_exp_map, &p.joint_dof};
+}
+}  // namespace
+
+OptimizationResult optimize(MotionProblem& problem, const MotionFrames& source, int iters,
+                            double step_size) {
+  const Model& model = problem.model();
+  OptimizationResult r;
+  MotionParams params = params_from_motion(model, source);
+  MotionParams grad = params, m = params, v = params;
+  for (auto* b : blocks(m)) b->setZero();
+  for (auto* b : blocks(v)) b->setZero();
+  const double beta1 = 0.9, beta2 = 0.999, eps = 1e-8;
+  Stopwatch clock;
+  for (int it = 0; it < iters; ++it) {
+    const Evaluation e = problem.evaluate(params, &grad);
+    if (!e.ok()) {
+      r.error = e.error;
+      break;
+    }
+    if (it == 0) r.initial = e.losses;
+    const double c1 = 1.0 - std::pow(beta1, it + 1), c2 = 1.0 - std::pow(beta2, it + 1);
+    auto pb = blocks(params), gb = blocks(grad), mb = blocks(m), vb = blocks(v);
+    for (size_t k = 0; k < pb.size(); ++k) {
+      *mb[k] = beta1 * *mb[k] + (1 - beta1) * *gb[k];
+      *vb[k] = beta2 * *vb[k] + (1 - beta2) * gb[k]->cwiseProduct(*gb[k]);
+      const RowMatrix denom = ((*vb[k]) / c2).cwiseSqrt().array() + eps;
+      *pb[k] -= (step_size / c1) * mb[k]->cwiseQuotient(denom);
+    }
+    ++r.iterations;
+  }
+  r.seconds = clock.seconds();
+  const Evaluation last = problem.evaluate(params, nullptr);
+  r.final = last.losses;
+  if (iters == 0) r.initial = last.losses;
+  r.params = params;
+  r.motion = motion_from_params(model, params, source);
+  return r;
+}
+
+}  // namespace motionopt::experiments
