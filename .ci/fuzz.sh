@@ -1,24 +1,34 @@
 #!/usr/bin/env bash
-# Builds the pickle reader's libFuzzer target with clang under ASan + UBSan and runs it for
-# FUZZ_SECONDS (default 60) from the seed corpus in io/fuzz/corpus. New inputs go to a
-# scratch folder, never into the repository; crashes are written to FUZZ_ARTIFACTS.
+# Builds the io libFuzzer targets with clang under ASan + UBSan and runs them from the seed
+# corpus in io/fuzz/corpus: the pickle reader for FUZZ_SECONDS (default 60), then the motion
+# file parsers for FUZZ_MOTION_SECONDS (default 30; 0 skips). New inputs go to a scratch
+# folder, never into the repository; crash inputs are written to FUZZ_ARTIFACTS.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
 build=${FUZZ_BUILD_DIR:-$root/build-fuzz}
 seconds=${FUZZ_SECONDS:-60}
+motion_seconds=${FUZZ_MOTION_SECONDS:-30}
 artifacts=${FUZZ_ARTIFACTS:-$build/fuzz-artifacts}
 
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DMOTIONOPT_BUILD_FUZZERS=ON -DMOTIONOPT_BUILD_TESTS=OFF -DMOTIONOPT_BUILD_BENCHMARKS=OFF
-cmake --build "$build" --target motionopt_pickle_fuzzer -j2
+cmake --build "$build" --target motionopt_pickle_fuzzer motionopt_motion_file_fuzzer -j2
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 mkdir -p "$artifacts"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-# First folder receives new inputs; the committed seeds are read only.
-"$build/io/fuzz/motionopt_pickle_fuzzer" -max_total_time="$seconds" -max_len=65536 -timeout=10 \
-  -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$artifacts/" "$work" "$root/io/fuzz/corpus"
-echo "fuzz: pickle reader ran ${seconds} s without a finding"
+
+run() {  # run <fuzzer> <seconds>
+  mkdir -p "$work/$1"
+  # The first folder receives new inputs; the committed seeds are only read.
+  "$build/io/fuzz/$1" -max_total_time="$2" -max_len=65536 -timeout=10 -rss_limit_mb=2048 \
+    -print_final_stats=1 -artifact_prefix="$artifacts/$1-" "$work/$1" "$root/io/fuzz/corpus"
+  echo "fuzz: $1 ran $2 s without a finding"
+}
+run motionopt_pickle_fuzzer "$seconds"
+if [ "$motion_seconds" -gt 0 ]; then
+  run motionopt_motion_file_fuzzer "$motion_seconds"
+fi

@@ -99,7 +99,13 @@ Json json_from_value(const PickleValue& v, const std::string& where, int depth) 
   return nullptr;
 }
 
-std::string dump(const Json& j, int indent) { return j.dump(indent) + "\n"; }
+std::string dump(const Json& j, int indent) {
+  try {
+    return j.dump(indent) + "\n";
+  } catch (const Json::exception& e) {
+    throw std::invalid_argument(std::string("cannot be written to JSON: ") + e.what());
+  }
+}
 
 const Json& require_list(const Json& j, const std::string& what, const char* expected) {
   if (!j.is_array()) throw std::invalid_argument(what + ": expected " + expected);

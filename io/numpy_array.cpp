@@ -1,5 +1,7 @@
 #include "io/numpy_array.h"
 
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace motionopt {
@@ -58,6 +60,14 @@ NdArray ndarray_from_value(const PickleValue& value, DType list_dtype, const std
   infer_shape(value, shape, 0, max_depth, what);
   std::vector<double> flat;
   flatten(value, shape, 0, flat, what);
+  if (list_dtype == DType::kFloat32) {
+    for (size_t i = 0; i < flat.size(); ++i) {
+      if (std::isfinite(flat[i]) && std::fabs(flat[i]) > std::numeric_limits<float>::max()) {
+        throw std::invalid_argument(what + ": value " + std::to_string(flat[i]) + " at index " +
+                                    std::to_string(i) + " does not fit in float32");
+      }
+    }
+  }
   return NdArray::from_doubles(list_dtype, shape, flat);
 }
 

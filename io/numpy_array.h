@@ -10,7 +10,8 @@
 namespace motionopt {
 
 // A numpy array as is, or a rectangular nested list of numbers converted to `list_dtype`
-// (JSON and plain-list pickles). Throws std::invalid_argument naming `what` otherwise.
+// (JSON and plain-list pickles). Throws std::invalid_argument naming `what` otherwise, and
+// for float32 when a value lies beyond float32's range (it would become inf).
 NdArray ndarray_from_value(const PickleValue& value, DType list_dtype, const std::string& what,
                            int max_depth = 32);
 

@@ -1,6 +1,7 @@
 #include "io/parc_motion_file.h"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "io/atomic_file.h"
@@ -200,11 +201,26 @@ void parse_misc(const PickleValue& m, const Model& model, const std::string& wha
   }
 }
 
-NdArray rows_array(DType dtype, const std::vector<Vec3>& rows) {
+// A value beyond float32's range would silently become inf in a float32 file.
+NdArray checked_array(DType dtype, std::vector<int64_t> shape, const std::vector<double>& values,
+                      const char* field) {
+  if (dtype == DType::kFloat32) {
+    for (size_t i = 0; i < values.size(); ++i) {
+      if (std::isfinite(values[i]) && std::fabs(values[i]) > std::numeric_limits<float>::max()) {
+        throw std::invalid_argument(std::string("write_parc_motion_file: ") + field + ": value " +
+                                    std::to_string(values[i]) + " at index " + std::to_string(i) +
+                                    " does not fit in float32");
+      }
+    }
+  }
+  return NdArray::from_doubles(dtype, std::move(shape), values);
+}
+
+NdArray rows_array(DType dtype, const std::vector<Vec3>& rows, const char* field) {
   std::vector<double> flat;
   flat.reserve(rows.size() * 3);
   for (const Vec3& r : rows) flat.insert(flat.end(), {r.x(), r.y(), r.z()});
-  return NdArray::from_doubles(dtype, {static_cast<int64_t>(rows.size()), 3}, flat);
+  return checked_array(dtype, {static_cast<int64_t>(rows.size()), 3}, flat, field);
 }
 
 PickleValue number_value(double v) {
@@ -272,21 +288,21 @@ PickleValue parc_sections_from_motion_file(const MotionFile& file, const Model& 
   const int64_t frames = m.num_frames();
   const int bodies = model.num_bodies();
   PickleValue motion = PickleValue::dict();
-  motion.set("root_pos", PickleValue::array(rows_array(dtype, m.root_pos)));
+  motion.set("root_pos", PickleValue::array(rows_array(dtype, m.root_pos, "motion_data.root_pos")));
   std::vector<double> rr, jr;
   for (int64_t t = 0; t < frames; ++t) {
     const Quat& q = m.root_rot[t];
     rr.insert(rr.end(), {q.x(), q.y(), q.z(), q.w()});
     for (const Quat& j : m.joint_rot[t]) jr.insert(jr.end(), {j.x(), j.y(), j.z(), j.w()});
   }
-  motion.set("root_rot", PickleValue::array(NdArray::from_doubles(dtype, {frames, 4}, rr)));
-  motion.set("joint_rot", PickleValue::array(NdArray::from_doubles(dtype, {frames, bodies - 1, 4}, jr)));
+  motion.set("root_rot", PickleValue::array(checked_array(dtype, {frames, 4}, rr, "motion_data.root_rot")));
+  motion.set("joint_rot", PickleValue::array(checked_array(dtype, {frames, bodies - 1, 4}, jr, "motion_data.joint_rot")));
   if (m.contacts.empty()) {
     motion.set("body_contacts", PickleValue());
   } else {
     std::vector<double> c;
     for (const auto& row : m.contacts) c.insert(c.end(), row.begin(), row.end());
-    motion.set("body_contacts", PickleValue::array(NdArray::from_doubles(dtype, {frames, bodies}, c)));
+    motion.set("body_contacts", PickleValue::array(checked_array(dtype, {frames, bodies}, c, "motion_data.body_contacts")));
   }
   motion.set("fps", number_value(m.fps));
   motion.set("loop_mode", PickleValue::string(loop_mode_string(m.loop_mode)));
@@ -296,11 +312,11 @@ PickleValue parc_sections_from_motion_file(const MotionFile& file, const Model& 
     const Heightfield& hf = *file.terrain;
     hf.validate("write_parc_motion_file: terrain");
     terrain = PickleValue::dict();
-    terrain.set("hf", PickleValue::array(NdArray::from_doubles(dtype, {hf.nx, hf.ny}, hf.heights)));
+    terrain.set("hf", PickleValue::array(checked_array(dtype, {hf.nx, hf.ny}, hf.heights, "terrain_data.hf")));
     if (!hf.maxmin.empty()) {
-      terrain.set("hf_maxmin", PickleValue::array(NdArray::from_doubles(dtype, {hf.nx, hf.ny, 2}, hf.maxmin)));
+      terrain.set("hf_maxmin", PickleValue::array(checked_array(dtype, {hf.nx, hf.ny, 2}, hf.maxmin, "terrain_data.hf_maxmin")));
     }
-    terrain.set("min_point", PickleValue::array(NdArray::from_doubles(dtype, {2}, {hf.min_point.x(), hf.min_point.y()})));
+    terrain.set("min_point", PickleValue::array(checked_array(dtype, {2}, {hf.min_point.x(), hf.min_point.y()}, "terrain_data.min_point")));
     terrain.set("dx", PickleValue::floating(hf.dx));
   }
 
@@ -309,7 +325,7 @@ PickleValue parc_sections_from_motion_file(const MotionFile& file, const Model& 
   if (!file.misc_is_none || file.has_path_nodes || file.has_body_constraints || exact ||
       file.misc_extra.dict_size() > 0) {
     misc = PickleValue::dict();
-    if (file.has_path_nodes) misc.set("path_nodes", PickleValue::array(rows_array(dtype, file.path_nodes)));
+    if (file.has_path_nodes) misc.set("path_nodes", PickleValue::array(rows_array(dtype, file.path_nodes, "misc_data.path_nodes")));
     if (file.has_body_constraints) {
       if (static_cast<int>(file.body_constraints.size()) != bodies) {
         throw std::invalid_argument("write_parc_motion_file: body constraints hold " +
@@ -323,7 +339,7 @@ PickleValue parc_sections_from_motion_file(const MotionFile& file, const Model& 
           PickleValue e = PickleValue::dict();
           e.set("start_frame_idx", PickleValue::integer(c.start_frame));
           e.set("end_frame_idx", PickleValue::integer(c.end_frame));
-          e.set("constraint_point", PickleValue::array(NdArray::from_doubles(dtype, {3}, {c.point.x(), c.point.y(), c.point.z()})));
+          e.set("constraint_point", PickleValue::array(checked_array(dtype, {3}, {c.point.x(), c.point.y(), c.point.z()}, "misc_data.opt:body_constraints")));
           entries.append(std::move(e));
         }
         per_body.append(std::move(entries));

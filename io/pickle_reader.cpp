@@ -652,8 +652,48 @@ class Reader {
     size_t field = pos_;
     uint64_t length = read_uint(length_bytes, opcode);
     Node* n = make(kind);
+    const size_t start = pos_;
     n->text = read_counted(length, field, opcode);
+    if (kind == NodeKind::kString) {
+      size_t bad = utf8_error(n->text);
+      if (bad != std::string::npos) fail(start + bad, std::string(opcode) + " holds invalid UTF-8");
+    }
     push(n);
+  }
+  // Index of the first byte that is not valid UTF-8, or npos. Surrogates pass, as in
+  // Python's 'surrogatepass' decoding of pickled str.
+  static size_t utf8_error(const std::string& s) {
+    size_t i = 0;
+    while (i < s.size()) {
+      const unsigned char c = s[i];
+      int extra;
+      uint32_t cp;
+      if (c < 0x80) {
+        ++i;
+        continue;
+      } else if ((c & 0xE0) == 0xC0) {
+        extra = 1;
+        cp = c & 0x1F;
+      } else if ((c & 0xF0) == 0xE0) {
+        extra = 2;
+        cp = c & 0x0F;
+      } else if ((c & 0xF8) == 0xF0) {
+        extra = 3;
+        cp = c & 0x07;
+      } else {
+        return i;
+      }
+      if (i + extra >= s.size()) return i;  // truncated sequence
+      for (int k = 1; k <= extra; ++k) {
+        const unsigned char cc = s[i + k];
+        if ((cc & 0xC0) != 0x80) return i;
+        cp = (cp << 6) | (cc & 0x3F);
+      }
+      static const uint32_t kMin[4] = {0, 0x80, 0x800, 0x10000};
+      if (cp < kMin[extra] || cp > 0x10FFFF) return i;  // overlong or out of range
+      i += extra + 1;
+    }
+    return std::string::npos;
   }
   void memo_put(uint64_t index, size_t at) {
     if (stack_.empty()) fail(at, "memo put with an empty stack");

@@ -19,3 +19,17 @@ target_include_directories(motionopt_pickle_fuzzer PRIVATE ${PROJECT_SOURCE_DIR}
 target_compile_options(motionopt_pickle_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
 target_link_options(motionopt_pickle_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
 target_link_libraries(motionopt_pickle_fuzzer PRIVATE motionopt_warnings)
+
+# The motion file parsers with the few kinematics and geometry sources they need.
+file(GLOB MOTIONOPT_FUZZ_IO_SOURCES ${PROJECT_SOURCE_DIR}/io/*.cpp)
+add_executable(motionopt_motion_file_fuzzer
+  motion_file_fuzzer.cpp
+  ${MOTIONOPT_FUZZ_IO_SOURCES}
+  ${PROJECT_SOURCE_DIR}/kinematics/model.cpp
+  ${PROJECT_SOURCE_DIR}/kinematics/motion.cpp
+  ${PROJECT_SOURCE_DIR}/kinematics/rotation.cpp
+  ${PROJECT_SOURCE_DIR}/geometry/heightfield.cpp)
+target_include_directories(motionopt_motion_file_fuzzer PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_options(motionopt_motion_file_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
+target_link_options(motionopt_motion_file_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
+target_link_libraries(motionopt_motion_file_fuzzer PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json motionopt_warnings)

@@ -2,6 +2,7 @@
 """Writes the small seed corpus for the pickle fuzzer (io/fuzz/corpus/). Synthetic values
 only: a few of each opcode family, numpy arrays in the layouts numpy writes, an ms-like file
 with nested pickles and a MimicKit-like file. Run with Debian's python3 (needs numpy)."""
+import json
 import os
 import pickle
 import sys
@@ -48,5 +49,17 @@ misc = {'opt:body_constraints': [[], [], []], 'path_nodes': np.zeros((2, 3), np.
 save('ms_like_p4.pkl', {'motion_data': pickle.dumps(motion, protocol=4),
                         'terrain_data': pickle.dumps(terrain, protocol=4),
                         'misc_data': pickle.dumps(misc, protocol=4)}, 4)
-save('mimickit_like_p4.pkl', {'loop_mode': 1, 'fps': 30, 'frames': [[0.0] * 8, [0.1] * 8]}, 4)
+# The motion fuzzer's character has 3 bodies: root, a hinge, a ball joint (4 dofs).
+save('mimickit_like_p4.pkl', {'loop_mode': 1, 'fps': 30, 'frames': [[0.0] * 10, [0.1] * 10]}, 4)
+save('mimickit_array_p4.pkl', {'loop_mode': 0, 'fps': 30.0, 'frames': np.zeros((2, 10), np.float32)}, 4)
+
+
+def lists(d):
+    return {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in d.items()}
+
+
+misc_json = {'opt:body_constraints': [[], [{'start_frame_idx': 0, 'end_frame_idx': 1,
+                                            'constraint_point': [0.0, 0.0, 1.0]}], []]}
+with open(os.path.join(out, 'ms_like.json'), 'w') as f:
+    json.dump({'misc_data': misc_json, 'motion_data': lists(motion), 'terrain_data': lists(terrain)}, f)
 print('wrote', len(os.listdir(out)), 'files to', out, file=sys.stderr)

@@ -66,6 +66,20 @@ TEST(JsonMotionFile, WrittenJsonHasTheCaseLayout) {
   expect_same_content(motion_file_from_json(ours, test::humanoid(), "ours"), f);
 }
 
+TEST(JsonMotionFile, OpaqueMiscThatJsonCannotHoldIsAnError) {
+  MotionFile f = read_parc_motion_file(test::parc_dir() + "/cases/sfu/input.pkl", test::humanoid());
+  f.misc_extra.set("blob", PickleValue::bytes("\x01\x02"));
+  EXPECT_THROW(json_from_motion_file(f, test::humanoid()), std::invalid_argument);
+  f.misc_extra = PickleValue::dict();
+  f.misc_extra.set("text", PickleValue::string("bad \xff utf-8"));
+  try {
+    json_from_motion_file(f, test::humanoid());
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot be written to JSON"), std::string::npos) << e.what();
+  }
+}
+
 TEST(JsonMotionFile, BodyPointsRoundTrip) {
   const std::string path = test::parc_dir() + "/cases/sfu/body_points.json";
   const BodyPoints points = read_body_points_json(path, &test::humanoid());

@@ -36,6 +36,14 @@ TEST(NumpyArray, RaggedOrNonNumericListsAreErrors) {
   EXPECT_THROW(ndarray_from_value(PickleValue::list({PickleValue::string("a")}), DType::kFloat32, "f"),
                std::invalid_argument);
   EXPECT_THROW(ndarray_from_value(PickleValue::string("a"), DType::kFloat32, "f"), std::invalid_argument);
+  try {
+    ndarray_from_value(row({1, 1e39}), DType::kFloat32, "big");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("big: value"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("at index 1 does not fit in float32"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(ndarray_from_value(row({1, 1e39}), DType::kFloat64, "big"));
 }
 
 TEST(NumpyArray, RequireShapeNamesBothShapes) {

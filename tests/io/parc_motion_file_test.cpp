@@ -314,6 +314,20 @@ TEST(ParcMotionFile, ConstraintOutsideTheMotionIsRejected) {
             std::string::npos) << load_error(s);
 }
 
+TEST(ParcMotionFile, ValuesBeyondFloat32AreRefusedNotWrittenAsInf) {
+  MotionFile f = read_parc_motion_file(test::parc_dir() + "/cases/sfu/input.pkl", humanoid());
+  f.motion.root_pos[2].x() = 1e39;
+  try {
+    parc_sections_from_motion_file(f, humanoid());
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("motion_data.root_pos: value"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("at index 6 does not fit in float32"), std::string::npos) << e.what();
+  }
+  f.array_dtype = DType::kFloat64;  // a float64 file holds it
+  EXPECT_NO_THROW(parc_sections_from_motion_file(f, humanoid()));
+}
+
 TEST(ParcMotionFile, OutputEqualToInputIsRefusedUnlessForced) {
   test::ScratchDir dir;
   const std::string path = dir.file("m.pkl");

@@ -118,7 +118,7 @@ obj = {
   'ints': [0, 1, -1, 255, 256, 65535, 65536, -2**31, 2**31, 2**63 - 1, -2**63],
   'floats': [0.5, -1e300, float('inf'), 1.0 / 3.0],
   'flags': [True, False, None],
-  'text': 'h\u00e9llo \u2603', 'long_text': 'x' * 300, 'raw': bytes(range(256)) * 2,
+  'text': 'h\u00e9llo \u2603', 'surrogate': '\ud800', 'long_text': 'x' * 300, 'raw': bytes(range(256)) * 2,
   'tuples': (1, (2, 3), (), (4,), (5, 6, 7, 8)),
   'shared': [shared, shared],
   'f4': np.arange(6, dtype=np.float32).reshape(2, 3) / 7,
@@ -152,6 +152,7 @@ for proto in (2, 3, 4, 5):
   EXPECT_EQ(v.find("floats")->items()[3].as_number(), 1.0 / 3.0);
   EXPECT_TRUE(std::isinf(v.find("floats")->items()[2].as_number()));
   EXPECT_EQ(v.find("text")->as_string(), "h\xc3\xa9llo \xe2\x98\x83");
+  EXPECT_EQ(v.find("surrogate")->as_string(), "\xed\xa0\x80");
   EXPECT_EQ(v.find("raw")->as_bytes().size(), 512u);
   EXPECT_EQ(v.find("tuples")->items().size(), 5u);
   EXPECT_EQ(v.find("shared")->items()[1].items()[1].as_int(), 2);
@@ -278,6 +279,8 @@ std::vector<Hostile> hostile_corpus() {
   c.push_back({"set", B("\x80\x04\x8f."), "unsupported opcode 0x8f (EMPTY_SET)", 2});
   c.push_back({"persistent_id", B("\x80\x04N" "Q."), "unsupported opcode 0x51 (BINPERSID)", 3});
   c.push_back({"build_on_int", B("\x80\x04K\x01}b."), "BUILD on a int is not supported", 5});
+  c.push_back({"invalid_utf8_str", "\x80\x04" + short_str("ab\x83") + ".", "SHORT_BINUNICODE holds invalid UTF-8", 6});
+  c.push_back({"overlong_utf8_str", "\x80\x04" + short_str("\xc0\xaf") + ".", "holds invalid UTF-8", 4});
   c.push_back({"global_without_newline", B("\x80\x02" "cos\nsyst"), "truncated GLOBAL name: no newline", -1});
   return c;
 }
