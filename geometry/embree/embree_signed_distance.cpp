@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <unordered_map>
 #include <vector>
 
@@ -113,9 +114,23 @@ void EmbreeSignedDistance::query(const Eigen::Vector3d* points, std::size_t coun
                                  double* values, Eigen::Vector3d* gradients) const {
   const TriangleMesh& mesh = mesh_query_->mesh();
   const Normals& n = *normals_;
+  // Consecutive points are usually close (one character's points): the distance to the
+  // previous point's closest triangle is an upper bound that lets Embree cull from the start.
+  // The result does not depend on it (ties go to the lowest triangle index), so batches stay
+  // deterministic.
+  int previous_triangle = -1;
   for (std::size_t i = 0; i < count; ++i) {
     const Eigen::Vector3d& p = points[i];
-    const ClosestPointOnMesh c = mesh_query_->closest_point(p);
+    double bound = std::numeric_limits<double>::infinity();
+    if (previous_triangle >= 0) {
+      const Eigen::Vector3i& t = mesh.triangles[previous_triangle];
+      bound = std::sqrt(closest_point_on_triangle(p, mesh.vertices[t[0]], mesh.vertices[t[1]],
+                                                  mesh.vertices[t[2]])
+                            .squared_distance);
+    }
+    ClosestPointOnMesh c = mesh_query_->closest_point(p, bound);
+    if (c.triangle < 0) c = mesh_query_->closest_point(p);
+    previous_triangle = c.triangle;
     const Eigen::Vector3i& tri = mesh.triangles[c.triangle];
     Eigen::Vector3d feature_normal;
     const Eigen::Vector3d w = p - c.point;

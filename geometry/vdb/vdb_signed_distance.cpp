@@ -85,7 +85,7 @@ VdbSignedDistance::VdbSignedDistance(const TriangleMesh& mesh, const SdfOptions&
     throw std::invalid_argument(where(mesh) + ": SdfOptions.voxel_size must be > 0, got " +
                                 std::to_string(options.voxel_size));
   for (double band : {options.exterior_band, options.interior_band})
-    if (!(band >= 3.0 * options.voxel_size))
+    if (!(band >= 3.0 * options.voxel_size * (1.0 - 1e-9)))
       throw std::invalid_argument(where(mesh) +
                                   ": SdfOptions.exterior_band and interior_band must be at "
                                   "least 3 voxels (" +
@@ -213,11 +213,27 @@ void VdbSignedDistance::query(const Eigen::Vector3d* points, std::size_t count, 
   const Impl& m = *impl_;
   // One unregistered accessor per call: the tree is never modified after construction.
   Accessor acc(m.grid->tree());
+  // Points the grid cannot answer go to the far field in batches (it warm-starts within one).
+  constexpr std::size_t kFarBatch = 256;
+  std::size_t far_index[kFarBatch];
+  Eigen::Vector3d far_points[kFarBatch], far_gradients[kFarBatch];
+  double far_values[kFarBatch];
+  std::size_t far_count = 0;
+  auto flush = [&] {
+    m.far_field->query(far_points, far_count, far_values, gradients ? far_gradients : nullptr);
+    for (std::size_t k = 0; k < far_count; ++k) {
+      values[far_index[k]] = far_values[k];
+      if (gradients) gradients[far_index[k]] = far_gradients[k];
+    }
+    far_count = 0;
+  };
   for (std::size_t i = 0; i < count; ++i) {
     Eigen::Vector3d* g = gradients ? gradients + i : nullptr;
     if (m.sample(acc, points[i], values[i], g)) continue;
     if (m.far_field) {
-      m.far_field->query(points + i, 1, values + i, g);
+      far_index[far_count] = i;
+      far_points[far_count++] = points[i];
+      if (far_count == kFarBatch) flush();
       continue;
     }
     // No far field: the clamped grid (background +-band, gradient fading to zero).
@@ -243,6 +259,7 @@ void VdbSignedDistance::query(const Eigen::Vector3d* points, std::size_t count, 
     values[i] = val;
     if (g) *g = grad * m.inv_voxel;
   }
+  if (far_count > 0) flush();
 }
 
 std::size_t VdbSignedDistance::memory_bytes() const {
