@@ -5,7 +5,7 @@ motionopt_test(motionopt_geometry_embree_tests
   SOURCES ${BACKEND_TEST_DIR}/embree_mesh_query_test.cpp
           ${BACKEND_TEST_DIR}/embree_signed_distance_test.cpp
           ${BACKEND_TEST_DIR}/surface_projection_test.cpp
-  LIBS motionopt_geometry_embree)
+  LIBS motionopt_geometry_embree motionopt_geometry)
 motionopt_test(motionopt_geometry_cgal_tests
   SOURCES ${BACKEND_TEST_DIR}/cgal_signed_distance_test.cpp
   LIBS motionopt_geometry_cgal)

@@ -1,5 +1,7 @@
 #include "geometry/sdf_factory.h"
 
+#include <thread>
+
 #include <gtest/gtest.h>
 
 #include "geometry/heightfield_sdf.h"
@@ -101,6 +103,38 @@ TEST(MakeSignedDistance, RefusesAVdbGridAboveTheMemoryLimit) {
   const std::string what = error_of(box_terrain(), o);
   EXPECT_NE(what.find("GB"), std::string::npos) << what;
   EXPECT_NE(what.find("voxel_size"), std::string::npos) << what;
+}
+
+}  // namespace
+}  // namespace motionopt
+
+namespace motionopt {
+namespace {
+
+// Same bits for any batch split and thread count, for every backend.
+TEST(MakeSignedDistance, EveryBackendIsDeterministicAcrossBatchesAndThreads) {
+  const Terrain stairs = stairs_terrain();
+  const auto points = testing::random_points(Eigen::Vector3d(-0.2, -0.2, -0.3),
+                                             Eigen::Vector3d(1.3, 1.1, 1.5), 3000, 17);
+  for (const std::string name : {"heightfield", "vdb", "mesh-exact", "embree"}) {
+    const auto sdf = make_signed_distance(stairs, backend(name));
+    std::vector<double> whole(points.size()), split(points.size());
+    std::vector<Eigen::Vector3d> gw(points.size()), gs(points.size());
+    sdf->query(points.data(), points.size(), whole.data(), gw.data());
+    std::vector<std::thread> threads;
+    for (int t = 0; t < 3; ++t)
+      threads.emplace_back([&, t] {
+        for (size_t begin = 61 * t; begin < points.size(); begin += 3 * 61) {
+          const size_t n = std::min<size_t>(61, points.size() - begin);
+          sdf->query(points.data() + begin, n, split.data() + begin, gs.data() + begin);
+        }
+      });
+    for (auto& th : threads) th.join();
+    for (size_t i = 0; i < points.size(); ++i) {
+      ASSERT_EQ(whole[i], split[i]) << name << " point " << i;
+      ASSERT_EQ(gw[i], gs[i]) << name << " point " << i;
+    }
+  }
 }
 
 }  // namespace

@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include "geometry/heightfield_mesh.h"
+#include "geometry/heightfield_sdf.h"
+#include "geometry/procedural_terrain.h"
 #include "tests/geometry/backends/backend_test_meshes.h"
 
 namespace motionopt {
@@ -48,6 +51,34 @@ TEST(SurfaceProjector, ConcurrentQueriesAgreeWithSequentialOnes) {
     });
   for (auto& th : threads) th.join();
   for (size_t i = 0; i < points.size(); ++i) EXPECT_EQ(sequential[i], threaded[i]);
+}
+
+}  // namespace
+}  // namespace motionopt
+
+namespace motionopt {
+namespace {
+
+TEST(SurfaceProjector, OnAHeightfieldMeshMatchesTheHeightfield) {
+  const Heightfield hf =
+      boxes_heightfield(HeightfieldGrid{16, 12, 0.2, Eigen::Vector2d(-1.0, 0.5)}, 8, 0.1, 0.8, 4, 3);
+  const SurfaceProjector projector(heightfield_to_mesh(hf, 1.0));
+  const HeightfieldSignedDistance exact(hf);
+  for (int i = 0; i < hf.nx; ++i)
+    for (int j = 0; j < hf.ny; ++j) {
+      // Off the cell centre (centres of neighbours share edges with walls).
+      const Eigen::Vector3d above(hf.min_point.x() + i * hf.dx + 0.03,
+                                  hf.min_point.y() + j * hf.dx - 0.02, 2.0);
+      const auto hit = projector.drop_to_ground(above);
+      ASSERT_TRUE(hit.has_value());
+      EXPECT_NEAR(hit->z(), hf.height(i, j), 1e-12);
+    }
+  for (const Eigen::Vector3d& p : testing::random_points(Eigen::Vector3d(-1.1, 0.4, -0.2),
+                                                         Eigen::Vector3d(2.1, 2.7, 1.5), 500, 8)) {
+    const HeightfieldSdfSample s = exact.sample(p);
+    if (s.value < -0.4) continue;  // the mesh's floor is 1 m below the lowest cell
+    EXPECT_NEAR((projector.closest_point(p) - p).norm(), std::abs(s.value), 1e-12) << p.transpose();
+  }
 }
 
 }  // namespace
