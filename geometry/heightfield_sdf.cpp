@@ -160,7 +160,8 @@ HeightfieldCellRect HeightfieldSignedDistance::cells_overlapping(const Eigen::Ve
 template <bool kInside>
 HeightfieldSdfSample HeightfieldSignedDistance::search(const Eigen::Vector3d& p,
                                                        const HeightfieldCellRect& region, int own_i,
-                                                       int own_j, int hint_cell) const {
+                                                       int own_j, int hint_cell,
+                                                       double max_distance) const {
   const double x = p.x(), y = p.y(), z = p.z();
   const double dx = hf_.dx;
   const int ny = hf_.ny;
@@ -169,8 +170,9 @@ HeightfieldSdfSample HeightfieldSignedDistance::search(const Eigen::Vector3d& p,
                   hf_.heights[static_cast<size_t>(i) * ny + j]};
   };
 
-  double best_d2 = kInf;
-  int best_i = -1, best_j = -1;  // -1: the air beyond the region (inside only) or nothing
+  // Outside, a cap starts the search at its radius: nothing farther can matter.
+  double best_d2 = kInside ? kInf : max_distance * max_distance;
+  int best_i = -1, best_j = -1;  // -1: the air beyond the region (inside), or the cap
   VoidCandidate void_candidate{kInf, 0};
   if (kInside) {
     void_candidate = void_distance(x, y, x0_ + region.i_begin * dx, x0_ + region.i_end * dx,
@@ -318,9 +320,9 @@ HeightfieldSdfSample HeightfieldSignedDistance::search(const Eigen::Vector3d& p,
   if (best_i < 0) {
     if (kInside) {
       finish_void(void_candidate, p, s);
-    } else {  // no terrain at all (cannot happen for a non-empty region)
-      s.value = kInf;
-      s.gradient = Eigen::Vector3d::UnitZ();
+    } else {  // nothing nearer than the cap (infinite only if there were no terrain)
+      s.value = max_distance;
+      s.gradient = Eigen::Vector3d::Zero();
       s.closest = p;
     }
     return s;
@@ -333,6 +335,43 @@ HeightfieldSdfSample HeightfieldSignedDistance::search(const Eigen::Vector3d& p,
 HeightfieldSdfSample HeightfieldSignedDistance::sample_in_region(const Eigen::Vector3d& p,
                                                                  const HeightfieldCellRect& region,
                                                                  int hint_cell) const {
+  return sample_impl(p, region, hint_cell, kInf);
+}
+
+HeightfieldSdfSample HeightfieldSignedDistance::sample_capped(const Eigen::Vector3d& p,
+                                                              double max_distance,
+                                                              int hint_cell) const {
+  return sample_impl(p, full_grid(), hint_cell, max_distance);
+}
+
+void HeightfieldSignedDistance::query_capped(const Eigen::Vector3d* points, std::size_t count,
+                                             double max_distance, double* values,
+                                             Eigen::Vector3d* gradients) const {
+  if (!(max_distance > 0.0)) {
+    throw std::invalid_argument(
+        "HeightfieldSignedDistance::query_capped: max_distance must be "
+        "positive, got " +
+        std::to_string(max_distance));
+  }
+  auto run = [&](std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end; ++k) {
+      const HeightfieldSdfSample s = sample_capped(points[k], max_distance);
+      values[k] = s.value;
+      if (gradients) gradients[k] = s.gradient;
+    }
+  };
+  if (count < 2 * kParallelGrain) {
+    run(0, count);
+    return;
+  }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, kParallelGrain),
+                    [&](const tbb::blocked_range<std::size_t>& r) { run(r.begin(), r.end()); });
+}
+
+HeightfieldSdfSample HeightfieldSignedDistance::sample_impl(const Eigen::Vector3d& p,
+                                                            const HeightfieldCellRect& region,
+                                                            int hint_cell,
+                                                            double max_distance) const {
   if (!p.allFinite()) return not_a_number_sample();
   // Clamped before the cast so that far-away points cannot overflow an int.
   const double fi =
@@ -345,9 +384,9 @@ HeightfieldSdfSample HeightfieldSignedDistance::sample_in_region(const Eigen::Ve
   const bool over_region = own_i >= region.i_begin && own_i < region.i_end &&
                            own_j >= region.j_begin && own_j < region.j_end;
   if (over_region && p.z() <= hf_.height(own_i, own_j)) {
-    return search<true>(p, region, own_i, own_j, hint_cell);
+    return search<true>(p, region, own_i, own_j, hint_cell, max_distance);
   }
-  return search<false>(p, region, own_i, own_j, hint_cell);
+  return search<false>(p, region, own_i, own_j, hint_cell, max_distance);
 }
 
 HeightfieldSdfSample HeightfieldSignedDistance::sample(const Eigen::Vector3d& p,

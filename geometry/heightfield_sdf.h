@@ -58,6 +58,15 @@ class HeightfieldSignedDistance : public SignedDistance {
   void query_with_hints(const Eigen::Vector3d* points, std::size_t count, double* values,
                         Eigen::Vector3d* gradients, int* hint_cells) const;
 
+  // min(phi, max_distance), max_distance > 0: exact below max_distance; at or above it the
+  // value is max_distance with a zero gradient, cell -1 and closest = p. The search never
+  // looks farther than max_distance, so points high above the terrain cost little. For terms
+  // that only see terrain nearby (penetration, contact within a band).
+  HeightfieldSdfSample sample_capped(const Eigen::Vector3d& p, double max_distance,
+                                     int hint_cell = -1) const;
+  void query_capped(const Eigen::Vector3d* points, std::size_t count, double max_distance,
+                    double* values, Eigen::Vector3d* gradients) const;
+
   // PARC's localized variant (motion_terrain_contact_loss_localized): only the cells of
   // `region` are terrain; everything outside it is air. Same exact search, clipped.
   HeightfieldSdfSample sample_in_region(const Eigen::Vector3d& p, const HeightfieldCellRect& region,
@@ -75,9 +84,11 @@ class HeightfieldSignedDistance : public SignedDistance {
     int nx = 0, ny = 0;
     std::vector<double> max_h, min_h;  // per 2^l x 2^l block, index I * ny + J
   };
+  HeightfieldSdfSample sample_impl(const Eigen::Vector3d& p, const HeightfieldCellRect& region,
+                                   int hint_cell, double max_distance) const;
   template <bool kInside>
   HeightfieldSdfSample search(const Eigen::Vector3d& p, const HeightfieldCellRect& region,
-                              int own_i, int own_j, int hint_cell) const;
+                              int own_i, int own_j, int hint_cell, double max_distance) const;
 
   Heightfield hf_;
   double x0_ = 0.0, y0_ = 0.0;  // lower corner of cell (0, 0)

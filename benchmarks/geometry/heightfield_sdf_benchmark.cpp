@@ -100,6 +100,23 @@ void BM_WholeBodyWithHints(benchmark::State& state) {
 }
 BENCHMARK(BM_WholeBodyWithHints);
 
+// Capped at 0.3 m: exact near the terrain, the cap above it.
+void BM_WholeBodyCapped(benchmark::State& state) {
+  const HeightfieldSignedDistance sdf(terrain());
+  const std::vector<Eigen::Vector3d> points = motion_points(sdf, 1.8, false);
+  std::vector<double> values(points.size());
+  std::vector<Eigen::Vector3d> grads(points.size());
+  for (auto _ : state) {
+    for (size_t begin = 0; begin < points.size(); begin += 2048) {
+      const size_t n = std::min<size_t>(2048, points.size() - begin);
+      sdf.query_capped(points.data() + begin, n, 0.3, values.data() + begin, grads.data() + begin);
+    }
+    benchmark::DoNotOptimize(values.data());
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * points.size()));
+}
+BENCHMARK(BM_WholeBodyCapped);
+
 // The reference, on a small patch, for scale.
 void BM_BruteForce64x64(benchmark::State& state) {
   const Heightfield hf =

@@ -207,6 +207,41 @@ TEST(HeightfieldSdf, HintsNeverChangeResults) {
   }
 }
 
+TEST(HeightfieldSdf, CappedIsTheMinimumOfPhiAndTheCap) {
+  HeightfieldGrid grid{60, 50, 0.1, Eigen::Vector2d(0.0, 0.0)};
+  const Heightfield hf = boxes_heightfield(grid, 40, 0.1, 1.5, 8, 61);
+  const HeightfieldSignedDistance sdf(hf);
+  const double cap = 0.3;
+  const std::vector<Vector3d> points = random_points(hf, 4000, 0.5, -1.0, 3.0, 62);
+  int capped = 0, exact = 0;
+  for (const Vector3d& p : points) {
+    const HeightfieldSdfSample ref = heightfield_sdf_brute_force(hf, p);
+    const HeightfieldSdfSample s = sdf.sample_capped(p, cap);
+    if (ref.value < cap - 1e-12) {
+      ASSERT_NEAR(s.value, ref.value, 1e-9) << p.transpose();
+      if (s.cell == ref.cell) {
+        EXPECT_NEAR((s.gradient - ref.gradient).norm(), 0.0, 1e-9);
+      }
+      ++exact;
+    } else if (ref.value > cap + 1e-12) {
+      EXPECT_EQ(s.value, cap);
+      EXPECT_EQ(s.gradient, Vector3d::Zero());
+      EXPECT_EQ(s.cell, -1);
+      ++capped;
+    }
+  }
+  EXPECT_GT(capped, 500);
+  EXPECT_GT(exact, 500);
+  std::vector<double> values(points.size());
+  std::vector<Vector3d> gradients(points.size());
+  sdf.query_capped(points.data(), points.size(), cap, values.data(), gradients.data());
+  for (size_t k = 0; k < points.size(); k += 13) {
+    EXPECT_EQ(values[k], sdf.sample_capped(points[k], cap).value);
+  }
+  EXPECT_THROW(sdf.query_capped(points.data(), 1, 0.0, values.data(), nullptr),
+               std::invalid_argument);
+}
+
 TEST(HeightfieldSdf, ParallelBatchEqualsSerialAndHandlesNaN) {
   HeightfieldGrid grid{64, 64, 0.05, Eigen::Vector2d(0.0, 0.0)};
   const HeightfieldSignedDistance sdf(random_heightfield(grid, 0.0, 0.5, 51));
