@@ -181,6 +181,30 @@ TEST(SdfBackendAccuracy, LPrismMesh) {
   check_mesh(testing::l_prism_mesh(Eigen::Vector3d(-0.3, 0.2, 0.1)), "L prism (concave edge)");
 }
 
+TEST(SdfBackendAccuracy, OverhangLedgeMesh) {
+  StructureOptions s;
+  s.size_x = 3.0;
+  s.size_y = 2.0;
+  s.slab_depth = 0.3;
+  check_mesh(overhang_ledge_mesh(s, 0.8, 0.2), "overhang ledge");
+}
+
+TEST(SdfBackendAccuracy, TunnelMesh) {
+  StructureOptions s;
+  s.size_x = 3.0;
+  s.size_y = 3.0;
+  s.slab_depth = 0.3;
+  check_mesh(tunnel_mesh(s, 1.0, 1.2, 1.6), "tunnel");
+}
+
+TEST(SdfBackendAccuracy, BridgeMesh) {
+  StructureOptions s;
+  s.size_x = 3.0;
+  s.size_y = 2.0;
+  s.slab_depth = 0.3;
+  check_mesh(bridge_mesh(s, 0.8, 0.2, 1.0), "bridge");
+}
+
 TEST(SdfBackendAccuracy, SmoothSphere) {
   check_mesh(testing::icosphere_mesh(Eigen::Vector3d(0.2, 0.1, 0.3), 0.6, 4), "icosphere (5120)");
 }
