@@ -8,5 +8,6 @@ else()
 endif()
 foreach(source ${GEOMETRY_BENCHMARK_SOURCES})
   get_filename_component(name ${source} NAME_WE)
-  motionopt_benchmark(motionopt_${name} SOURCES ${source} LIBS ${GEOMETRY_BENCHMARK_LIBS})
+  motionopt_benchmark(motionopt_${name} SOURCES ${source}
+    LIBS ${GEOMETRY_BENCHMARK_LIBS} nlohmann_json::nlohmann_json)
 endforeach()

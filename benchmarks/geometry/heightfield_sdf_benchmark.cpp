@@ -2,9 +2,13 @@
 // them (frame by frame, the points of one character together).
 #include <benchmark/benchmark.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "geometry/heightfield_sdf.h"
@@ -116,6 +120,50 @@ void BM_WholeBodyCapped(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * points.size()));
 }
 BENCHMARK(BM_WholeBodyCapped);
+
+// PARC's own case: its terrain and the world points of its body samples, frame by frame.
+void BM_ParcCase(benchmark::State& state, const std::string& name) {
+  const std::string dir = std::string(MOTIONOPT_SHARED_DIR) + "/parc/cases/" + name + "/";
+  std::ifstream input(dir + "input.json"), reference(dir + "reference.json"),
+      body_points(dir + "body_points.json");
+  if (!input || !reference || !body_points) {
+    state.SkipWithError("PARC case files not found");
+    return;
+  }
+  const nlohmann::json terrain = nlohmann::json::parse(input)["terrain_data"];
+  Heightfield hf;
+  hf.nx = static_cast<int>(terrain["hf"].size());
+  hf.ny = static_cast<int>(terrain["hf"][0].size());
+  hf.dx = terrain["dx"];
+  hf.min_point = Eigen::Vector2d(terrain["min_point"][0], terrain["min_point"][1]);
+  for (const auto& row : terrain["hf"]) {
+    for (double h : row) hf.heights.push_back(h);
+  }
+  const nlohmann::json fk = nlohmann::json::parse(reference)["fk"];
+  const nlohmann::json local = nlohmann::json::parse(body_points);
+  std::vector<Eigen::Vector3d> points;
+  for (size_t t = 0; t < fk["body_pos"].size(); ++t) {
+    for (size_t b = 0; b < local.size(); ++b) {
+      const auto& q = fk["body_rot"][t][b];
+      const Eigen::Quaterniond rot(q[3], q[0], q[1], q[2]);  // stored x, y, z, w
+      const Eigen::Vector3d pos(fk["body_pos"][t][b][0], fk["body_pos"][t][b][1],
+                                fk["body_pos"][t][b][2]);
+      for (const auto& p : local[b])
+        points.push_back(pos + rot * Eigen::Vector3d(p[0], p[1], p[2]));
+    }
+  }
+  const HeightfieldSignedDistance sdf(hf);
+  std::vector<double> values(points.size());
+  std::vector<Eigen::Vector3d> grads(points.size());
+  for (auto _ : state) {
+    sdf.query(points.data(), points.size(), values.data(), grads.data());
+    benchmark::DoNotOptimize(values.data());
+  }
+  state.counters["points"] = static_cast<double>(points.size());
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * points.size()));
+}
+BENCHMARK_CAPTURE(BM_ParcCase, teaser, std::string("teaser"));
+BENCHMARK_CAPTURE(BM_ParcCase, sfu, std::string("sfu"));
 
 // The reference, on a small patch, for scale.
 void BM_BruteForce64x64(benchmark::State& state) {
