@@ -6,8 +6,18 @@ endif()
 
 find_package(TinyGLTF CONFIG REQUIRED)  # imported targets are per directory
 file(GLOB VIEWER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+# The export/view subcommands are tested through CLI11 with their own sources (the
+# `motionopt` binary is cli's).
+list(FILTER VIEWER_TEST_SOURCES EXCLUDE REGEX "viewer_commands_test\\.cpp$")
 motionopt_test(motionopt_viewer_tests SOURCES ${VIEWER_TEST_SOURCES}
   LIBS motionopt_export TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
+if(TARGET motionopt_app)
+  set(CLI_DIR ${PROJECT_SOURCE_DIR}/experiments/cli)
+  motionopt_test(motionopt_viewer_commands_tests
+    SOURCES viewer_commands_test.cpp ${CLI_DIR}/export_command.cpp ${CLI_DIR}/view_command.cpp
+            ${CLI_DIR}/viewer_inputs.cpp
+    LIBS motionopt_app motionopt_export CLI11::CLI11 TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
+endif()
 
 # The page in a real browser: headless Chromium driven by playwright-core (npm, installed by
 # experiments/viewer/build.sh). Registered only when everything it needs is there.
