@@ -9,7 +9,7 @@
 #include <sstream>
 #include <thread>
 
-#include "experiments/app/text_file.h"
+#include "io/atomic_file.h"
 
 namespace motionopt {
 namespace fs = std::filesystem;
@@ -132,7 +132,7 @@ BatchResult run_batch(const BatchPlan& plan, const ClipRunner& runner,
         nlohmann::json failed = {{"input", task.entry.file},
                                  {"error", outcome.error},
                                  {"seconds", outcome.seconds}};
-        write_text_file_atomically(task.failed_path, failed.dump(2) + "\n");
+        write_file_atomically(task.failed_path, failed.dump(2) + "\n");
       } else {
         fs::remove(task.failed_path, ec);
       }
@@ -190,7 +190,7 @@ nlohmann::json collect_batch_summary(const BatchPlan& plan) {
 }
 
 void write_batch_summary(const BatchPlan& plan, const std::string& path) {
-  write_text_file_atomically(path, collect_batch_summary(plan).dump(2) + "\n");
+  write_file_atomically(path, collect_batch_summary(plan).dump(2) + "\n");
 }
 
 }  // namespace motionopt

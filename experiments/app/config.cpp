@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "experiments/app/nearest_key.h"
+#include "experiments/app/text_file.h"
 #include "experiments/app/usage_error.h"
 
 namespace motionopt {
@@ -251,6 +252,8 @@ void read_map(const YAML::Node& map, const std::string& prefix, const std::strin
 }
 
 void check_all(const Config& config) {
+  const std::string weights_problem = config.weights.invalid_reason();
+  if (!weights_problem.empty()) throw UsageError(config.source + ": " + weights_problem);
   for (const Field& f : fields()) {
     if (!f.check) continue;
     const std::string problem = f.check(config);
@@ -285,11 +288,7 @@ Config load_config_from_string(const std::string& yaml, const std::string& sourc
 }
 
 Config load_config(const std::string& path) {
-  require_readable_file(path, "config");
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return load_config_from_string(text.str(), path);
+  return load_config_from_string(read_text_file(path, "config"), path);
 }
 
 void apply_config_override(const std::string& assignment, Config& config) {

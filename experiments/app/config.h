@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "geometry/primitive_sampling.h"
+#include "optim/loss_weights.h"
 
 namespace motionopt {
 
@@ -23,19 +24,6 @@ struct TerrainConfig {
   std::string cache_dir;            // where .vdb grids are cached; empty: no cache
 };
 
-struct LossWeightsConfig {
-  double w_root_pos = 1.0;
-  double w_root_rot = 10.0;
-  double w_joint_rot = 1.0;
-  double w_smoothness = 10.0;
-  double w_penetration = 100.0;
-  double w_contact = 100.0;
-  double w_sliding = 1000.0;
-  double w_body_constraints = 500.0;
-  double w_jerk = 1.0;
-  double max_jerk = 1000.0;
-};
-
 struct Config {
   // PARC's keys.
   std::string motions_yaml_path;    // a manifest or one motion file
@@ -43,7 +31,7 @@ struct Config {
   std::string output_folder_path;
   int num_iters = 1000;
   double step_size = 0.001;
-  LossWeightsConfig weights;
+  LossWeights weights;  // w_* and max_jerk, PARC's keys at the top level
   bool use_wandb = false;           // accepted; we never log to wandb (noted)
   int frame_stride = 1;
   bool auto_compute_body_constraints = false;

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "experiments/app/text_file.h"
 #include "experiments/app/usage_error.h"
 
 namespace motionopt {
@@ -87,13 +88,10 @@ bool parse_int(const std::string& text, int& value) {
 }  // namespace
 
 std::vector<ManifestEntry> read_manifest(const std::string& path) {
-  require_readable_file(path, "manifest");
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
+  const std::string text = read_text_file(path, "manifest");
   YAML::Node root;
   try {
-    root = YAML::Load(text.str());
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw UsageError(path + ":" + std::to_string(e.mark.line + 1) + ": bad YAML: " + e.msg);
   }
@@ -105,7 +103,7 @@ std::vector<ManifestEntry> read_manifest(const std::string& path) {
   } else if (root.IsSequence()) {
     entries = read_list(root, path);
   } else {
-    entries = read_plain_lines(text.str(), path);
+    entries = read_plain_lines(text, path);
   }
   if (entries.empty()) throw UsageError(path + ": the manifest lists no motions");
   return entries;

@@ -1,11 +1,164 @@
+// motionopt batch --manifest M.yaml --config CFG --out-dir DIR [--jobs K] [--shard I/N]
+//                 [--force] [--set k=v]
+// Each clip runs as its own `motionopt optimize` process, so a clip that crashes is recorded
+// as failed and the others go on. Exit code 0 when every clip of the shard is done, else 1.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "experiments/app/batch.h"
 #include "experiments/app/usage_error.h"
 #include "experiments/cli/commands.h"
+#include "experiments/cli/config_request.h"
+
+extern char** environ;
 
 namespace motionopt {
+namespace {
+
+std::string self_executable() {
+  char buffer[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", buffer, sizeof(buffer) - 1);
+  if (n <= 0) throw std::runtime_error("batch: cannot find the motionopt executable");
+  return std::string(buffer, n);
+}
+
+std::string last_line_of(const std::string& path) {
+  std::ifstream in(path);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (line.find_first_not_of(" \t\r") != std::string::npos) last = line;
+  return last;
+}
+
+// Runs argv with stdout and stderr into log_path; returns the exit status (128 + signal).
+int run_process(const std::vector<std::string>& args, const std::string& log_path) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  posix_spawn_file_actions_addclose(&actions, STDIN_FILENO);
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) throw std::runtime_error("batch: cannot start " + args[0]);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return 1;
+}
+
+std::string format_duration(double seconds) {
+  if (seconds < 0) return "--:--";
+  const int s = static_cast<int>(seconds + 0.5);
+  std::ostringstream out;
+  out << s / 60 << ":" << std::setw(2) << std::setfill('0') << s % 60;
+  return out.str();
+}
+
+}  // namespace
 
 void add_batch_command(CLI::App& app) {
-  CLI::App* command = app.add_subcommand("batch", "(not yet wired)");
-  command->callback([]() { throw std::runtime_error("batch: not yet available"); });
+  struct Flags {
+    ConfigOptions config;
+    std::string manifest, out_dir, shard, extension = ".pkl";
+    int jobs = 1;
+    bool force = false;
+  };
+  auto flags = std::make_shared<Flags>();
+  CLI::App* command = app.add_subcommand(
+      "batch",
+      "Optimize every clip of a manifest (PARC/MimicKit motions: [{file, weight}] or a list of "
+      "paths), in parallel, resumable, shardable; writes batch_summary.json");
+  command->add_option("--manifest", flags->manifest, "Manifest YAML")->required()->check(CLI::ExistingFile);
+  add_config_options(*command, flags->config, /*required=*/true);
+  command->add_option("--out-dir,-o", flags->out_dir, "Output folder")->required();
+  command->add_option("--jobs,-j", flags->jobs, "Clips run at once")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  command->add_option("--shard", flags->shard,
+                      "I/N: run only the I-th of N contiguous slices (MimicKit's split); default "
+                      "from SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT");
+  command->add_option("--ext", flags->extension, "Output extension (.pkl or .json)")
+      ->check(CLI::IsMember({".pkl", ".json"}))
+      ->capture_default_str();
+  command->add_flag("--force", flags->force, "Rerun clips whose output exists");
+  command->callback([flags]() {
+    // Load once here so a bad config fails the batch up front, not every clip.
+    const Config config = load_config_with_overrides(flags->config);
+    const ShardSpec shard =
+        flags->shard.empty() ? shard_from_environment() : parse_shard(flags->shard);
+    const BatchPlan plan =
+        plan_batch(read_manifest(flags->manifest), flags->out_dir, shard, flags->extension);
+    const std::string exe = self_executable();
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    const int threads_per_clip =
+        config.threads > 0 ? config.threads
+                           : std::max(1, static_cast<int>(cores) / std::max(1, flags->jobs));
+
+    const ClipRunner runner = [&](const ClipTask& task) {
+      std::vector<std::string> args = {exe, "optimize", "--quiet", "--config",
+                                       flags->config.config_path, "--motion", task.entry.file,
+                                       "--out", task.output_path, "--summary", task.summary_path};
+      for (const std::string& s : flags->config.overrides) args.insert(args.end(), {"--set", s});
+      args.insert(args.end(), {"--set", "threads=" + std::to_string(threads_per_clip)});
+      const int status = run_process(args, task.log_path);
+      ClipOutcome outcome;
+      outcome.status = status == 0 ? ClipStatus::kOptimized : ClipStatus::kFailed;
+      if (status != 0) {
+        outcome.error = last_line_of(task.log_path);
+        if (outcome.error.empty())
+          outcome.error = "optimize exited with status " + std::to_string(status);
+      }
+      return outcome;
+    };
+
+    const bool terminal = ::isatty(STDERR_FILENO);
+    const int count = plan.shard.end - plan.shard.begin;
+    std::cerr << "motionopt batch: shard " << shard.index << "/" << shard.count << ": clips "
+              << plan.shard.begin << ".." << plan.shard.end << " of " << plan.all.size() << ", "
+              << flags->jobs << " at once, " << threads_per_clip << " thread(s) each\n";
+    BatchRunOptions options;
+    options.jobs = flags->jobs;
+    options.force = flags->force;
+    options.on_clip = [&](const ClipTask& task, const ClipOutcome& outcome,
+                          const BatchProgress& progress) {
+      if (terminal) std::cerr << "\r\033[K";
+      std::cerr << "[" << (count - progress.left) << "/" << count << "] " << task.entry.file
+                << ": " << clip_status_name(outcome.status);
+      if (outcome.status == ClipStatus::kOptimized)
+        std::cerr << " in " << std::fixed << std::setprecision(1) << outcome.seconds << " s";
+      if (outcome.status == ClipStatus::kFailed) std::cerr << ": " << outcome.error;
+      std::cerr << "\n";
+      if (terminal)
+        std::cerr << "done " << progress.done + progress.skipped << ", failed " << progress.failed
+                  << ", left " << progress.left << ", ETA "
+                  << format_duration(progress.eta_seconds) << std::flush;
+    };
+    const BatchResult result = run_batch(plan, runner, options);
+    if (terminal) std::cerr << "\r\033[K";
+    const std::string summary_path = flags->out_dir + "/batch_summary.json";
+    write_batch_summary(plan, summary_path);
+    std::cerr << "motionopt batch: " << result.optimized << " optimized, " << result.skipped
+              << " skipped (done before), " << result.failed << " failed in " << std::fixed
+              << std::setprecision(1) << result.seconds << " s; summary: " << summary_path
+              << "\n";
+    if (result.failed > 0) throw ExitStatus(kFailureExitCode);
+  });
 }
 
 }  // namespace motionopt

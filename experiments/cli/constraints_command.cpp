@@ -1,11 +1,50 @@
+// motionopt constraints --char C --motion M [--terrain T] --out BC.json: PARC's approximate
+// body constraints from the motion's contact labels.
+#include "experiments/app/character_input.h"
+#include "experiments/app/clip_input.h"
+#include "experiments/app/terrain_input.h"
 #include "experiments/app/usage_error.h"
 #include "experiments/cli/commands.h"
+#include "io/json_motion_file.h"
+#include "optim/approx_body_constraints.h"
 
 namespace motionopt {
 
 void add_constraints_command(CLI::App& app) {
-  CLI::App* command = app.add_subcommand("constraints", "(not yet wired)");
-  command->callback([]() { throw std::runtime_error("constraints: not yet available"); });
+  struct Flags {
+    std::string char_path, motion_path, terrain_path, out_path;
+  };
+  auto flags = std::make_shared<Flags>();
+  CLI::App* command = app.add_subcommand(
+      "constraints",
+      "Approximate body constraints (hands and feet in contact, projected onto the terrain) "
+      "as JSON: a list per body of {start_frame, end_frame, point}");
+  command->add_option("--char", flags->char_path, "Character MJCF")->required()->check(CLI::ExistingFile);
+  command->add_option("--motion,-m", flags->motion_path, "Motion with contact labels")
+      ->required()
+      ->check(CLI::ExistingFile);
+  command->add_option("--terrain,-t", flags->terrain_path, "Terrain; else the motion's own")
+      ->check(CLI::ExistingFile);
+  command->add_option("--out,-o", flags->out_path, "Output JSON")->required();
+  command->callback([flags]() {
+    const Model model = load_character_model(flags->char_path);
+    const MotionFile motion = load_motion(flags->motion_path, model);
+    Terrain terrain;
+    if (!flags->terrain_path.empty()) {
+      terrain = load_terrain_file(flags->terrain_path);
+    } else if (motion.terrain) {
+      terrain = terrain_from_heightfield(*motion.terrain, flags->motion_path);
+    } else {
+      throw UsageError("terrain: " + flags->motion_path + " holds no terrain_data; give --terrain");
+    }
+    if (motion.motion.contacts.empty())
+      throw UsageError("motion: " + flags->motion_path + " has no contact labels");
+    WriteOptions options;
+    options.inputs = {flags->char_path, flags->motion_path, flags->terrain_path};
+    write_body_constraints_json(flags->out_path,
+                                compute_approx_body_constraints(motion.motion, model, terrain),
+                                options);
+  });
 }
 
 }  // namespace motionopt

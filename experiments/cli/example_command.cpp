@@ -1,11 +1,29 @@
-#include "experiments/app/usage_error.h"
+// motionopt example --out-dir DIR [--seed N]: writes the bundled example (our own data).
+#include <iostream>
+
+#include "experiments/app/example_generator.h"
 #include "experiments/cli/commands.h"
 
 namespace motionopt {
 
 void add_example_command(CLI::App& app) {
-  CLI::App* command = app.add_subcommand("example", "(not yet wired)");
-  command->callback([]() { throw std::runtime_error("example: not yet available"); });
+  struct Options {
+    std::string out_dir = "example/generated";
+    std::uint64_t seed = 1;
+  };
+  auto options = std::make_shared<Options>();
+  CLI::App* command = app.add_subcommand(
+      "example",
+      "Write the bundled example: character, a perturbed walk onto stairs and under an "
+      "overhang, its heightfield and mesh terrains, configs and a batch manifest");
+  command->add_option("--out-dir,-o", options->out_dir, "Folder to write into")
+      ->capture_default_str();
+  command->add_option("--seed", options->seed, "Seed of the perturbation (same seed, same files)")
+      ->capture_default_str();
+  command->callback([options]() {
+    const ExampleOutputs out = generate_example(options->out_dir, options->seed);
+    for (const std::string& f : out.files) std::cout << f << "\n";
+  });
 }
 
 }  // namespace motionopt

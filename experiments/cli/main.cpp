@@ -5,6 +5,8 @@
 #include "experiments/app/nearest_key.h"
 #include "experiments/app/usage_error.h"
 #include "experiments/cli/commands.h"
+#include "experiments/cli/config_request.h"
+#include "experiments/cli/viewer_commands.h"
 
 namespace motionopt {
 
@@ -17,6 +19,13 @@ void add_config_options(CLI::App& command, ConfigOptions& options, bool required
                      "Override a config key, e.g. --set num_iters=50 --set terrain.backend=vdb")
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);
+}
+
+Config load_config_with_overrides(const ConfigOptions& options) {
+  Config config = options.config_path.empty() ? Config() : load_config(options.config_path);
+  for (const std::string& assignment : options.overrides) apply_config_override(assignment, config);
+  for (const std::string& note : config.notes) std::cerr << "motionopt: note: " << note << "\n";
+  return config;
 }
 
 }  // namespace motionopt
@@ -66,6 +75,8 @@ int main(int argc, char** argv) {
   motionopt::add_convert_command(app);
   motionopt::add_batch_command(app);
   motionopt::add_example_command(app);
+  motionopt::add_export_command(app);
+  motionopt::add_view_command(app);
 
   if (reject_unknown_command(app, argc, argv)) return motionopt::kUsageExitCode;
   try {

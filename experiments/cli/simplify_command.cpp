@@ -1,11 +1,16 @@
-#include "experiments/app/usage_error.h"
-#include "experiments/cli/commands.h"
+// motionopt simplify --config CFG [--motion M] [--char C] [--out O] [--summary S.json]
+#include "experiments/cli/optimize_flags.h"
 
 namespace motionopt {
 
 void add_simplify_command(CLI::App& app) {
-  CLI::App* command = app.add_subcommand("simplify", "(not yet wired)");
-  command->callback([]() { throw std::runtime_error("simplify: not yet available"); });
+  auto flags = std::make_shared<OptimizeFlags>();
+  CLI::App* command = app.add_subcommand(
+      "simplify",
+      "Simplified optimization: stay close to the input, remove jerk; no terrain "
+      "(PARC's simplified_motion_optimization)");
+  add_optimize_flags(*command, *flags, true);
+  command->callback([flags]() { run_optimize_command(*flags, true); });
 }
 
 }  // namespace motionopt

@@ -1,0 +1,194 @@
+#include "experiments/app/optimize_job.h"
+
+#include <tbb/global_control.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+
+#include "experiments/app/character_input.h"
+#include "experiments/app/clip_input.h"
+#include "experiments/app/terrain_input.h"
+#include "experiments/app/usage_error.h"
+#include "io/atomic_file.h"
+#include "optim/motion_optimization.h"
+
+namespace motionopt {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<LossType> reported_terms(bool simplified) {
+  if (simplified)
+    return {LossType::kRootPos, LossType::kRootRot, LossType::kJointRot, LossType::kJerkSimple};
+  return {LossType::kRootPos,     LossType::kRootRot,  LossType::kJointRot,
+          LossType::kSmoothness,  LossType::kPenetration, LossType::kContact,
+          LossType::kSliding,     LossType::kBodyConstraint, LossType::kJerk};
+}
+
+std::string required_path(const std::string& flag_value, const std::string& config_value,
+                          const Config& config, const char* what, const char* flag,
+                          const char* key) {
+  if (!flag_value.empty()) return flag_value;
+  if (!config_value.empty()) return resolve_input_path(config_value, config);
+  throw UsageError(std::string(what) + ": none given (use " + flag + " or the config key " + key +
+                   ")");
+}
+
+MotionFileFormat output_format(const std::string& path, OutputFormat format) {
+  if (format == OutputFormat::kMimicKit) return MotionFileFormat::kMimicKit;
+  const std::string ext = fs::path(path).extension().string();
+  if (ext == ".json") return MotionFileFormat::kJson;
+  if (ext == ".pkl") return MotionFileFormat::kParcMs;
+  throw UsageError("--out " + path + ": unknown extension (expected .pkl or .json, or give "
+                   "--format mimickit)");
+}
+
+}  // namespace
+
+nlohmann::json losses_to_json(const LossValues& losses, const std::vector<LossType>& terms) {
+  nlohmann::json out = nlohmann::json::object();
+  for (LossType t : terms) out[loss_type_name(t)] = losses[t];
+  out[loss_type_name(LossType::kTotal)] = losses.total();
+  return out;
+}
+
+OptimizeReport run_optimize(const OptimizeRequest& request) {
+  const Config& config = request.config;
+  OptimizeReport report;
+  report.char_path = required_path(request.char_path, config.char_model, config, "character",
+                                   "--char", "char_model");
+  report.motion_path = required_path(request.motion_path, config.motions_yaml_path, config,
+                                     "motion", "--motion", "motions_yaml_path");
+  report.out_path = request.out_path;
+  if (report.out_path.empty()) {
+    if (config.output_folder_path.empty())
+      throw UsageError("output: none given (use --out or the config key output_folder_path)");
+    report.out_path = (fs::path(config.output_folder_path) /
+                       (fs::path(report.motion_path).stem().string() + "_opt.pkl"))
+                          .string();
+  }
+  const MotionFileFormat format = output_format(report.out_path, request.format);
+  refuse_overwriting_input(report.out_path, {report.motion_path, report.char_path}, false);
+
+  std::unique_ptr<tbb::global_control> thread_limit;
+  if (config.threads > 0)
+    thread_limit = std::make_unique<tbb::global_control>(
+        tbb::global_control::max_allowed_parallelism, config.threads);
+  report.threads = static_cast<int>(
+      tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+
+  const Model model = load_character_model(report.char_path);
+  MotionFile input = load_motion(report.motion_path, model);
+  const BodyPoints body_points = character_body_points(model, config);
+
+  // Terrain: --terrain, then terrain.file, then the motion file's own heightfield.
+  std::string terrain_path = request.terrain_path;
+  if (terrain_path.empty() && !config.terrain.file.empty())
+    terrain_path = resolve_input_path(config.terrain.file, config);
+  Terrain terrain;
+  TerrainSdf sdf;
+  if (!request.simplified) {
+    if (!terrain_path.empty()) {
+      terrain = load_terrain_file(terrain_path);
+    } else if (input.terrain) {
+      terrain = terrain_from_heightfield(*input.terrain, report.motion_path + " (terrain_data)");
+    } else {
+      throw UsageError("terrain: " + report.motion_path +
+                       " holds no terrain_data; give --terrain or terrain.file");
+    }
+    sdf = make_terrain_sdf(terrain, config.terrain);
+    report.terrain_source = terrain.source;
+    report.backend = sdf.backend;
+  } else {
+    report.backend = "none";
+  }
+
+  ConstraintSource constraint_source = ConstraintSource::kNone;
+  BodyConstraints constraints;
+  if (!request.simplified)
+    constraints = choose_body_constraints(config, request.constraints_path, input, model,
+                                          terrain, &constraint_source);
+  report.constraints_source = constraint_source_name(constraint_source);
+  MotionFrames source = input.motion;
+  apply_frame_stride(config.frame_stride, source, constraints);
+  report.frame_stride = config.frame_stride;
+  for (const auto& body : constraints) report.num_constraints += static_cast<int>(body.size());
+  report.frames = source.num_frames();
+
+  OptimizationOptions options;
+  options.num_iters = config.num_iters;
+  options.step_size = config.step_size;
+  options.weights = config.weights;
+  options.exp_name = config.exp_name.empty() ? fs::path(report.motion_path).stem().string()
+                                             : config.exp_name;
+  options.use_wandb = config.use_wandb;
+  options.log_file = config.log_file;
+  options.print_progress = request.progress;
+  report.terms = reported_terms(request.simplified);
+
+  OptimizationReport result;
+  const auto start = std::chrono::steady_clock::now();
+  const MotionFrames optimized =
+      request.simplified
+          ? simplified_motion_optimization(source, model, options, &result)
+          : motion_contact_optimization(source, body_points, *sdf.sdf, model, options,
+                                        constraints, &result);
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report.iterations = result.adam.iterations;
+  report.seconds_per_iter = report.iterations > 0 ? report.seconds / report.iterations : 0.0;
+  report.before = result.initial_losses;
+  report.after = result.final_losses;
+  report.error = result.error;
+  report.points_per_frame = 0;
+  for (const auto& body : body_points) report.points_per_frame += static_cast<int>(body.size());
+  if (!request.simplified) {
+    report.metrics_before = contact_metrics(model, source, body_points, *sdf.sdf);
+    report.metrics_after = contact_metrics(model, optimized, body_points, *sdf.sdf);
+  }
+
+  MotionFile output = input;
+  output.motion = optimized;
+  output.motion.fps = config.frame_stride > 1
+                          ? std::floor(input.motion.fps / config.frame_stride)  // PARC: fps // s
+                          : input.motion.fps;
+  output.body_constraints = constraints;
+  output.has_body_constraints = !constraints.empty();
+  output.exact_frames.reset();
+  WriteOptions write_options;
+  write_options.inputs = {report.motion_path, report.char_path};
+  if (!terrain_path.empty()) write_options.inputs.push_back(terrain_path);
+  write_motion_file(report.out_path, output, model, format, write_options);
+
+  if (!request.summary_path.empty())
+    write_file_atomically(request.summary_path, to_json(report).dump(2) + "\n");
+  return report;
+}
+
+nlohmann::json to_json(const OptimizeReport& r) {
+  nlohmann::json j = {{"motion", r.motion_path},
+                      {"character", r.char_path},
+                      {"output", r.out_path},
+                      {"terrain", r.terrain_source},
+                      {"before", losses_to_json(r.before, r.terms)},
+                      {"after", losses_to_json(r.after, r.terms)},
+                      {"iterations", r.iterations},
+                      {"seconds", r.seconds},
+                      {"seconds_per_iter", r.seconds_per_iter},
+                      {"backend", r.backend},
+                      {"threads", r.threads},
+                      {"frames", r.frames},
+                      {"points_per_frame", r.points_per_frame},
+                      {"frame_stride", r.frame_stride},
+                      {"body_constraints", {{"source", r.constraints_source},
+                                            {"count", r.num_constraints}}}};
+  if (r.backend != "none") {
+    j["metrics_before"] = to_json(r.metrics_before);
+    j["metrics_after"] = to_json(r.metrics_after);
+  }
+  if (!r.error.empty()) j["error"] = r.error;
+  return j;
+}
+
+}  // namespace motionopt

@@ -1,0 +1,55 @@
+// `motionopt optimize` and `motionopt simplify` as a library call: load the character,
+// motion, terrain and constraints the config and flags name, run the optimizer, write the
+// result and its summary.
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "experiments/app/config.h"
+#include "experiments/app/motion_metrics.h"
+#include "optim/loss_type.h"
+
+namespace motionopt {
+
+enum class OutputFormat { kByExtension, kMimicKit };
+
+struct OptimizeRequest {
+  Config config;
+  std::string motion_path;       // else config.motions_yaml_path
+  std::string char_path;         // else config.char_model
+  std::string terrain_path;      // else config.terrain.file, else the motion's terrain_data
+  std::string constraints_path;  // --constraints
+  std::string out_path;          // else <output_folder_path>/<stem>_opt.pkl
+  std::string summary_path;      // empty: none
+  OutputFormat format = OutputFormat::kByExtension;
+  bool simplified = false;       // simplified optimization (terms 1-3 + JERK_SIMPLE)
+  bool progress = true;          // progress line on a terminal, log lines otherwise
+};
+
+struct OptimizeReport {
+  std::string motion_path, char_path, terrain_source, out_path;
+  LossValues before, after;
+  std::vector<LossType> terms;  // the terms the problem computes, in LossType order
+  ContactMetrics metrics_before, metrics_after;  // not for simplified runs
+  int iterations = 0;
+  double seconds = 0.0, seconds_per_iter = 0.0;
+  std::string backend;           // SDF backend ("none" for simplified)
+  int threads = 0;
+  int frames = 0, points_per_frame = 0, frame_stride = 1;
+  std::string constraints_source;
+  int num_constraints = 0;
+  std::string error;             // a numerical failure (the result is the last finite iterate)
+};
+
+// Throws UsageError for what the user must fix; std::runtime_error for failures.
+OptimizeReport run_optimize(const OptimizeRequest& request);
+
+// {"before": {"ROOT_POS_LOSS": ..., "TOTAL": ...}, "after": {...}, "iterations", "seconds",
+//  "seconds_per_iter", "backend", "threads", "metrics_before", "metrics_after", ...}
+nlohmann::json to_json(const OptimizeReport& report);
+// Every listed term plus TOTAL, by PARC's names.
+nlohmann::json losses_to_json(const LossValues& losses, const std::vector<LossType>& terms);
+
+}  // namespace motionopt

@@ -1,0 +1,32 @@
+// --terrain everywhere: a PARC ms pickle or JSON motion file (its terrain_data heightfield),
+// a triangle mesh (.obj .ply .stl .off) or a cached .vdb grid; and the SDF backend for it.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "experiments/app/config.h"
+#include "geometry/signed_distance.h"
+#include "geometry/terrain.h"
+
+namespace motionopt {
+
+// Depth of the floor under a heightfield's blocky mesh (the SDF columns are unbounded).
+inline constexpr double kHeightfieldMeshFloorDepth = 1.0;
+
+// A heightfield terrain with its closed blocky mesh.
+Terrain terrain_from_heightfield(const Heightfield& heightfield, const std::string& source);
+
+// Throws UsageError for a missing file or an unknown extension, std::runtime_error for a
+// file that cannot be parsed or holds no terrain.
+Terrain load_terrain_file(const std::string& path);
+
+struct TerrainSdf {
+  std::unique_ptr<SignedDistance> sdf;
+  std::string backend;  // the backend actually used ("auto" resolved)
+};
+// "auto": the exact heightfield SDF for heightfields, vdb for meshes.
+TerrainSdf make_terrain_sdf(const Terrain& terrain, const TerrainConfig& config);
+
+}  // namespace motionopt
