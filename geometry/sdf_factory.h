@@ -12,8 +12,10 @@ namespace motionopt {
 struct SdfOptions {
   std::string backend = "heightfield";  // "heightfield", "vdb", "mesh-exact", "embree"
   double voxel_size = 0.02;             // vdb: metres
-  double exterior_band = 1.0;           // vdb: metres of exact-ish distance above the surface
-  double interior_band = 0.3;           // vdb: metres below the surface
+  // vdb: grid band (metres) above / below the surface; beyond it (less a voxel) an exact far
+  // field answers, so thin bands (0.1 m) suffice and keep the grid small.
+  double exterior_band = 1.0;
+  double interior_band = 0.3;
   std::string cache_dir;                // vdb: where .vdb grids are cached; empty: no cache
   // Mesh backends on a heightfield terrain without a mesh: floor of heightfield_to_mesh,
   // this far below the lowest cell (the heightfield's columns are unbounded below).

@@ -130,6 +130,11 @@ void EmbreeSignedDistance::query(const Eigen::Vector3d* points, std::size_t coun
     }
     ClosestPointOnMesh c = mesh_query_->closest_point(p, bound);
     if (c.triangle < 0) c = mesh_query_->closest_point(p);
+    if (c.triangle < 0) {  // only when Embree dropped every triangle as degenerate
+      values[i] = std::numeric_limits<double>::infinity();
+      if (gradients) gradients[i].setZero();
+      continue;
+    }
     previous_triangle = c.triangle;
     const Eigen::Vector3i& tri = mesh.triangles[c.triangle];
     Eigen::Vector3d feature_normal;

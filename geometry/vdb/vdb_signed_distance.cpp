@@ -50,6 +50,7 @@ std::uint64_t grid_key(const TriangleMesh& mesh, const SdfOptions& o) {
   f.value(o.exterior_band);
   f.value(o.interior_band);
   f.value(kMeshToVolumeFlags);
+  f.value(static_cast<std::uint32_t>(OPENVDB_LIBRARY_VERSION_NUMBER));
   f.value(mesh.vertices.size());
   f.value(mesh.triangles.size());
   for (const Eigen::Vector3d& v : mesh.vertices) f.bytes(v.data(), 3 * sizeof(double));
