@@ -48,7 +48,8 @@ add_dependencies(motionopt_viewer_fixture motionopt_viewer_bundle)
 set(VIEWER_TEST_PAGE ${CMAKE_CURRENT_BINARY_DIR}/viewer_browser_test.html)
 set(VIEWER_TEST_EXPECTED ${CMAKE_CURRENT_BINARY_DIR}/viewer_browser_test.expected.json)
 add_test(NAME viewer_page_fixture
-  COMMAND motionopt_viewer_fixture ${VIEWER_TEST_PAGE} ${VIEWER_TEST_EXPECTED})
+  COMMAND motionopt_viewer_fixture ${VIEWER_TEST_PAGE} ${VIEWER_TEST_EXPECTED}
+          ${CMAKE_CURRENT_BINARY_DIR}/viewer_fixture.glb)
 set_tests_properties(viewer_page_fixture PROPERTIES FIXTURES_SETUP viewer_page LABELS browser
   ENVIRONMENT "MOTIONOPT_VIEWER_BUNDLE=${CMAKE_BINARY_DIR}/experiments/viewer/viewer.bundle.js")
 add_test(NAME viewer_browser_test
@@ -57,3 +58,11 @@ add_test(NAME viewer_browser_test
 set_tests_properties(viewer_browser_test PROPERTIES FIXTURES_REQUIRED viewer_page
   LABELS browser TIMEOUT 300
   ENVIRONMENT "MOTIONOPT_VIEWER_DIR=${VIEWER_DIR};CHROMIUM=${MOTIONOPT_CHROMIUM}")
+
+if(EXISTS ${VIEWER_DIR}/node_modules/gltf-validator/package.json)
+  add_test(NAME gltf_validator_test
+    COMMAND ${MOTIONOPT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/gltf_validator_test.mjs
+            ${CMAKE_CURRENT_BINARY_DIR}/viewer_fixture.glb)
+  set_tests_properties(gltf_validator_test PROPERTIES FIXTURES_REQUIRED viewer_page
+    LABELS browser TIMEOUT 120 ENVIRONMENT "MOTIONOPT_VIEWER_DIR=${VIEWER_DIR}")
+endif()

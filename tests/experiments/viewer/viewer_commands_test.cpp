@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 
+#include "experiments/app/example_generator.h"
 #include "experiments/app/usage_error.h"
 
 namespace motionopt {
@@ -113,6 +114,34 @@ TEST_F(ViewerCommandsTest, ViewSaysHowToBuildAMissingBundle) {
     EXPECT_NE(std::string(e.what()).find("build.sh"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(std::filesystem::exists(dir_ + "/nothing.html"));
+}
+
+// The bundled example: a character with a mesh geom (the head), the walk on its stairs
+// heightfield beside the clean walk, and the overhang mesh terrain.
+TEST_F(ViewerCommandsTest, ExportsAndViewsTheBundledExample) {
+  const ExampleOutputs example = generate_example(dir_ + "/example", 1);
+  const std::string args = " --char " + example.character + " --motion " + example.motion +
+                           " --compare " + example.clean_motion;
+  const std::string glb = dir_ + "/example.glb";
+  run("export" + args + " --terrain " + example.mesh_terrain + " --out " + glb);
+  tinygltf::TinyGLTF loader;
+  tinygltf::Model gltf;
+  std::string error, warning;
+  ASSERT_TRUE(loader.LoadBinaryFromFile(&gltf, &error, &warning, glb)) << error;
+  bool head_has_mesh = false, has_terrain = false;
+  for (const auto& node : gltf.nodes) {
+    if (node.name == "walk_stairs/head") head_has_mesh = node.mesh >= 0;
+    has_terrain = has_terrain || node.name == "terrain";
+  }
+  EXPECT_TRUE(head_has_mesh);
+  EXPECT_TRUE(has_terrain);
+
+  const std::string bundle = dir_ + "/fake.bundle.js";
+  std::ofstream(bundle) << "window.fake = 1;";
+  ::setenv("MOTIONOPT_VIEWER_BUNDLE", bundle.c_str(), 1);
+  const std::string html = dir_ + "/example.html";
+  run("view" + args + " --out " + html);
+  EXPECT_NE(read_text(html).find("\"label\":\"walk_stairs_clean\""), std::string::npos);
 }
 
 }  // namespace

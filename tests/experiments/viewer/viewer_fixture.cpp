@@ -1,6 +1,7 @@
 // Writes the report page the browser test opens: PARC's teaser input beside PARC's
 // optimized result on the teaser terrain, with penetration from the exact heightfield SDF
-// and a loss curve. Usage: motionopt_viewer_fixture OUT.html EXPECTED.json
+// and a loss curve; and the same scene as glTF for the glTF validator.
+// Usage: motionopt_viewer_fixture OUT.html EXPECTED.json [OUT.glb]
 // EXPECTED.json gets what the page must show: {"frames", "bodies", "motions"}.
 #include <algorithm>
 #include <cmath>
@@ -8,13 +9,14 @@
 #include <iostream>
 
 #include "geometry/heightfield_sdf.h"
+#include "io/export/gltf_export.h"
 #include "io/export/viewer_page.h"
 #include "teaser_data.h"
 
 int main(int argc, char** argv) {
   using namespace motionopt;
-  if (argc != 3) {
-    std::cerr << "usage: motionopt_viewer_fixture OUT.html EXPECTED.json\n";
+  if (argc != 3 && argc != 4) {
+    std::cerr << "usage: motionopt_viewer_fixture OUT.html EXPECTED.json [OUT.glb]\n";
     return 2;
   }
   try {
@@ -46,6 +48,12 @@ int main(int argc, char** argv) {
     std::ofstream(argv[2]) << "{\"frames\": " << std::max(input.num_frames(), optimized.num_frames())
                            << ", \"bodies\": " << model.num_bodies()
                            << ", \"motions\": " << inputs.motions.size() << "}\n";
+    if (argc == 4) {
+      write_gltf_file(argv[3], model,
+                      {{"input", &input, default_character_color(0)},
+                       {"parc_opt", &optimized, default_character_color(1)}},
+                      &terrain, GltfExportOptions{});
+    }
   } catch (const std::exception& e) {
     std::cerr << "motionopt_viewer_fixture: " << e.what() << "\n";
     return 1;
