@@ -506,9 +506,9 @@ class Reader {
         case 0x8e: push_text(NodeKind::kBytes, 8, "BINBYTES8"); break;
         case 0x96: push_text(NodeKind::kBytes, 8, "BYTEARRAY8"); break;
         case 'U': push_text(NodeKind::kBytes, 1, "SHORT_BINSTRING"); break;
-        case 'T': {
-          size_t field = pos_;
-          if (need(4, "BINSTRING"), static_cast<uint8_t>(data_[pos_ + 3]) & 0x80) fail(field, "BINSTRING with a negative length");
+        case 'T': {  // BINSTRING: a signed 4-byte length
+          need(4, "BINSTRING");
+          if (static_cast<uint8_t>(data_[pos_ + 3]) & 0x80) fail(pos_, "BINSTRING with a negative length");
           push_text(NodeKind::kBytes, 4, "BINSTRING");
           break;
         }
