@@ -66,6 +66,7 @@ struct Node {
   std::string name;        // global / object class name
   std::vector<Node*> items;  // list, tuple, dict (key, value, ...), object state (1 dict node)
   std::unique_ptr<NdArray> array;  // array, pending array; dtype (its dtype field)
+  size_t offset = 0;       // opcode that made it, for errors found when converting
 };
 
 class Reader {
@@ -122,6 +123,7 @@ class Reader {
   Node* make(NodeKind kind) {
     nodes_.emplace_back();
     nodes_.back().kind = kind;
+    nodes_.back().offset = op_at_;
     return &nodes_.back();
   }
   void push(Node* node) { stack_.push_back(node); }
@@ -439,6 +441,7 @@ class Reader {
     while (true) {
       if (pos_ >= data_.size()) fail(pos_, "truncated pickle: no STOP opcode");
       const size_t at = pos_;
+      op_at_ = at;
       const uint8_t op = static_cast<uint8_t>(data_[pos_++]);
       switch (op) {
         case 0x80: {  // PROTO
@@ -709,19 +712,19 @@ class Reader {
   }
 
   // ---- conversion to the value tree, bounded in depth and size ----
-  void spend(size_t values, size_t bytes) {
+  void spend(const Node* n, size_t values, size_t bytes) {
     if (values > value_budget_ || bytes > byte_budget_) {
-      fail(data_.size(), "the pickle expands to too many values (shared references repeated)");
+      fail(n->offset, "the pickle expands to too many values (shared references repeated)");
     }
     value_budget_ -= values;
     byte_budget_ -= bytes;
   }
   PickleValue materialize(const Node* n, int depth) {
     if (depth > options_.max_depth) {
-      fail(data_.size(), "nesting deeper than " + std::to_string(options_.max_depth) +
+      fail(n->offset, "nesting deeper than " + std::to_string(options_.max_depth) +
                              " levels (or a recursive structure)");
     }
-    spend(1, n->text.size() + (n->array ? n->array->data.size() : 0));
+    spend(n, 1, n->text.size() + (n->array ? n->array->data.size() : 0));
     switch (n->kind) {
       case NodeKind::kNone: return PickleValue();
       case NodeKind::kBool: return PickleValue::boolean(n->flag);
@@ -742,11 +745,11 @@ class Reader {
       case NodeKind::kObject:
         return PickleValue::object(n->text, n->name, materialize_dict(n->items[0], depth + 1));
       case NodeKind::kGlobal:
-        fail(data_.size(), "global '" + global_name(n) + "' appears as a value");
+        fail(n->offset, "global '" + global_name(n) + "' appears as a value");
       case NodeKind::kDtype:
-        fail(data_.size(), "a numpy dtype appears as a value (not supported)");
+        fail(n->offset, "a numpy dtype appears as a value (not supported)");
       case NodeKind::kPendingArray:
-        fail(data_.size(), "a numpy array was never given its state (BUILD missing)");
+        fail(n->offset, "a numpy array was never given its state (BUILD missing)");
     }
     return PickleValue();
   }
@@ -781,6 +784,7 @@ class Reader {
   const std::string& source_;
   const PickleReadOptions& options_;
   size_t pos_ = 0;
+  size_t op_at_ = 0;
   std::deque<Node> nodes_;
   std::vector<Node*> stack_;
   std::vector<size_t> marks_;

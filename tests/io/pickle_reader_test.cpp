@@ -234,9 +234,10 @@ std::vector<Hostile> hostile_corpus() {
   c.push_back({"long_binget_huge", B("\x80\x04j\xff\xff\xff\xff."), "memo index 4294967295", 2});
   {
     std::string deep = "\x80\x04" + std::string(5000, ']') + std::string(4999, 'a') + ".";
-    c.push_back({"deep_nesting", deep, "nesting deeper than 100 levels", -1});
+    // The 102nd list (offset 2 + 101) is the first one too deep.
+    c.push_back({"deep_nesting", deep, "nesting deeper than 100 levels", 103});
   }
-  c.push_back({"self_containing_list", B("\x80\x04]\x94h\x00" "a."), "recursive structure", -1});
+  c.push_back({"self_containing_list", B("\x80\x04]\x94h\x00" "a."), "recursive structure", 2});
   {
     // Each list holds its predecessor twice: 2^40 values once expanded.
     std::string laughs = "\x80\x04]\x94";
@@ -270,7 +271,7 @@ std::vector<Hostile> hostile_corpus() {
                "\x80\x04" + short_str("numpy") + short_str("ndarray") + "\x93)\x81.",
                "NEWOBJ of 'numpy.ndarray' is not supported", -1});
   c.push_back({"bare_global_value", "\x80\x04" + short_str("numpy") + short_str("dtype") + "\x93.",
-               "global 'numpy.dtype' appears as a value", -1});
+               "global 'numpy.dtype' appears as a value", 16});
   c.push_back({"array_never_built",
                "\x80\x04" + short_str("numpy.core.multiarray") + short_str("_reconstruct") + "\x93" +
                    short_str("numpy") + short_str("ndarray") + B("\x93K\x00\x85") + short_bytes("b") + "\x87R.",
