@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "io/parc_motion_file.h"
 #include "io/pickle_reader.h"
@@ -77,6 +78,27 @@ TEST(JsonMotionFile, OpaqueMiscThatJsonCannotHoldIsAnError) {
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("cannot be written to JSON"), std::string::npos) << e.what();
+  }
+}
+
+// Our JSON of each case pickle is PARC's own JSON dump of it, value for value.
+TEST(JsonMotionFile, OurJsonEqualsPARCsJsonOfTheSamePickle) {
+  for (const char* name : {"sfu", "teaser"}) {
+    for (const char* stem : {"input", "parc_opt"}) {
+      const std::string base = test::parc_dir() + "/cases/" + name + "/" + stem;
+      SCOPED_TRACE(base);
+      const MotionFile f = read_parc_motion_file(base + ".pkl", test::humanoid());
+      nlohmann::json ours = nlohmann::json::parse(json_from_motion_file(f, test::humanoid()));
+      nlohmann::json theirs = nlohmann::json::parse(test::read_text(base + ".json"));
+      if (f.misc_is_none) {
+        // The pickle holds None; PARC's dump wrote {} for it, we keep null.
+        EXPECT_TRUE(ours["misc_data"].is_null());
+        EXPECT_TRUE(theirs["misc_data"].empty());
+        ours.erase("misc_data");
+        theirs.erase("misc_data");
+      }
+      EXPECT_TRUE(ours == theirs);
+    }
   }
 }
 
