@@ -1,8 +1,7 @@
 #include "geometry/sdf_factory.h"
 
-#include <stdexcept>
-
 #include <Eigen/Geometry>
+#include <stdexcept>
 
 #include "geometry/cgal/cgal_signed_distance.h"
 #include "geometry/embree/embree_signed_distance.h"
@@ -50,8 +49,8 @@ void check_vdb_size(const Terrain& terrain, const TriangleMesh& mesh, const SdfO
     area += 0.5 * (mesh.vertices[t[1]] - mesh.vertices[t[0]])
                       .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]])
                       .norm();
-  const double voxels = area * (o.exterior_band + o.interior_band) /
-                        (o.voxel_size * o.voxel_size * o.voxel_size);
+  const double voxels =
+      area * (o.exterior_band + o.interior_band) / (o.voxel_size * o.voxel_size * o.voxel_size);
   const double gigabytes = 8.0 * voxels / 1e9;
   if (gigabytes > o.vdb_max_gigabytes)
     throw std::invalid_argument(

@@ -4,6 +4,9 @@
 // ~300 points of one character together, walking across the terrain.
 //   near: contact-like points, 0-5 cm above the ground (the vdb grid answers them);
 //   body: points up to 1.8 m above the ground (vdb: mostly its exact far field).
+#include <benchmark/benchmark.h>
+
+#include <Eigen/Geometry>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -13,9 +16,6 @@
 #include <random>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
-#include <benchmark/benchmark.h>
 
 #include "geometry/procedural_terrain.h"
 #include "geometry/sdf_factory.h"
@@ -32,8 +32,8 @@ struct Scenario {
   std::string name;
   Terrain terrain;
   std::function<double(double, double)> ground;  // surface height under (x, y)
-  double half_size;                               // terrain spans [-half_size, half_size]^2
-  SdfOptions vdb;                                 // grid settings that fit this terrain
+  double half_size;                              // terrain spans [-half_size, half_size]^2
+  SdfOptions vdb;                                // grid settings that fit this terrain
 };
 
 // TEASER_TERRAIN's size: 102 x 102 cells of 0.4 m with blocks up to 4.6 m.
@@ -97,10 +97,12 @@ Scenario bumpy_mesh(int n) {
                -Eigen::Vector3d::UnitZ());
     }
   for (int k = 0; k + 1 < n; ++k) {
-    add_quad(m, id(0, 0, k), id(0, 0, k + 1), id(1, 0, k + 1), id(1, 0, k), -Eigen::Vector3d::UnitX());
+    add_quad(m, id(0, 0, k), id(0, 0, k + 1), id(1, 0, k + 1), id(1, 0, k),
+             -Eigen::Vector3d::UnitX());
     add_quad(m, id(0, n - 1, k), id(0, n - 1, k + 1), id(1, n - 1, k + 1), id(1, n - 1, k),
              Eigen::Vector3d::UnitX());
-    add_quad(m, id(0, k, 0), id(0, k + 1, 0), id(1, k + 1, 0), id(1, k, 0), -Eigen::Vector3d::UnitY());
+    add_quad(m, id(0, k, 0), id(0, k + 1, 0), id(1, k + 1, 0), id(1, k, 0),
+             -Eigen::Vector3d::UnitY());
     add_quad(m, id(0, k, n - 1), id(0, k + 1, n - 1), id(1, k + 1, n - 1), id(1, k, n - 1),
              Eigen::Vector3d::UnitY());
   }
@@ -123,7 +125,8 @@ std::vector<Eigen::Vector3d> motion_points(const Scenario& s, double spread) {
   std::mt19937_64 rng(2);
   std::vector<Eigen::Vector3d> offsets;
   for (int k = 0; k < 300; ++k)
-    offsets.emplace_back(uniform(rng, -0.3, 0.3), uniform(rng, -0.3, 0.3), uniform(rng, -0.01, spread));
+    offsets.emplace_back(uniform(rng, -0.3, 0.3), uniform(rng, -0.3, 0.3),
+                         uniform(rng, -0.01, spread));
   std::vector<Eigen::Vector3d> points;
   for (int t = 0; t < 200; ++t) {
     const Eigen::Vector3d root(-0.8 * s.half_size + t * 0.05, 2.0 * std::sin(0.03 * t), 0.0);
@@ -151,8 +154,7 @@ const Built& backend(const Scenario& s, const std::string& name) {
   const auto start = std::chrono::steady_clock::now();
   Built b;
   b.sdf = make_signed_distance(s.terrain, o);
-  b.build_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  b.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return cache.emplace(key, std::move(b)).first->second;
 }
 
@@ -208,7 +210,8 @@ int main(int argc, char** argv) {
   for (const Scenario& s : scenarios())
     for (const std::string name : {"heightfield", "vdb", "embree", "mesh-exact"}) {
       if (name == "heightfield" && !s.terrain.heightfield) continue;
-      for (const auto& [pattern, spread] : {std::pair<const char*, double>{"near", 0.05}, {"body", 1.8}}) {
+      for (const auto& [pattern, spread] :
+           {std::pair<const char*, double>{"near", 0.05}, {"body", 1.8}}) {
         const std::string label = s.name + "/" + name + "/" + pattern;
         benchmark::RegisterBenchmark(label.c_str(), run, &s, name, spread)
             ->Threads(1)
@@ -218,11 +221,20 @@ int main(int argc, char** argv) {
     }
   const Scenario& mesh = scenarios()[1];
   benchmark::RegisterBenchmark("bumpy_mesh/projector/closest_point/near", run_projection, &mesh,
-                               false, 0.05)->Threads(1)->Threads(2)->Unit(benchmark::kMillisecond);
+                               false, 0.05)
+      ->Threads(1)
+      ->Threads(2)
+      ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("bumpy_mesh/projector/closest_point/body", run_projection, &mesh,
-                               false, 1.8)->Threads(1)->Threads(2)->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("bumpy_mesh/projector/drop_to_ground", run_projection, &mesh,
-                               true, 1.8)->Threads(1)->Threads(2)->Unit(benchmark::kMillisecond);
+                               false, 1.8)
+      ->Threads(1)
+      ->Threads(2)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("bumpy_mesh/projector/drop_to_ground", run_projection, &mesh, true,
+                               1.8)
+      ->Threads(1)
+      ->Threads(2)
+      ->Unit(benchmark::kMillisecond);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -1,12 +1,5 @@
 #include "geometry/cgal/cgal_signed_distance.h"
 
-#include <array>
-#include <cmath>
-#include <stdexcept>
-#include <vector>
-
-#include <Eigen/Geometry>
-
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
@@ -16,6 +9,12 @@
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/boost/graph/helpers.h>
+
+#include <Eigen/Geometry>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
 
 namespace motionopt {
 namespace {
@@ -71,8 +70,7 @@ CgalSignedDistance::CgalSignedDistance(const TriangleMesh& input)
     for (int k = 0; k < 3; ++k)
       if (t[k] < 0 || static_cast<std::size_t>(t[k]) >= points.size())
         throw std::invalid_argument(where(input) + ": a triangle indexes vertex " +
-                                    std::to_string(t[k]) + " of " +
-                                    std::to_string(points.size()));
+                                    std::to_string(t[k]) + " of " + std::to_string(points.size()));
     soup.push_back({static_cast<std::size_t>(t[0]), static_cast<std::size_t>(t[1]),
                     static_cast<std::size_t>(t[2])});
   }
@@ -82,9 +80,10 @@ CgalSignedDistance::CgalSignedDistance(const TriangleMesh& input)
     PMP::merge_duplicate_points_in_polygon_soup(points, soup);
     std::string why_welded;
     if (!soup_to_closed_mesh(points, soup, impl_->mesh, why_welded))
-      throw std::invalid_argument(where(input) + ": expected a closed triangle mesh (the sign "
-                                  "comes from Side_of_triangle_mesh), got " + why +
-                                  "; after welding identical vertices: " + why_welded);
+      throw std::invalid_argument(where(input) +
+                                  ": expected a closed triangle mesh (the sign "
+                                  "comes from Side_of_triangle_mesh), got " +
+                                  why + "; after welding identical vertices: " + why_welded);
   }
   Mesh& m = impl_->mesh;
   impl_->tree = std::make_unique<Tree>(faces(m).first, faces(m).second, m);

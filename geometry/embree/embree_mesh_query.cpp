@@ -1,14 +1,14 @@
 #include "geometry/embree/embree_mesh_query.h"
 
+#include <embree3/rtcore.h>
+
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
-#include <embree3/rtcore.h>
 
 namespace motionopt {
 namespace {
@@ -85,9 +85,9 @@ ClosestPointOnMesh closest_point_on_triangle(const Eigen::Vector3d& p, const Eig
 
 struct EmbreeMeshQuery::Impl {
   TriangleMesh mesh;
-  Eigen::Vector3d origin;                // world position of the local origin
-  std::vector<Eigen::Vector3d> local;    // vertices - origin, double
-  float radius_pad = 0.0f;               // covers float rounding of the query point
+  Eigen::Vector3d origin;              // world position of the local origin
+  std::vector<Eigen::Vector3d> local;  // vertices - origin, double
+  float radius_pad = 0.0f;             // covers float rounding of the query point
   std::atomic<long long> embree_bytes{0};
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
@@ -171,11 +171,11 @@ EmbreeMeshQuery::EmbreeMeshQuery(const TriangleMesh& mesh) : impl_(std::make_uni
   rtcSetSceneFlags(m.scene, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(m.scene, RTC_BUILD_QUALITY_HIGH);
   RTCGeometry geom = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(
-      geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), nv));
-  auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-      geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
-      mesh.triangles.size()));
+  auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                         RTC_FORMAT_FLOAT3, 3 * sizeof(float), nv));
+  auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0,
+                                                            RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
+                                                            mesh.triangles.size()));
   if (!vb || !ib) throw std::runtime_error(where(mesh) + ": Embree buffer allocation failed");
   for (int i = 0; i < nv; ++i)
     for (int k = 0; k < 3; ++k) vb[3 * i + k] = static_cast<float>(m.local[i][k]);
@@ -193,8 +193,8 @@ EmbreeMeshQuery::~EmbreeMeshQuery() = default;
 
 ClosestPointOnMesh EmbreeMeshQuery::closest_point(const Eigen::Vector3d& p,
                                                   double max_distance) const {
-  PointQueryState state{&impl_->mesh.triangles, &impl_->local, impl_->radius_pad,
-                        p - impl_->origin, {}};
+  PointQueryState state{
+      &impl_->mesh.triangles, &impl_->local, impl_->radius_pad, p - impl_->origin, {}};
   RTCPointQuery query;
   query.x = static_cast<float>(state.p.x());
   query.y = static_cast<float>(state.p.y());

@@ -3,12 +3,11 @@
 // is refined in double from the reported triangle. Built once; queries are thread-safe.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstddef>
 #include <limits>
 #include <memory>
 #include <optional>
-
-#include <Eigen/Core>
 
 #include "geometry/triangle_mesh.h"
 

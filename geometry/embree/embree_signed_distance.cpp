@@ -1,13 +1,12 @@
 #include "geometry/embree/embree_signed_distance.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <unordered_map>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "geometry/embree/embree_mesh_query.h"
 
@@ -110,8 +109,8 @@ EmbreeSignedDistance::EmbreeSignedDistance(const TriangleMesh& mesh)
 
 EmbreeSignedDistance::~EmbreeSignedDistance() = default;
 
-void EmbreeSignedDistance::query(const Eigen::Vector3d* points, std::size_t count,
-                                 double* values, Eigen::Vector3d* gradients) const {
+void EmbreeSignedDistance::query(const Eigen::Vector3d* points, std::size_t count, double* values,
+                                 Eigen::Vector3d* gradients) const {
   const TriangleMesh& mesh = mesh_query_->mesh();
   const Normals& n = *normals_;
   // Consecutive points are usually close (one character's points): the distance to the

@@ -1,5 +1,10 @@
 #include "geometry/vdb/vdb_signed_distance.h"
 
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/MeshToVolume.h>
+#include <openvdb/tree/ValueAccessor.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -8,12 +13,6 @@
 #include <sstream>
 #include <stdexcept>
 #include <vector>
-
-#include <unistd.h>
-
-#include <openvdb/openvdb.h>
-#include <openvdb/tools/MeshToVolume.h>
-#include <openvdb/tree/ValueAccessor.h>
 
 namespace motionopt {
 namespace {
@@ -139,7 +138,7 @@ VdbSignedDistance::VdbSignedDistance(const TriangleMesh& mesh, const SdfOptions&
     }
     auto transform = openvdb::math::Transform::createLinearTransform(m.voxel);
     openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(points,
-                                                                                      triangles);
+                                                                                       triangles);
     m.grid = openvdb::tools::meshToVolume<Grid>(
         adapter, *transform, static_cast<float>(options.exterior_band * m.inv_voxel),
         static_cast<float>(options.interior_band * m.inv_voxel), kMeshToVolumeFlags);
@@ -159,8 +158,8 @@ VdbSignedDistance::VdbSignedDistance(const TriangleMesh& mesh, const SdfOptions&
 
 VdbSignedDistance::~VdbSignedDistance() = default;
 
-bool VdbSignedDistance::Impl::sample(const Accessor& acc, const Eigen::Vector3d& p,
-                                     double& value, Eigen::Vector3d* gradient) const {
+bool VdbSignedDistance::Impl::sample(const Accessor& acc, const Eigen::Vector3d& p, double& value,
+                                     Eigen::Vector3d* gradient) const {
   const Eigen::Vector3d q = (p - origin) * inv_voxel;
   if (!(q.cwiseAbs().maxCoeff() < 1e9)) return false;
   const double fx = std::floor(q.x()), fy = std::floor(q.y()), fz = std::floor(q.z());
@@ -203,8 +202,8 @@ bool VdbSignedDistance::Impl::sample(const Accessor& acc, const Eigen::Vector3d&
     const double dz10 = v[1][0][1] - v[1][0][0], dz11 = v[1][1][1] - v[1][1][0];
     const double dz0 = dz00 + ty * (dz01 - dz00), dz1 = dz10 + ty * (dz11 - dz10);
     const double dy0 = c01 - c00, dy1 = c11 - c10;
-    *gradient = Eigen::Vector3d(c1 - c0, dy0 + tx * (dy1 - dy0), dz0 + tx * (dz1 - dz0)) *
-                inv_voxel;
+    *gradient =
+        Eigen::Vector3d(c1 - c0, dy0 + tx * (dy1 - dy0), dz0 + tx * (dz1 - dz0)) * inv_voxel;
   }
   return true;
 }
@@ -253,8 +252,7 @@ void VdbSignedDistance::query(const Eigen::Vector3d* points, std::size_t count, 
         for (int d = 0; d < 2; ++d) {
           const double wx = a ? tx : 1 - tx, wy = b ? ty : 1 - ty, wz = d ? tz : 1 - tz;
           val += wx * wy * wz * corner[a][b][d];
-          grad += corner[a][b][d] * Eigen::Vector3d((a ? 1 : -1) * wy * wz,
-                                                    (b ? 1 : -1) * wx * wz,
+          grad += corner[a][b][d] * Eigen::Vector3d((a ? 1 : -1) * wy * wz, (b ? 1 : -1) * wx * wz,
                                                     (d ? 1 : -1) * wx * wy);
         }
     values[i] = val;

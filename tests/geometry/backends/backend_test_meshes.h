@@ -2,12 +2,11 @@
 // the procedural terrain generators they are checked against).
 #pragma once
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstdint>
 #include <random>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "geometry/triangle_mesh.h"
 
@@ -22,10 +21,8 @@ inline double signed_volume(const TriangleMesh& m) {
 }
 
 // Adds quad (a, b, c, d) as two triangles, flipped if needed so their normal is `outward`.
-inline void add_quad(TriangleMesh& m, int a, int b, int c, int d,
-                     const Eigen::Vector3d& outward) {
-  const Eigen::Vector3d n =
-      (m.vertices[b] - m.vertices[a]).cross(m.vertices[c] - m.vertices[a]);
+inline void add_quad(TriangleMesh& m, int a, int b, int c, int d, const Eigen::Vector3d& outward) {
+  const Eigen::Vector3d n = (m.vertices[b] - m.vertices[a]).cross(m.vertices[c] - m.vertices[a]);
   if (n.dot(outward) >= 0.0) {
     m.triangles.emplace_back(a, b, c);
     m.triangles.emplace_back(a, c, d);

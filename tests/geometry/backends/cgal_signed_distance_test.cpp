@@ -74,8 +74,8 @@ TEST(CgalSignedDistance, WeldsDuplicatedVertices) {
     soup.triangles.emplace_back(base, base + 1, base + 2);
   }
   const CgalSignedDistance sdf(soup);
-  EXPECT_NEAR(sdf.value(Eigen::Vector3d(0.5, 0.6, 0.3)), testing::box_sdf(kLo, kHi, {0.5, 0.6, 0.3}),
-              1e-12);
+  EXPECT_NEAR(sdf.value(Eigen::Vector3d(0.5, 0.6, 0.3)),
+              testing::box_sdf(kLo, kHi, {0.5, 0.6, 0.3}), 1e-12);
   EXPECT_NEAR(sdf.value(Eigen::Vector3d(0.5, 0.6, 1.3)), 0.6, 1e-12);
 }
 

@@ -58,8 +58,7 @@ TEST(EmbreeMeshQuery, ClosestPointEqualsBruteForceFarFromTheOrigin) {
   // 1000 m away from the origin float32 has 6e-5 m steps; the local origin and the double
   // refinement keep the answer exact.
   const Eigen::Vector3d offset(1000.0, -2000.0, 50.0);
-  const TriangleMesh mesh =
-      testing::icosphere_mesh(offset + Eigen::Vector3d(0.3, 0.1, 0), 1.0, 2);
+  const TriangleMesh mesh = testing::icosphere_mesh(offset + Eigen::Vector3d(0.3, 0.1, 0), 1.0, 2);
   const EmbreeMeshQuery query(mesh);
   for (const Eigen::Vector3d& p : random_points(offset - Eigen::Vector3d(2, 2, 2),
                                                 offset + Eigen::Vector3d(2, 2, 2), 300, 3)) {
@@ -90,8 +89,7 @@ TEST(EmbreeMeshQuery, MaxDistanceLimitsTheSearch) {
 }
 
 TEST(EmbreeMeshQuery, CastRayHitsTheFirstSurfaceAndCanSkipDownFacingOnes) {
-  const TriangleMesh mesh =
-      testing::box_mesh(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 0.5));
+  const TriangleMesh mesh = testing::box_mesh(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 0.5));
   const EmbreeMeshQuery query(mesh);
   const auto down = query.cast_ray(Eigen::Vector3d(0.3, 0.6, 2.0), Eigen::Vector3d(0, 0, -3));
   ASSERT_TRUE(down.has_value());

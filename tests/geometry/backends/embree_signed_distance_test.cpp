@@ -1,8 +1,8 @@
 #include "geometry/embree/embree_signed_distance.h"
 
-#include <thread>
-
 #include <gtest/gtest.h>
+
+#include <thread>
 
 #include "tests/geometry/backends/backend_test_meshes.h"
 

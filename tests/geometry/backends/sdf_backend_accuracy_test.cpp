@@ -1,10 +1,10 @@
 // Every backend against the exact reference on points within 1 m of the surface: PARC's
 // heightfields (reference: the exact heightfield SDF) and our meshes (reference: CGAL).
 // Prints max and mean errors of values and gradient directions.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
-
-#include <gtest/gtest.h>
 
 #include "geometry/cgal/cgal_signed_distance.h"
 #include "geometry/embree/embree_signed_distance.h"
@@ -58,10 +58,11 @@ Errors compare(const SignedDistance& backend, const SignedDistance& reference,
     e.max_angle = std::max(e.max_angle, angle);
     e.sum_angle += angle;
   }
-  std::printf("%-40s %-10s %5d pts: |dphi| max %.2e mean %.2e m; grad angle (%d pts) max %.2e "
-              "mean %.2e deg\n",
-              label, backend.name().c_str(), e.points, e.max_value, e.mean_value(),
-              e.gradient_points, e.max_angle, e.mean_angle());
+  std::printf(
+      "%-40s %-10s %5d pts: |dphi| max %.2e mean %.2e m; grad angle (%d pts) max %.2e "
+      "mean %.2e deg\n",
+      label, backend.name().c_str(), e.points, e.max_value, e.mean_value(), e.gradient_points,
+      e.max_angle, e.mean_angle());
   return e;
 }
 
@@ -156,8 +157,8 @@ void check_mesh(const TriangleMesh& mesh, const char* label) {
   const EmbreeSignedDistance embree(mesh);  // fast, to pick the sample points
   Eigen::Vector3d lo = mesh.vertices[0], hi = mesh.vertices[0];
   for (const Eigen::Vector3d& v : mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
-  const auto points = near_surface_points(embree, lo.array() - 0.5, hi.array() + 1.0, 1000,
-                                          -1.0, 1.0, 41);
+  const auto points =
+      near_surface_points(embree, lo.array() - 0.5, hi.array() + 1.0, 1000, -1.0, 1.0, 41);
   ASSERT_GT(points.size(), 500u);
   const Errors e = compare(embree, reference, points, label);
   EXPECT_LT(e.max_value, 1e-9);
@@ -170,8 +171,8 @@ void check_mesh(const TriangleMesh& mesh, const char* label) {
   const Errors v = compare(vdb, reference, points, label);
   EXPECT_LE(v.max_value, kVoxel);
   EXPECT_LT(v.mean_angle(), 5.0);
-  const auto in_band = near_surface_points(embree, lo.array() - 0.5, hi.array() + 1.0, 500,
-                                           -0.03, 0.05, 42);
+  const auto in_band =
+      near_surface_points(embree, lo.array() - 0.5, hi.array() + 1.0, 500, -0.03, 0.05, 42);
   const Errors b = compare(vdb, reference, in_band, "  ... |phi| <= 5 cm (grid band)");
   EXPECT_LE(b.max_value, kVoxel);
   EXPECT_LT(b.mean_angle(), 5.0);

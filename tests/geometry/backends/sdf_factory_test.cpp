@@ -1,8 +1,8 @@
 #include "geometry/sdf_factory.h"
 
-#include <thread>
-
 #include <gtest/gtest.h>
+
+#include <thread>
 
 #include "geometry/heightfield_sdf.h"
 #include "geometry/procedural_terrain.h"
@@ -49,8 +49,9 @@ TEST(MakeSignedDistance, BuildsEveryBackendByName) {
     const auto sdf = make_signed_distance(stairs, backend(name));
     EXPECT_EQ(sdf->name(), name);
     EXPECT_GT(sdf->memory_bytes(), 0u);
-    for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.1, 0.5, 0.3), Eigen::Vector3d(0.6, 0.4, 0.21),
-                                     Eigen::Vector3d(0.33, 0.52, 0.1)}) {
+    for (const Eigen::Vector3d& p :
+         {Eigen::Vector3d(0.1, 0.5, 0.3), Eigen::Vector3d(0.6, 0.4, 0.21),
+          Eigen::Vector3d(0.33, 0.52, 0.1)}) {
       const double exact = heightfield_sdf_brute_force(*stairs.heightfield, p).value;
       EXPECT_NEAR(sdf->value(p), exact, name == "vdb" ? 0.02 : 1e-9) << name;
     }
@@ -69,7 +70,8 @@ TEST(MakeSignedDistance, VdbOnAHeightfieldFallsBackToTheExactHeightfieldSdf) {
   const Terrain terrain = stairs_terrain();
   const auto vdb = make_signed_distance(terrain, backend("vdb"));
   const HeightfieldSignedDistance exact(*terrain.heightfield);
-  for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.3, 0.4, 1.5), Eigen::Vector3d(0.75, 0.5, -0.4)}) {
+  for (const Eigen::Vector3d& p :
+       {Eigen::Vector3d(0.3, 0.4, 1.5), Eigen::Vector3d(0.75, 0.5, -0.4)}) {
     double v, ve;
     Eigen::Vector3d g, ge;
     vdb->query(&p, 1, &v, &g);

@@ -1,8 +1,8 @@
 #include "geometry/surface_projection.h"
 
-#include <thread>
-
 #include <gtest/gtest.h>
+
+#include <thread>
 
 #include "geometry/heightfield_mesh.h"
 #include "geometry/heightfield_sdf.h"
@@ -47,7 +47,8 @@ TEST(SurfaceProjector, ConcurrentQueriesAgreeWithSequentialOnes) {
   std::vector<std::thread> threads;
   for (int t = 0; t < 3; ++t)
     threads.emplace_back([&, t] {
-      for (size_t i = t; i < points.size(); i += 3) threaded[i] = projector.closest_point(points[i]);
+      for (size_t i = t; i < points.size(); i += 3)
+        threaded[i] = projector.closest_point(points[i]);
     });
   for (auto& th : threads) th.join();
   for (size_t i = 0; i < points.size(); ++i) EXPECT_EQ(sequential[i], threaded[i]);
@@ -60,8 +61,8 @@ namespace motionopt {
 namespace {
 
 TEST(SurfaceProjector, OnAHeightfieldMeshMatchesTheHeightfield) {
-  const Heightfield hf =
-      boxes_heightfield(HeightfieldGrid{16, 12, 0.2, Eigen::Vector2d(-1.0, 0.5)}, 8, 0.1, 0.8, 4, 3);
+  const Heightfield hf = boxes_heightfield(HeightfieldGrid{16, 12, 0.2, Eigen::Vector2d(-1.0, 0.5)},
+                                           8, 0.1, 0.8, 4, 3);
   const SurfaceProjector projector(heightfield_to_mesh(hf, 1.0));
   const HeightfieldSignedDistance exact(hf);
   for (int i = 0; i < hf.nx; ++i)

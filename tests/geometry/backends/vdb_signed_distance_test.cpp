@@ -1,8 +1,8 @@
 #include "geometry/vdb/vdb_signed_distance.h"
 
-#include <filesystem>
-
 #include <gtest/gtest.h>
+
+#include <filesystem>
 
 #include "geometry/embree/embree_signed_distance.h"
 #include "tests/geometry/backends/backend_test_meshes.h"
@@ -28,8 +28,7 @@ TEST(VdbSignedDistance, StaysWithinOneVoxelOfTheExactDistanceAtTwoCentimetres) {
   const VdbSignedDistance sdf(mesh, vdb_options(0.02, 0.16, 0.1), nullptr);
   int in_band = 0;
   double max_error = 0.0;
-  for (const Eigen::Vector3d& p :
-       random_points(kLo.array() - 0.2, kHi.array() + 0.2, 3000, 21)) {
+  for (const Eigen::Vector3d& p : random_points(kLo.array() - 0.2, kHi.array() + 0.2, 3000, 21)) {
     const double exact = testing::box_sdf(kLo, kHi, p);
     if (exact > 0.12 || exact < -0.06) continue;  // the trusted band, less a stencil
     ++in_band;
@@ -72,10 +71,10 @@ TEST(VdbSignedDistance, GradientIsTheGradientOfTheInterpolatedValue) {
     sum_cos += c;
   }
   EXPECT_GT(checked, 100);
-  std::printf("vdb gradient vs exact on a sphere of 1280 triangles, 2 cm voxels: mean angle %.2f "
-              "deg, max %.2f deg\n",
-              std::acos(std::min(1.0, sum_cos / checked)) * 180 / M_PI,
-              std::acos(min_cos) * 180 / M_PI);
+  std::printf(
+      "vdb gradient vs exact on a sphere of 1280 triangles, 2 cm voxels: mean angle %.2f "
+      "deg, max %.2f deg\n",
+      std::acos(std::min(1.0, sum_cos / checked)) * 180 / M_PI, std::acos(min_cos) * 180 / M_PI);
   EXPECT_GT(sum_cos / checked, std::cos(3.0 * M_PI / 180));
   EXPECT_GT(min_cos, std::cos(25.0 * M_PI / 180));
 }
@@ -143,8 +142,7 @@ TEST(VdbSignedDistance, CachesGridsKeyedByMeshAndSettings) {
 
 TEST(VdbSignedDistance, RejectsBadSettings) {
   const TriangleMesh mesh = testing::box_mesh(kLo, kHi);
-  EXPECT_THROW(VdbSignedDistance(mesh, vdb_options(0.0, 0.1, 0.1), nullptr),
-               std::invalid_argument);
+  EXPECT_THROW(VdbSignedDistance(mesh, vdb_options(0.0, 0.1, 0.1), nullptr), std::invalid_argument);
   EXPECT_THROW(VdbSignedDistance(mesh, vdb_options(0.02, 0.05, 0.1), nullptr),
                std::invalid_argument);
   EXPECT_THROW(VdbSignedDistance(TriangleMesh{}, vdb_options(0.02, 0.1, 0.1), nullptr),
