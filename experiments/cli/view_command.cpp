@@ -41,7 +41,8 @@ void add_view_command(CLI::App& app) {
   command->add_option("--out,-o", flags->out_path, "Output HTML")->required();
   command->add_option("--title", flags->title, "Page title (default: the motion file names)");
   command->add_option("--sdf-backend", flags->backend,
-                      "SDF for penetration: auto, heightfield, vdb, mesh-exact, embree")
+                      "SDF for penetration: auto (heightfield, embree for meshes), heightfield, vdb, "
+                      "mesh-exact, embree")
       ->capture_default_str();
   command->add_flag("--no-penetration", flags->no_penetration, "Skip the penetration plot");
   command->add_flag("--force", flags->force, "Allow --out to name an input file");
@@ -57,7 +58,10 @@ void add_view_command(CLI::App& app) {
     TerrainSdf sdf;
     if (in.terrain && !flags->no_penetration) {
       TerrainConfig config;
-      config.backend = flags->backend;
+      // Penetration values only: Embree's exact mesh SDF builds in a blink where a vdb grid
+      // (auto's choice for meshes) takes seconds.
+      config.backend =
+          flags->backend == "auto" && !in.terrain->heightfield ? "embree" : flags->backend;
       sdf = make_terrain_sdf(*in.terrain, config);
     }
     MotionReport report;
