@@ -11,11 +11,13 @@ namespace motionopt {
 
 struct SdfOptions {
   std::string backend = "heightfield";  // "heightfield", "vdb", "mesh-exact", "embree"
-  double voxel_size = 0.02;             // vdb: metres
+  // vdb defaults keep a whole PARC terrain (40 m square) near 0.3 GB; the exact far field
+  // answers beyond the band, so contact reach does not depend on the band width.
+  double voxel_size = 0.05;             // vdb: metres
   // vdb: grid band (metres) above / below the surface; beyond it (less a voxel) an exact far
   // field answers, so thin bands (0.1 m) suffice and keep the grid small.
-  double exterior_band = 1.0;
-  double interior_band = 0.3;
+  double exterior_band = 0.2;
+  double interior_band = 0.15;
   std::string cache_dir;                // vdb: where .vdb grids are cached; empty: no cache
   // Mesh backends on a heightfield terrain without a mesh: floor of heightfield_to_mesh,
   // this far below the lowest cell (the heightfield's columns are unbounded below).
