@@ -181,6 +181,7 @@ int run(const Options& o) {
   }
   for (const auto& [key, xy] : frame_fit) {
     const PowerFit f = fit_power_law(xy.first, xy.second);
+    if (f.points < 2) continue;  // one size: nothing to fit
     fits.add_row({std::string("frames"), key.first, std::int64_t{key.second}, f.exponent,
                   std::int64_t{f.points}});
   }

@@ -1,0 +1,197 @@
+// nonheightfield_terrain: optimize a walking motion on terrains a heightfield cannot hold
+// (under a ledge, through a tunnel, under a bridge deck), once per SDF backend, and judge
+// every result on the true mesh.
+//
+// The motion is PARC's sfu case input (a walk perturbed on purpose: lowered root, jittered
+// joints), placed rigidly on each terrain's ground. The mesh backends see the real shape;
+// "heightfield-envelope" sees the upper envelope of the mesh (what a heightfield can store:
+// the ledge, tunnel roof or deck filled down to the ground). Penetration, contact gap and
+// sliding are measured before and after with an exact SDF of the true mesh. "bridge-deck"
+// (walking on the deck) is the control a heightfield represents correctly.
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "experiments/programs/experiment_motions.h"
+#include "experiments/programs/experiment_output.h"
+#include "experiments/programs/experiment_terrains.h"
+#include "geometry/heightfield_sdf.h"
+#include "geometry/procedural_terrain.h"
+#include "geometry/sdf_factory.h"
+#include "kinematics/forward_kinematics.h"
+#include "optim/motion_problem.h"
+
+namespace motionopt::experiments {
+namespace {
+
+struct Options {
+  std::string out = "results/nonheightfield_terrain";
+  bool quick = false;
+  int iters = 0;
+  int threads = 0;
+  double envelope_dx = 0.05;
+  double vdb_voxel = 0.05;
+  std::vector<std::string> backends;
+};
+
+struct Scene {
+  std::string name;
+  TriangleMesh mesh;
+  double yaw;               // applied to the motion (sfu walks along +y)
+  Eigen::Vector2d start;    // first root position, xy
+  double ground;            // height of the surface walked on
+};
+
+// Height of the character: highest minus lowest body point over the motion.
+double character_height(const Model& model, const BodyPoints& points, const MotionFrames& m) {
+  BodyStates states;
+  forward_kinematics(model, m, states);
+  double lo = 1e300, hi = -1e300;
+  for (int t = 0; t < m.num_frames(); ++t) {
+    for (int b = 0; b < model.num_bodies(); ++b) {
+      for (const auto& q : points[b]) {
+        const double z = (states.rotation(t, b) * q + states.position(t, b)).z();
+        lo = std::min(lo, z);
+        hi = std::max(hi, z);
+      }
+    }
+  }
+  return hi - lo;
+}
+
+std::vector<Scene> scenes(double height) {
+  StructureOptions o;  // 6 m x 4 m ground slab, top at z = 0
+  std::vector<Scene> s;
+  // Ledge slab over x in [-1.8, 1.8], y in [-1.2, 1.2]: walk along +y at x = 0.3 from outside
+  // in under it.
+  s.push_back({"ledge", overhang_ledge_mesh(o, height + 0.2, 0.2), 0.0, {0.3, -1.6}, 0.0});
+  // Tunnel along x through a hill x in [-3, 3] (floor at z = 0): walk along +x inside it.
+  // (geometry's tunnel_mesh cuts through its ground slab too, leaving no tunnel floor.)
+  s.push_back({"tunnel",
+               tunnel_through_hill_mesh(6.0, 4.0, 0.5, height + 0.8, 1.2, height + 0.25),
+               -M_PI / 2, {-1.0, 0.0}, 0.0});
+  // Deck over x in [-2.1, 2.1], |y| < 0.75: walk along +y underneath it, across its width.
+  const double clearance = height + 0.2, deck = 0.2;
+  s.push_back({"bridge-under", bridge_mesh(o, clearance, deck, 1.5), 0.0, {0.0, -1.5}, 0.0});
+  // Control: the same bridge walked on along +x (a heightfield represents the deck top).
+  s.push_back({"bridge-deck", bridge_mesh(o, clearance, deck, 1.5), -M_PI / 2, {-1.2, 0.0},
+               clearance + deck});
+  return s;
+}
+
+int run(const Options& o) {
+  ThreadLimit limit(o.threads);
+  const Model model = load_humanoid();
+  const ParcCase sfu = load_parc_case(shared_dir() + "/parc/cases/sfu");
+  const BodyPoints& points = sfu.body_points;
+  const int iters = o.iters > 0 ? o.iters : (o.quick ? 100 : 300);
+  std::vector<std::string> backends = o.backends;
+  if (backends.empty()) {
+    backends = {"heightfield-envelope", "vdb", "embree"};
+    if (!o.quick) backends.push_back("mesh-exact");  // CGAL: ~50 us per point
+  }
+  const double height = character_height(model, points, sfu.input);
+
+  nlohmann::json config = {{"quick", o.quick},
+                           {"iterations", iters},
+                           {"step_size", sfu.step_size},
+                           {"weights", "parc/cases/sfu/weights.yaml, no body constraints"},
+                           {"motion", "parc/cases/sfu input, placed rigidly"},
+                           {"character_height_m", height},
+                           {"envelope_dx", o.envelope_dx},
+                           {"vdb_voxel_size", o.vdb_voxel},
+                           {"backends", backends},
+                           {"threads", o.threads},
+                           {"judged_with", "embree (exact closest point) on the true mesh"}};
+
+  Table summary{"summary", "Before and after optimization, judged on the true mesh",
+                {"terrain", "backend", "iterations", "penetration_before", "penetration_after",
+                 "max_depth_before", "max_depth_after", "inside_fraction_before",
+                 "inside_fraction_after", "contact_gap_before", "contact_gap_after",
+                 "sliding_before", "sliding_after", "total_start", "total_final",
+                 "optimize_s"},
+                {"optimize_s"}};
+  Table per_frame{"per_frame", "Deepest penetration per frame (m), true mesh",
+                  {"terrain", "backend", "frame", "penetration_before", "penetration_after"}};
+
+  const BodyConstraints no_constraints;
+  for (const Scene& scene : scenes(height)) {
+    const Terrain terrain = mesh_terrain(scene.mesh, scene.name);
+    SdfOptions exact_options;
+    exact_options.backend = "embree";
+    const auto judge = make_signed_distance(terrain, exact_options);
+    const MotionFrames motion = place_motion(sfu.input, scene.yaw, scene.start, scene.ground);
+    const ContactMeasures before = measure_contacts(model, points, motion, *judge);
+    std::cerr << "[nonheightfield_terrain] " << scene.name << ": penetration before "
+              << before.penetration_sum << "\n";
+
+    for (const std::string& backend : backends) {
+      std::unique_ptr<SignedDistance> sdf;
+      if (backend == "heightfield-envelope") {
+        sdf = std::make_unique<HeightfieldSignedDistance>(
+            upper_envelope(scene.mesh, o.envelope_dx));
+      } else {
+        SdfOptions options;
+        options.backend = backend;
+        options.voxel_size = o.vdb_voxel;
+        sdf = make_signed_distance(terrain, options);
+      }
+      MotionProblem problem(model, motion, points, sdf.get(), no_constraints, sfu.weights);
+      const OptimizationResult r = optimize(problem, motion, iters, sfu.step_size);
+      if (!r.error.empty()) {
+        throw std::runtime_error(scene.name + " / " + backend + ": " + r.error);
+      }
+      const ContactMeasures after = measure_contacts(model, points, r.motion, *judge);
+      summary.add_row({scene.name, backend, std::int64_t{r.iterations}, before.penetration_sum,
+                       after.penetration_sum, before.max_depth, after.max_depth,
+                       before.penetrating_fraction, after.penetrating_fraction,
+                       before.contact_gap_mean, after.contact_gap_mean, before.sliding_distance,
+                       after.sliding_distance, r.initial.total(), r.final.total(), r.seconds});
+      for (int t = 0; t < motion.num_frames(); ++t) {
+        per_frame.add_row({scene.name, backend, std::int64_t{t}, before.max_depth_per_frame[t],
+                           after.max_depth_per_frame[t]});
+      }
+      std::cerr << "  " << backend << ": penetration after " << after.penetration_sum
+                << ", max depth " << after.max_depth << ", contact gap "
+                << after.contact_gap_mean << "\n";
+    }
+  }
+  const std::string notes =
+      "penetration: sum over frames and points of max(0, -phi) on the true mesh (PARC's "
+      "PENETRATION, m); max_depth: deepest point (m); inside_fraction: share of points with "
+      "phi < 0; contact_gap: mean over body-frames labelled in contact (> 0.5) of "
+      "max(0, min_p phi) (m); sliding: summed horizontal travel (m) of bodies in contact on "
+      "consecutive frames. heightfield-envelope optimizes against the mesh's upper envelope "
+      "(cells " + std::to_string(o.envelope_dx) + " m), the others against the mesh itself.";
+  write_results(o.out, "nonheightfield_terrain", config, {summary, per_frame}, notes);
+  std::cout << summary.to_markdown();
+  return 0;
+}
+
+}  // namespace
+}  // namespace motionopt::experiments
+
+int main(int argc, char** argv) {
+  motionopt::experiments::Options o;
+  CLI::App app{"Optimize motions under a ledge, through a tunnel and under a bridge, per backend."};
+  app.add_option("--out", o.out, "output folder");
+  app.add_flag("--quick", o.quick, "fewer iterations, no mesh-exact (CI)");
+  app.add_option("--iters", o.iters, "Adam iterations (default 300, quick 100)");
+  app.add_option("--threads", o.threads, "TBB threads (0: all)");
+  app.add_option("--envelope-dx", o.envelope_dx, "cell size of the upper-envelope heightfield");
+  app.add_option("--vdb-voxel", o.vdb_voxel, "vdb voxel size in metres");
+  app.add_option("--backends", o.backends,
+                 "backends: heightfield-envelope, vdb, embree, mesh-exact");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    return motionopt::experiments::run(o);
+  } catch (const std::exception& e) {
+    std::cerr << "nonheightfield_terrain: " << e.what() << "\n";
+    return 1;
+  }
+}

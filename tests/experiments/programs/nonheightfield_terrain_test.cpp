@@ -1,0 +1,98 @@
+// End-to-end: nonheightfield_terrain --quick, then checks on what it wrote.
+#include <map>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "tests/experiments/programs/program_runner.h"
+
+namespace motionopt::experiments {
+namespace {
+
+class NonheightfieldTerrain : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    out_ = new std::string(testing::output_dir("nonheightfield_terrain"));
+    exit_code_ = testing::run_program(NONHEIGHTFIELD_TERRAIN_EXE, "--quick", *out_);
+    results_ = new nlohmann::json(testing::load_results(*out_));
+  }
+  static void TearDownTestSuite() {
+    delete out_;
+    delete results_;
+  }
+  // summary rows by (terrain, backend)
+  static std::map<std::pair<std::string, std::string>, std::map<std::string, nlohmann::json>>
+  by_scene() {
+    std::map<std::pair<std::string, std::string>, std::map<std::string, nlohmann::json>> m;
+    for (const auto& r : testing::table_rows(*results_, "summary")) {
+      m[{r.at("terrain"), r.at("backend")}] = r;
+    }
+    return m;
+  }
+  static std::string* out_;
+  static int exit_code_;
+  static nlohmann::json* results_;
+};
+std::string* NonheightfieldTerrain::out_ = nullptr;
+int NonheightfieldTerrain::exit_code_ = -1;
+nlohmann::json* NonheightfieldTerrain::results_ = nullptr;
+
+const std::vector<std::string> kOverhangs = {"ledge", "tunnel", "bridge-under"};
+const std::vector<std::string> kMeshBackends = {"vdb", "embree"};
+
+TEST_F(NonheightfieldTerrain, RunsAndWritesEveryFile) {
+  ASSERT_EQ(exit_code_, 0) << testing::log_of(*out_);
+  testing::expect_files(*out_, {"results.json", "results.md", "summary.csv", "per_frame.csv"});
+  const auto rows = by_scene();
+  for (const auto& t : kOverhangs) {
+    for (const auto& b : {"heightfield-envelope", "vdb", "embree"}) {
+      EXPECT_TRUE(rows.count({t, b})) << t << " " << b;
+    }
+  }
+}
+
+TEST_F(NonheightfieldTerrain, NumbersAreFinite) {
+  testing::expect_all_finite(*results_, "summary",
+                             {"penetration_before", "penetration_after", "max_depth_before",
+                              "max_depth_after", "contact_gap_before", "contact_gap_after",
+                              "sliding_before", "sliding_after", "total_start", "total_final"});
+  testing::expect_all_finite(*results_, "per_frame", {"penetration_before", "penetration_after"});
+}
+
+// The mesh backends see the real shape: penetration (judged on the true mesh) mostly gone.
+TEST_F(NonheightfieldTerrain, MeshBackendsRemovePenetration) {
+  const auto rows = by_scene();
+  for (const auto& t : kOverhangs) {
+    for (const auto& b : kMeshBackends) {
+      const auto& r = rows.at({t, b});
+      const double before = r.at("penetration_before"), after = r.at("penetration_after");
+      EXPECT_GT(before, 1.0) << t;  // the input is lowered into the ground on purpose
+      EXPECT_LT(after, 0.01 * before) << t << " " << b;
+      EXPECT_LT(r.at("max_depth_after").get<double>(), 0.005) << t << " " << b;
+      EXPECT_LT(r.at("total_final").get<double>(), r.at("total_start").get<double>());
+    }
+  }
+}
+
+// The upper envelope fills the space under the overhang: its result ends worse on the true
+// mesh (more penetration, or feet lifted off the real floor), while on the bridge deck (which
+// a heightfield represents) it matches the mesh backends.
+TEST_F(NonheightfieldTerrain, HeightfieldEnvelopeGoesWrongUnderOverhangs) {
+  const auto rows = by_scene();
+  for (const auto& t : kOverhangs) {
+    const auto& env = rows.at({t, "heightfield-envelope"});
+    const auto& mesh = rows.at({t, "embree"});
+    const bool more_penetration =
+        env.at("penetration_after").get<double>() > 2.0 * mesh.at("penetration_after").get<double>();
+    const bool lifted_contacts =
+        env.at("contact_gap_after").get<double>() > 5.0 * mesh.at("contact_gap_after").get<double>();
+    EXPECT_TRUE(more_penetration || lifted_contacts) << t;
+  }
+  const auto& env = rows.at({"bridge-deck", "heightfield-envelope"});
+  const auto& mesh = rows.at({"bridge-deck", "embree"});
+  EXPECT_NEAR(env.at("penetration_after").get<double>(), mesh.at("penetration_after").get<double>(),
+              1e-3);
+}
+
+}  // namespace
+}  // namespace motionopt::experiments

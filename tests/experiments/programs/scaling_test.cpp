@@ -1,0 +1,70 @@
+// End-to-end: scaling --quick, then checks on what it wrote (no timing thresholds: the
+// machine is shared; only that timings exist, are positive and the fits were made).
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "tests/experiments/programs/program_runner.h"
+
+namespace motionopt::experiments {
+namespace {
+
+class Scaling : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    out_ = new std::string(testing::output_dir("scaling"));
+    exit_code_ = testing::run_program(SCALING_EXE, "--quick", *out_);
+    results_ = new nlohmann::json(testing::load_results(*out_));
+  }
+  static void TearDownTestSuite() {
+    delete out_;
+    delete results_;
+  }
+  static std::string* out_;
+  static int exit_code_;
+  static nlohmann::json* results_;
+};
+std::string* Scaling::out_ = nullptr;
+int Scaling::exit_code_ = -1;
+nlohmann::json* Scaling::results_ = nullptr;
+
+TEST_F(Scaling, RunsAndWritesEveryFile) {
+  ASSERT_EQ(exit_code_, 0) << testing::log_of(*out_);
+  testing::expect_files(*out_, {"results.json", "results.md", "frames.csv", "points.csv",
+                                "terrain_size.csv", "fits.csv"});
+}
+
+TEST_F(Scaling, TimingsArePositiveAndFinite) {
+  for (const std::string table : {"frames", "points", "terrain_size"}) {
+    testing::expect_all_finite(*results_, table, {"sec_per_iter", "ns_per_point", "total_start"});
+    EXPECT_FALSE(testing::table_rows(*results_, table).empty()) << table;
+    for (const auto& r : testing::table_rows(*results_, table)) {
+      EXPECT_GT(r.at("sec_per_iter").get<double>(), 0.0) << table;
+    }
+  }
+  testing::expect_all_finite(*results_, "fits", {"exponent"});
+  EXPECT_TRUE(std::isfinite((*results_)["peak_rss_mib"].get<double>()));
+}
+
+// The loss does not depend on the thread count (bit-identical evaluation).
+TEST_F(Scaling, LossIsTheSameForEveryThreadCount) {
+  std::map<std::pair<std::string, int>, std::set<double>> totals;
+  for (const auto& r : testing::table_rows(*results_, "frames")) {
+    totals[{r.at("backend"), r.at("frames")}].insert(r.at("total_start").get<double>());
+  }
+  ASSERT_FALSE(totals.empty());
+  for (const auto& [key, values] : totals) {
+    EXPECT_EQ(values.size(), 1u) << key.first << " " << key.second;
+  }
+}
+
+TEST_F(Scaling, CoversEveryBackendAndSweep) {
+  std::set<std::string> backends, sweeps;
+  for (const auto& r : testing::table_rows(*results_, "frames")) backends.insert(r.at("backend"));
+  for (const auto& r : testing::table_rows(*results_, "fits")) sweeps.insert(r.at("sweep"));
+  EXPECT_EQ(backends, (std::set<std::string>{"heightfield", "vdb", "embree", "mesh-exact"}));
+  EXPECT_EQ(sweeps, (std::set<std::string>{"frames", "points", "terrain_size"}));
+}
+
+}  // namespace
+}  // namespace motionopt::experiments
