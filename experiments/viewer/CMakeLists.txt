@@ -24,3 +24,7 @@ endif()
 if(TARGET motionopt AND TARGET motionopt_export)
   target_link_libraries(motionopt PRIVATE motionopt_export)
 endif()
+# `cmake --build build --target motionopt` (the quick start) then brings the bundle along.
+if(TARGET motionopt AND TARGET motionopt_viewer_bundle)
+  add_dependencies(motionopt motionopt_viewer_bundle)
+endif()
