@@ -139,6 +139,8 @@ const std::vector<Field>& fields() {
       MOTIONOPT_FIELD_MIN(int, "char_point_samples.mesh_num_points",
                           char_point_samples.mesh_num_points, 0),
       MOTIONOPT_FIELD(std::uint64_t, "char_point_samples.seed", char_point_samples.seed),
+      MOTIONOPT_FIELD(bool, "char_point_samples.parc_capsule_orientation",
+                      char_point_samples.parc_capsule_orientation),
       MOTIONOPT_FIELD(std::string, "terrain.file", terrain.file),
       field<std::string>(
           "terrain.backend", [](Config& c) -> std::string& { return c.terrain.backend; },

@@ -40,7 +40,8 @@ void add_constraints_command(CLI::App& app) {
     if (motion.motion.contacts.empty())
       throw UsageError("motion: " + flags->motion_path + " has no contact labels");
     WriteOptions options;
-    options.inputs = {flags->char_path, flags->motion_path, flags->terrain_path};
+    options.inputs = {flags->char_path, flags->motion_path};
+    if (!flags->terrain_path.empty()) options.inputs.push_back(flags->terrain_path);
     write_body_constraints_json(flags->out_path,
                                 compute_approx_body_constraints(motion.motion, model, terrain),
                                 options);

@@ -23,7 +23,8 @@ void add_points_command(CLI::App& app) {
     const Config config = load_config_with_overrides(flags->config);
     const Model model = load_character_model(flags->char_path);
     WriteOptions options;
-    options.inputs = {flags->char_path, flags->config.config_path};
+    options.inputs = {flags->char_path};
+    if (!flags->config.config_path.empty()) options.inputs.push_back(flags->config.config_path);
     write_body_points_json(flags->out_path, character_body_points(model, config), options);
   });
 }

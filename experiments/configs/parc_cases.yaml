@@ -22,6 +22,7 @@ char_point_samples:
   capsule_num_circle_points: 4
   capsule_num_sphere_subdivisions: 0
   capsule_num_cylinder_slices: 4
+  parc_capsule_orientation: true  # PARC's ring angle for oblique capsules (its points exactly)
 terrain:
   backend: auto
 threads: 0

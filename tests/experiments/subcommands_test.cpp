@@ -1,0 +1,110 @@
+// fk, points, constraints, sdf and convert end to end on PARC's cases.
+#include <gtest/gtest.h>
+
+#include "cli_runner.h"
+
+namespace motionopt {
+namespace {
+using namespace motionopt::testing;
+namespace fs = std::filesystem;
+
+const std::string kCase = "parc/cases/teaser/";
+
+double max_abs_diff(const nlohmann::json& a, const nlohmann::json& b) {
+  if (a.is_number()) return std::abs(a.get<double>() - b.get<double>());
+  EXPECT_EQ(a.size(), b.size());
+  double m = 0.0;
+  for (size_t i = 0; i < std::min(a.size(), b.size()); ++i) m = std::max(m, max_abs_diff(a[i], b[i]));
+  return m;
+}
+
+TEST(SubcommandsTest, FkMatchesParc) {
+  const fs::path dir = test_dir();
+  const CliResult r = run_cli({"fk", "--char", shared("parc/humanoid.xml"), "--motion",
+                               shared(kCase + "input.pkl"), "--out", (dir / "fk.json").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json fk = read_json(dir / "fk.json");
+  const nlohmann::json ref = read_json(shared(kCase + "reference.json"));
+  EXPECT_EQ(fk["body_names"], ref["body_names"]);
+  EXPECT_LT(max_abs_diff(fk["body_pos"], ref["fk"]["body_pos"]), 1e-4);
+}
+
+TEST(SubcommandsTest, PointsWithParcDefaultsMatchParc) {
+  const fs::path dir = test_dir();
+  const CliResult r = run_cli({"points", "--char", shared("parc/humanoid.xml"), "--config",
+                               std::string(MOTIONOPT_SOURCE_DIR) + "/experiments/configs/parc_cases.yaml",
+                               "--set", "char_point_samples.parc_capsule_orientation=true",
+                               "--out", (dir / "p.json").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json ours = read_json(dir / "p.json");
+  const nlohmann::json parc = read_json(shared(kCase + "body_points.json"));
+  ASSERT_EQ(ours.size(), parc.size());
+  for (size_t b = 0; b < ours.size(); ++b) EXPECT_EQ(ours[b].size(), parc[b].size()) << b;
+  EXPECT_LT(max_abs_diff(ours, parc), 1e-5);
+}
+
+TEST(SubcommandsTest, ConstraintsFromLabelsAreParcs) {
+  const fs::path dir = test_dir();
+  const CliResult r = run_cli({"constraints", "--char", shared("parc/humanoid.xml"), "--motion",
+                               shared(kCase + "input.pkl"), "--out", (dir / "bc.json").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json ours = read_json(dir / "bc.json");
+  const nlohmann::json parc = read_json(shared(kCase + "constraints.json"));
+  ASSERT_EQ(ours.size(), parc.size());
+  for (size_t b = 0; b < ours.size(); ++b) {
+    ASSERT_EQ(ours[b].size(), parc[b].size()) << b;
+    for (size_t k = 0; k < ours[b].size(); ++k) {
+      EXPECT_EQ(ours[b][k]["start_frame"], parc[b][k]["start_frame"]);
+      EXPECT_EQ(ours[b][k]["end_frame"], parc[b][k]["end_frame"]);
+      EXPECT_LT(max_abs_diff(ours[b][k]["point"], parc[b][k]["point"]), 0.02);  // PARC: SGD
+    }
+  }
+}
+
+TEST(SubcommandsTest, SdfBackendsAgreeOnTheCaseTerrain) {
+  const fs::path dir = test_dir();
+  // Points around the character's first frame.
+  const nlohmann::json ref = read_json(shared(kCase + "reference.json"));
+  nlohmann::json points = nlohmann::json::array();
+  for (const auto& p : ref["fk"]["body_pos"][0]) points.push_back(p);
+  std::ofstream(dir / "q.json") << points.dump();
+  nlohmann::json results[2];
+  const char* backends[] = {"heightfield", "embree"};
+  for (int k = 0; k < 2; ++k) {
+    const CliResult r = run_cli({"sdf", "--terrain", shared(kCase + "input.json"), "--backend",
+                                 backends[k], "--points", (dir / "q.json").string(), "--out",
+                                 (dir / (std::string(backends[k]) + ".json")).string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    results[k] = read_json(dir / (std::string(backends[k]) + ".json"));
+    ASSERT_EQ(results[k]["value"].size(), points.size());
+    ASSERT_EQ(results[k]["gradient"].size(), points.size());
+  }
+  EXPECT_LT(max_abs_diff(results[0]["value"], results[1]["value"]), 1e-5);
+  // The pelvis of a standing character is above the ground.
+  EXPECT_GT(results[0]["value"][0].get<double>(), 0.3);
+}
+
+TEST(SubcommandsTest, ConvertRoundTripsThroughJsonAndMimicKit) {
+  const fs::path dir = test_dir();
+  const std::string character = shared("parc/humanoid.xml");
+  ASSERT_EQ(run_cli({"convert", shared(kCase + "input.pkl"), (dir / "a.json").string(), "--char",
+                     character}).exit_code, 0);
+  ASSERT_EQ(run_cli({"convert", (dir / "a.json").string(), (dir / "b.pkl").string(), "--char",
+                     character}).exit_code, 0);
+  ASSERT_EQ(run_cli({"convert", (dir / "b.pkl").string(), (dir / "m.pkl").string(), "--char",
+                     character, "--format", "mimickit"}).exit_code, 0);
+  auto fk = [&](const fs::path& motion) {
+    const fs::path out = dir / (motion.stem().string() + "_fk.json");
+    EXPECT_EQ(run_cli({"fk", "--char", character, "--motion", motion.string(), "--out",
+                       out.string()}).exit_code, 0);
+    return read_json(out)["body_pos"];
+  };
+  const nlohmann::json original = fk(shared(kCase + "input.pkl"));
+  EXPECT_LT(max_abs_diff(fk(dir / "b.pkl"), original), 1e-6);
+  EXPECT_LT(max_abs_diff(fk(dir / "m.pkl"), original), 1e-5);
+  // Without a character there is no dof layout: a usage error.
+  EXPECT_EQ(run_cli({"convert", shared(kCase + "input.pkl"), (dir / "c.json").string()}).exit_code, 2);
+}
+
+}  // namespace
+}  // namespace motionopt
