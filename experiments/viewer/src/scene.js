@@ -62,7 +62,13 @@ export class MotionScene {
     this.scene.add(sun);
     this.sun = sun;
 
-    if (data.terrain) this.scene.add(terrainObject(data.terrain));
+    if (data.terrain) {
+      this.scene.add(terrainObject(data.terrain));
+    } else {  // no terrain given: a 1 m grid under the motion for scale (see frameCamera)
+      this.grid = new THREE.GridHelper(40, 40, '#8899aa', '#c5ced8');
+      this.grid.rotation.x = Math.PI / 2;
+      this.scene.add(this.grid);
+    }
 
     const geometries = data.body_meshes.map((mesh) =>
       mesh.indices.length ? bufferGeometry(mesh) : null);
@@ -106,6 +112,11 @@ export class MotionScene {
       box.expandByPoint(new THREE.Vector3(motion.pos[i], motion.pos[i + 1], motion.pos[i + 2]));
     }
     const centre = box.getCenter(new THREE.Vector3());
+    if (this.grid) {
+      let lowest = Infinity;  // of any body origin; feet origins sit a little above the soles
+      for (let i = 2; i < motion.pos.length; i += 3) lowest = Math.min(lowest, motion.pos[i]);
+      this.grid.position.set(Math.round(centre.x), Math.round(centre.y), lowest - 0.08);
+    }
     const size = Math.max(box.getSize(new THREE.Vector3()).length(), 2.0);
     this.controls.target.copy(centre);
     this.camera.position.set(centre.x + 0.9 * size, centre.y - 1.1 * size, centre.z + 0.6 * size);
