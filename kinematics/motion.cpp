@@ -82,6 +82,20 @@ void validate_motion(const Model& model, const MotionFrames& motion, const std::
   }
 }
 
+void validate_params(const Model& model, const MotionParams& params, const std::string& what) {
+  const int frames = params.num_frames();
+  if (params.root_pos.cols() != 3 || params.root_exp_map.rows() != frames ||
+      params.root_exp_map.cols() != 3 || params.joint_dof.rows() != frames ||
+      params.joint_dof.cols() != model.num_dofs())
+    throw std::invalid_argument(
+        what + ": params: expected root_pos T by 3, root_exp_map T by 3, joint_dof T by " +
+        std::to_string(model.num_dofs()) + " (T = " + std::to_string(frames) + "), got " +
+        std::to_string(params.root_pos.cols()) + " columns, " +
+        std::to_string(params.root_exp_map.rows()) + " by " +
+        std::to_string(params.root_exp_map.cols()) + ", " +
+        std::to_string(params.joint_dof.rows()) + " by " + std::to_string(params.joint_dof.cols()));
+}
+
 MotionParams params_from_motion(const Model& model, const MotionFrames& motion) {
   validate_motion(model, motion, "params_from_motion");
   const int frames = motion.num_frames();
@@ -101,12 +115,8 @@ MotionParams params_from_motion(const Model& model, const MotionFrames& motion) 
 
 MotionFrames motion_from_params(const Model& model, const MotionParams& params,
                                 const MotionFrames& like) {
+  validate_params(model, params, "motion_from_params");
   const int frames = params.num_frames();
-  if (params.root_exp_map.rows() != frames || params.joint_dof.rows() != frames ||
-      params.root_pos.cols() != 3 || params.root_exp_map.cols() != 3 ||
-      params.joint_dof.cols() != model.num_dofs())
-    throw std::invalid_argument("motion_from_params: params: expected T by 3, T by 3 and T by " +
-                                std::to_string(model.num_dofs()) + " matrices");
   MotionFrames motion;
   motion.fps = like.fps;
   motion.loop_mode = like.loop_mode;

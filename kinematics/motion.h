@@ -47,5 +47,8 @@ MotionFrames motion_from_params(const Model& model, const MotionParams& params,
 // per-contact-body columns first); finite values and non-zero quaternions. Throws
 // std::invalid_argument whose message starts with `what` and the field.
 void validate_motion(const Model& model, const MotionFrames& motion, const std::string& what);
+// Checks the shapes of params against the model: root_pos T by 3, root_exp_map T by 3,
+// joint_dof T by num_dofs. Throws std::invalid_argument whose message starts with `what`.
+void validate_params(const Model& model, const MotionParams& params, const std::string& what);
 
 }  // namespace motionopt
