@@ -9,6 +9,8 @@
 // and no 4-vector projection, and matches how angle gradients come out of the loss terms.
 #pragma once
 
+#include <tbb/enumerable_thread_specific.h>
+
 #include <vector>
 
 #include "kinematics/motion.h"
@@ -39,6 +41,15 @@ struct BodyAdjoints {
   void resize_and_zero(int frames, int bodies);
 };
 
+// Scratch of forward_kinematics_vjp, kept by the caller and passed to every call so that
+// repeated calls allocate nothing after the first. The scratch is per thread (one frame's
+// accumulated adjoints, 2 B vectors) and is overwritten at the start of every frame, so
+// results do not depend on which thread ran which frame, and one workspace may serve calls
+// from several threads.
+struct KinematicsWorkspace {
+  tbb::enumerable_thread_specific<std::vector<Vec3>> frame_adjoints;
+};
+
 // Parallel over frames (TBB); results do not depend on the thread count.
 void forward_kinematics(const Model& model, const MotionParams& params, BodyStates& states);
 // Same from stored quaternions (root_rot and joint_rot of a motion file, normalised first;
@@ -54,5 +65,9 @@ void forward_kinematics(const Model& model, const MotionFrames& motion, BodyStat
 void forward_kinematics_vjp(const Model& model, const MotionParams& params,
                             const BodyStates& states, const BodyAdjoints& adjoints,
                             MotionParams& grad);
+// Same, with the scratch in `workspace` (no allocation once it has served a call).
+void forward_kinematics_vjp(const Model& model, const MotionParams& params,
+                            const BodyStates& states, const BodyAdjoints& adjoints,
+                            MotionParams& grad, KinematicsWorkspace& workspace);
 
 }  // namespace motionopt

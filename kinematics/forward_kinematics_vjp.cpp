@@ -30,20 +30,25 @@ inline Vec3 exp_map_gradient(const Vec3& omega, const Quat& q, const Quat& body_
 void forward_kinematics_vjp(const Model& model, const MotionParams& params,
                             const BodyStates& states, const BodyAdjoints& adjoints,
                             MotionParams& grad) {
+  KinematicsWorkspace workspace;
+  forward_kinematics_vjp(model, params, states, adjoints, grad, workspace);
+}
+
+void forward_kinematics_vjp(const Model& model, const MotionParams& params,
+                            const BodyStates& states, const BodyAdjoints& adjoints,
+                            MotionParams& grad, KinematicsWorkspace& workspace) {
+  validate_params(model, params, "forward_kinematics_vjp");
   const int frames = params.num_frames();
   const int bodies = model.num_bodies();
   const int dofs = model.num_dofs();
-  if (params.root_pos.cols() != 3 || params.root_exp_map.rows() != frames ||
-      params.root_exp_map.cols() != 3 || params.joint_dof.rows() != frames ||
-      params.joint_dof.cols() != dofs)
-    throw std::invalid_argument("forward_kinematics_vjp: params: expected T by 3, T by 3, T by " +
-                                std::to_string(dofs));
-  if (states.num_frames != frames || states.num_bodies != bodies)
+  const size_t size = static_cast<size_t>(frames) * bodies;
+  if (states.num_frames != frames || states.num_bodies != bodies || states.pos.size() != size ||
+      states.rot.size() != size || states.joint_rot.size() != size)
     throw std::invalid_argument("forward_kinematics_vjp: states: expected " +
                                 std::to_string(frames) + " frames of " + std::to_string(bodies) +
                                 " bodies (forward_kinematics of params)");
   if (adjoints.num_frames != frames || adjoints.num_bodies != bodies ||
-      adjoints.pos.size() != states.pos.size() || adjoints.rot.size() != states.pos.size())
+      adjoints.pos.size() != size || adjoints.rot.size() != size)
     throw std::invalid_argument("forward_kinematics_vjp: adjoints: expected " +
                                 std::to_string(frames) + " frames of " + std::to_string(bodies) +
                                 " bodies");
@@ -56,8 +61,10 @@ void forward_kinematics_vjp(const Model& model, const MotionParams& params,
   const std::vector<KinematicLink>& links = model.links();
   tbb::parallel_for(
       tbb::blocked_range<int>(0, frames, 8), [&](const tbb::blocked_range<int>& range) {
-        // Scratch per task, reused over its frames (frames stay independent: determinism).
-        std::vector<Vec3> g_pos(bodies), g_rot(bodies);
+        std::vector<Vec3>& scratch = workspace.frame_adjoints.local();
+        scratch.resize(2 * static_cast<size_t>(bodies));
+        Vec3* g_pos = scratch.data();
+        Vec3* g_rot = g_pos + bodies;
         for (int t = range.begin(); t != range.end(); ++t) {
           const size_t base = static_cast<size_t>(t) * bodies;
           const Vec3* pos = states.pos.data() + base;

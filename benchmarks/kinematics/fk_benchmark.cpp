@@ -69,6 +69,19 @@ void BM_ForwardKinematicsVjp(benchmark::State& state) {
 }
 BENCHMARK(BM_ForwardKinematicsVjp)->Unit(benchmark::kMicrosecond);
 
+// As the optimizer calls it: one workspace kept across iterations (no allocation per call).
+void BM_ForwardKinematicsVjpWorkspace(benchmark::State& state) {
+  tbb::global_control single(tbb::global_control::max_allowed_parallelism, 1);
+  Setup s;
+  KinematicsWorkspace workspace;
+  for (auto _ : state) {
+    forward_kinematics_vjp(s.model, s.params, s.states, s.adjoints, s.grad, workspace);
+    benchmark::DoNotOptimize(s.grad.joint_dof.data());
+  }
+  set_counters(state, s);
+}
+BENCHMARK(BM_ForwardKinematicsVjpWorkspace)->Unit(benchmark::kMicrosecond);
+
 }  // namespace
 }  // namespace motionopt
 

@@ -215,5 +215,35 @@ TEST_F(VjpTest, OverwritesAStaleGradient) {
   EXPECT_EQ(fresh.root_pos, stale.root_pos);
 }
 
+TEST_F(VjpTest, ReusedWorkspaceGivesTheSameBitsAsAFreshOne) {
+  // Scratch left by an earlier call must not leak into the next one.
+  KinematicsWorkspace workspace;
+  for (unsigned seed : {11u, 12u, 11u}) {
+    SCOPED_TRACE(seed);
+    const MotionParams p = random_pose(seed, [](std::mt19937&) { return 1.0; });
+    const RandomFunctional f(kFrames, model_.num_bodies(), seed);
+    BodyStates states;
+    forward_kinematics(model_, p, states);
+    const BodyAdjoints adjoints = f.adjoints(states);
+    MotionParams reused, fresh;
+    forward_kinematics_vjp(model_, p, states, adjoints, reused, workspace);
+    forward_kinematics_vjp(model_, p, states, adjoints, fresh);
+    EXPECT_EQ(reused.root_pos, fresh.root_pos);
+    EXPECT_EQ(reused.root_exp_map, fresh.root_exp_map);
+    EXPECT_EQ(reused.joint_dof, fresh.joint_dof);
+  }
+}
+
+TEST_F(VjpTest, RejectsStatesWhoseArraysDoNotMatchTheirCounts) {
+  const MotionParams p = random_pose(5, [](std::mt19937&) { return 1.0; });
+  const RandomFunctional f(kFrames, model_.num_bodies(), 5);
+  BodyStates states;
+  forward_kinematics(model_, p, states);
+  const BodyAdjoints adjoints = f.adjoints(states);
+  states.joint_rot.clear();  // counts still say kFrames by num_bodies
+  MotionParams grad;
+  EXPECT_THROW(forward_kinematics_vjp(model_, p, states, adjoints, grad), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace motionopt
