@@ -53,6 +53,14 @@ inline Eigen::VectorXd central_difference(const ScalarFunction& f, const Eigen::
   return gradient;
 }
 
+// Second-order central difference of a field of 3D points (an SDF's gradient, say):
+// field(p) returns a double.
+template <typename Field>
+Eigen::Vector3d central_difference_3d(const Field& field, const Eigen::Vector3d& p, double step) {
+  return central_difference([&](const Eigen::VectorXd& x) { return field(Eigen::Vector3d(x)); }, p,
+                            step, false);
+}
+
 // name_of(i) labels coordinate i in failure messages (default: its index).
 inline ::testing::AssertionResult check_gradient(
     const ScalarFunction& f, const Eigen::VectorXd& x, const Eigen::VectorXd& analytic,

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/common/finite_difference.h"
 #include "tests/geometry/backends/backend_test_meshes.h"
 
 namespace motionopt {
@@ -34,13 +35,8 @@ TEST(CgalSignedDistance, GradientMatchesCentralDifferences) {
     double v;
     Eigen::Vector3d g;
     sdf.query(&p, 1, &v, &g);
-    Eigen::Vector3d fd;
-    for (int k = 0; k < 3; ++k) {
-      Eigen::Vector3d a = p, b = p;
-      a[k] += h;
-      b[k] -= h;
-      fd[k] = (sdf.value(a) - sdf.value(b)) / (2 * h);
-    }
+    const Eigen::Vector3d fd = testing::central_difference_3d(
+        [&](const Eigen::Vector3d& x) { return sdf.value(x); }, p, h);
     if (std::abs(fd.norm() - 1.0) > 1e-4 || std::abs(v) < 1e-3) continue;
     ++checked;
     EXPECT_NEAR((g - fd).norm(), 0.0, 1e-5) << p.transpose();

@@ -15,6 +15,7 @@
 #include "geometry/vdb/vdb_signed_distance.h"
 #include "io/motion_file.h"
 #include "kinematics/mjcf_loader.h"
+#include "tests/common/finite_difference.h"
 #include "tests/geometry/backends/backend_test_meshes.h"
 
 namespace motionopt {
@@ -44,13 +45,8 @@ Errors compare(const SignedDistance& backend, const SignedDistance& reference,
     ++e.points;
     e.max_value = std::max(e.max_value, std::abs(vb - vr));
     e.sum_value += std::abs(vb - vr);
-    Eigen::Vector3d fd;
-    for (int k = 0; k < 3; ++k) {
-      Eigen::Vector3d a = p, b = p;
-      a[k] += h;
-      b[k] -= h;
-      fd[k] = (reference.value(a) - reference.value(b)) / (2 * h);
-    }
+    const Eigen::Vector3d fd = testing::central_difference_3d(
+        [&](const Eigen::Vector3d& x) { return reference.value(x); }, p, h);
     if (std::abs(vr) < 1e-3 || (fd - gr).norm() > 1e-4) continue;
     const double angle =
         std::acos(std::clamp(gb.normalized().dot(gr.normalized()), -1.0, 1.0)) * 180.0 / M_PI;

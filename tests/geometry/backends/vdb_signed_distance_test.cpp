@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "geometry/embree/embree_signed_distance.h"
+#include "tests/common/finite_difference.h"
 #include "tests/geometry/backends/backend_test_meshes.h"
 
 namespace motionopt {
@@ -52,13 +53,8 @@ TEST(VdbSignedDistance, GradientIsTheGradientOfTheInterpolatedValue) {
     Eigen::Vector3d g;
     sdf.query(&p, 1, &v, &g);
     if (std::abs(v) > 0.06) continue;
-    Eigen::Vector3d fd;
-    for (int k = 0; k < 3; ++k) {
-      Eigen::Vector3d a = p, b = p;
-      a[k] += h;
-      b[k] -= h;
-      fd[k] = (sdf.value(a) - sdf.value(b)) / (2 * h);
-    }
+    const Eigen::Vector3d fd = testing::central_difference_3d(
+        [&](const Eigen::Vector3d& x) { return sdf.value(x); }, p, h);
     ++checked;
     // Float voxel values: the difference quotient carries ~1e-9 / 1e-7 of noise.
     EXPECT_NEAR((g - fd).norm(), 0.0, 1e-3) << p.transpose();
