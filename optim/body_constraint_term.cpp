@@ -17,10 +17,10 @@ double body_constraint_term(const TermInputs& in, double weight, TermScratch& sc
   const std::vector<ResolvedConstraint>& entries = in.constraints.entries;
   zero_fill(scratch.frame_sum, T);
   if (entries.empty()) return 0.0;
-  for_each_index(T, 20.0 * entries.size() + 100.0, [&](int t) {
+  for_each_index(T, 20.0 * entries.size() / T + 100.0, [&](int t) {
     double sum = 0.0;
-    for (const ResolvedConstraint& c : entries) {
-      if (t < c.start_frame || t > c.end_frame) continue;
+    for (int e = in.constraints.frame_begin[t]; e < in.constraints.frame_begin[t + 1]; ++e) {
+      const ResolvedConstraint& c = entries[in.constraints.by_frame[e]];
       const int tb = t * B + c.body;
       if (c.kind == ResolvedConstraint::Kind::kSphere) {
         const Vec3 arm = in.states.rot[tb] * c.offset;

@@ -1,10 +1,16 @@
 #include "optim/motion_problem.h"
 
+#include <time.h>
+
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <memory>
 #include <stdexcept>
 
+#include "geometry/heightfield_sdf.h"
 #include "optim/body_constraint_term.h"
+#include "optim/height_max_table.h"
 #include "optim/contact_term.h"
 #include "optim/jerk_simple_term.h"
 #include "optim/jerk_term.h"
@@ -19,10 +25,6 @@
 namespace motionopt {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 using TermFunction = double (*)(const TermInputs&, double, TermScratch&, TermAdjoints*);
 TermFunction term_function(LossType type) {
@@ -39,6 +41,86 @@ TermFunction term_function(LossType type) {
     case LossType::kJerkSimple: return jerk_simple_term;
     default: return nullptr;
   }
+}
+
+// Where x stands on the heightfield: near a cell border (a neighbour column could matter),
+// off the grid, or over cell (i, j).
+enum class Footing { kBorder, kOffGrid, kCell };
+struct CullGrid {
+  explicit CullGrid(const Heightfield& hf)
+      : x0(hf.min_point.x() - 0.5 * hf.dx), y0(hf.min_point.y() - 0.5 * hf.dx),
+        inv_dx(1.0 / hf.dx), nx(hf.nx), ny(hf.ny), heights(hf.heights.data()) {}
+  double x0, y0, inv_dx;
+  int nx, ny;
+  const double* heights;
+  double height(int i, int j) const { return heights[static_cast<size_t>(i) * ny + j]; }
+};
+
+inline int floor_to_int(double v) {
+  const int i = static_cast<int>(v);
+  return v < i ? i - 1 : i;
+}
+
+inline Footing footing(const CullGrid& g, const Vec3& x, int* i, int* j) {
+  constexpr double kBorder = 1e-6;  // in cells; wide enough for any rounding of the cell index
+  const double gx = (x.x() - g.x0) * g.inv_dx, gy = (x.y() - g.y0) * g.inv_dx;
+  const int fi = floor_to_int(gx), fj = floor_to_int(gy);
+  const double rx = gx - fi, ry = gy - fj;
+  if (rx < kBorder || rx > 1.0 - kBorder || ry < kBorder || ry > 1.0 - kBorder) return Footing::kBorder;
+  if (fi < 0 || fj < 0 || fi >= g.nx || fj >= g.ny) return Footing::kOffGrid;
+  *i = fi;
+  *j = fj;
+  return Footing::kCell;
+}
+
+// Highest column among the cells meeting [lo, hi] (x, y), one cell of margin; -inf when none.
+double max_height_in(const CullGrid& g, const HeightMaxTable& table, double xlo, double ylo,
+                     double xhi, double yhi) {
+  return table.max_over(floor_to_int((xlo - g.x0) * g.inv_dx) - 1,
+                        floor_to_int((ylo - g.y0) * g.inv_dx) - 1,
+                        floor_to_int((xhi - g.x0) * g.inv_dx) + 1,
+                        floor_to_int((yhi - g.y0) * g.inv_dx) + 1);
+}
+
+// Marks which points of one body-frame need an exact distance.
+// - Whole body above every column under its bounding sphere (centre c, radius r): no point
+//   can be inside; without a contact label none needs a query.
+// - Without a contact label: the points that may be inside (PENETRATION).
+// - With one and a point surely inside: the same (the minimum of max(0, phi) is 0 and its
+//   first index is among those points; all others have phi > 0).
+// - Else CONTACT needs the first argmin of max(0, phi): u = min_i (z_i - h_i) bounds the
+//   minimum from above, and a point with z_i - (highest column within u of the body) > u has
+//   phi_i > u, so it can neither be the argmin nor tie with it.
+void mark_body_queries(const CullGrid& g, const HeightMaxTable& table, const Vec3& centre, double radius, const Vec3* x,
+                       int n, bool contact, unsigned char* need) {
+  if (!contact &&
+      centre.z() - radius > max_height_in(g, table, centre.x() - radius, centre.y() - radius,
+                                          centre.x() + radius, centre.y() + radius)) {
+    std::fill(need, need + n, 0);
+    return;
+  }
+  bool surely_touching = false, all_over_cells = true;
+  double upper = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < n; ++k) {
+    int i = 0, j = 0;
+    const Footing f = footing(g, x[k], &i, &j);
+    const bool in_cell = f == Footing::kCell;
+    const double above = in_cell ? x[k].z() - g.height(i, j) : 0.0;
+    const bool touching = in_cell && above <= 0.0;  // phi <= 0 for sure
+    need[k] = f == Footing::kBorder || touching;
+    surely_touching |= touching;
+    if (!in_cell) all_over_cells = false;
+    else upper = std::min(upper, above);
+  }
+  if (!contact || surely_touching) return;
+  if (!all_over_cells) {
+    std::fill(need, need + n, 1);
+    return;
+  }
+  const double reach = radius + upper;
+  const double h_max = max_height_in(g, table, centre.x() - reach, centre.y() - reach,
+                                     centre.x() + reach, centre.y() + reach);
+  for (int k = 0; k < n; ++k) need[k] = x[k].z() - h_max <= upper;
 }
 
 bool all_finite(const MotionParams& g) {
@@ -134,6 +216,16 @@ MotionProblem::MotionProblem(const Model& model, const MotionFrames& source,
   set(LossType::kJerkSimple, !full, weights.w_jerk);
   needs_points_ = full && layout_.num_points() > 0;
 
+  if (const auto* hf_sdf = dynamic_cast<const HeightfieldSignedDistance*>(sdf)) {
+    set_culling_heightfield(&hf_sdf->heightfield());
+    hf_sdf_ = hf_sdf;
+    hint_cells_.assign(static_cast<size_t>(T) * layout_.num_points(), -1);
+  }
+  body_radius_.assign(B, 0.0);
+  for (int i = 0; i < layout_.num_points(); ++i) {
+    double& r = body_radius_[layout_.point_body[i]];
+    r = std::max(r, layout_.local[i].norm() * (1.0 + 1e-12) + 1e-12);
+  }
   const size_t num_world = static_cast<size_t>(T) * layout_.num_points();
   points_.pos.resize(num_world);
   points_.phi.resize(num_world);
@@ -175,6 +267,87 @@ std::string MotionProblem::diagnose_gradient(const MotionParams& params) {
   return "non-finite gradient from " + culprits;
 }
 
+void MotionProblem::query_culled(bool gradients) {
+  const int T = num_frames();
+  const int B = model_.num_bodies();
+  const int P = layout_.num_points();
+  const bool contact_on = enabled(LossType::kContact);
+  const double cull_tic = profiling_ ? now() : 0.0;
+  query_mask_.resize(points_.pos.size());
+  frame_query_begin_.assign(static_cast<size_t>(T) + 1, 0);
+  const CullGrid grid(*culling_hf_);
+  // Mark (per frame), count, prefix-sum in frame order, gather: deterministic.
+  for_each_index(T, 10.0 * P, [&](int t) {
+    int n = 0;
+    for (int b = 0; b < B; ++b) {
+      const int first = t * P + layout_.body_offset[b];
+      const int count = layout_.count(b);
+      if (count == 0) continue;
+      mark_body_queries(grid, *height_table_, states_.position(t, b), body_radius_[b], &points_.pos[first], count,
+                        contact_on && source_.contacts[t * B + b] != 0.0, &query_mask_[first]);
+      for (int i = first; i < first + count; ++i) {
+        if (!query_mask_[i]) points_.phi[i] = std::numeric_limits<double>::infinity();
+        n += query_mask_[i];
+      }
+    }
+    frame_query_begin_[t + 1] = n;
+  });
+  for (int t = 0; t < T; ++t) frame_query_begin_[t + 1] += frame_query_begin_[t];
+  const int total = frame_query_begin_[T];
+  last_query_count_ = total;
+  query_index_.resize(total);
+  query_pos_.resize(total);
+  query_phi_.resize(total);
+  if (gradients) query_grad_.resize(total);
+  if (hf_sdf_) query_hints_.resize(total);
+  for_each_index(T, 2.0 * P, [&](int t) {
+    int k = frame_query_begin_[t];
+    for (int i = t * P; i < (t + 1) * P; ++i) {
+      if (!query_mask_[i]) continue;
+      query_index_[k] = i;
+      if (hf_sdf_) query_hints_[k] = hint_cells_[i];
+      query_pos_[k++] = points_.pos[i];
+    }
+  });
+  if (profiling_) profile_.query_culling += now() - cull_tic;
+  constexpr int kChunk = 2048;
+  const int chunks = (total + kChunk - 1) / kChunk;
+  for_each_index(chunks, 1e5, [&](int c) {
+    const int first = c * kChunk;
+    const int count = std::min(total, first + kChunk) - first;
+    // The hint (last argmin cell) only tightens the search; results do not depend on it.
+    if (hf_sdf_) {
+      hf_sdf_->query_with_hints(query_pos_.data() + first, count, query_phi_.data() + first,
+                                gradients ? query_grad_.data() + first : nullptr,
+                                query_hints_.data() + first);
+    } else {
+      sdf_->query(query_pos_.data() + first, count, query_phi_.data() + first,
+                  gradients ? query_grad_.data() + first : nullptr);
+    }
+    for (int k = first; k < first + count; ++k) {
+      if (hf_sdf_) hint_cells_[query_index_[k]] = query_hints_[k];
+      points_.phi[query_index_[k]] = query_phi_[k];
+      if (gradients) points_.phi_grad[query_index_[k]] = query_grad_[k];
+    }
+  });
+}
+
+MotionProblem::~MotionProblem() = default;
+
+void MotionProblem::set_culling_heightfield(const Heightfield* heightfield) {
+  culling_hf_ = heightfield;
+  height_table_ = heightfield ? std::make_unique<HeightMaxTable>(*heightfield) : nullptr;
+}
+
+double MotionProblem::now() const {
+  if (cpu_clock_) {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+  }
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
 LossValues MotionProblem::evaluate_terms(const MotionParams& params,
                                          const std::array<double, kNumLossTypes>& w,
                                          MotionParams* gradient) {
@@ -190,15 +363,15 @@ LossValues MotionProblem::evaluate_terms(const MotionParams& params,
                                 std::to_string(T) + " and " + std::to_string(model_.num_dofs()));
   }
   const bool want = gradient != nullptr;
-  auto tic = Clock::now();
+  double tic = profiling_ ? now() : 0.0;
   forward_kinematics(model_, params, states_);
-  if (profiling_) profile_.forward_kinematics += seconds_since(tic);
+  if (profiling_) profile_.forward_kinematics += (now() - tic);
 
   const bool sdf_gradients =
       want && (w[static_cast<int>(LossType::kPenetration)] != 0.0 ||
                w[static_cast<int>(LossType::kContact)] != 0.0);
   if (needs_points_) {
-    tic = Clock::now();
+    if (profiling_) tic = now();
     for_each_index(T, 30.0 * P, [&](int t) {
       for (int b = 0; b < B; ++b) {
         const Mat3 R = states_.rotation(t, b).toRotationMatrix();
@@ -208,18 +381,24 @@ LossValues MotionProblem::evaluate_terms(const MotionParams& params,
         }
       }
     });
-    if (profiling_) profile_.world_points += seconds_since(tic);
-    tic = Clock::now();
+    if (profiling_) profile_.world_points += (now() - tic);
+    if (profiling_) tic = now();
     if (sdf_gradients) points_.phi_grad.resize(points_.pos.size());
-    const int chunk_frames = std::max(1, 2048 / std::max(1, P));
-    const int chunks = (T + chunk_frames - 1) / chunk_frames;
-    for_each_index(chunks, 1e5, [&](int c) {
-      const size_t first = static_cast<size_t>(c) * chunk_frames * P;
-      const size_t count = static_cast<size_t>(std::min(T, (c + 1) * chunk_frames) - c * chunk_frames) * P;
-      sdf_->query(points_.pos.data() + first, count, points_.phi.data() + first,
-                  sdf_gradients ? points_.phi_grad.data() + first : nullptr);
-    });
-    if (profiling_) profile_.sdf_query += seconds_since(tic);
+    if (culling_hf_) {
+      query_culled(sdf_gradients);
+    } else {
+      const int chunk_frames = std::max(1, 2048 / std::max(1, P));
+      const int chunks = (T + chunk_frames - 1) / chunk_frames;
+      for_each_index(chunks, 1e5, [&](int c) {
+        const size_t first = static_cast<size_t>(c) * chunk_frames * P;
+        const size_t count =
+            static_cast<size_t>(std::min(T, (c + 1) * chunk_frames) - c * chunk_frames) * P;
+        sdf_->query(points_.pos.data() + first, count, points_.phi.data() + first,
+                    sdf_gradients ? points_.phi_grad.data() + first : nullptr);
+      });
+      last_query_count_ = points_.pos.size();
+    }
+    if (profiling_) profile_.sdf_query += (now() - tic);
   }
 
   if (want) {
@@ -242,17 +421,17 @@ LossValues MotionProblem::evaluate_terms(const MotionParams& params,
   for (int i = 0; i < kNumLossTypes; ++i) {
     if (!enabled_[i]) continue;
     const LossType type = static_cast<LossType>(i);
-    tic = Clock::now();
+    if (profiling_) tic = now();
     const double value =
         term_function(type)(inputs, w[i], scratch_, (want && w[i] != 0.0) ? &adjoints : nullptr);
-    if (profiling_) profile_.terms[i] += seconds_since(tic);
+    if (profiling_) profile_.terms[i] += (now() - tic);
     losses.values[i] = value;
     total += w[i] * value;
   }
   losses[LossType::kTotal] = total;
 
   if (want) {
-    tic = Clock::now();
+    if (profiling_) tic = now();
     if (needs_points_) {
       // Fold point adjoints onto their bodies: dL/dp += g, world rotation adjoint += arm x g.
       for_each_index(T, 12.0 * P, [&](int t) {
@@ -269,13 +448,13 @@ LossValues MotionProblem::evaluate_terms(const MotionParams& params,
         }
       });
     }
-    if (profiling_) profile_.point_adjoints += seconds_since(tic);
-    tic = Clock::now();
+    if (profiling_) profile_.point_adjoints += (now() - tic);
+    if (profiling_) tic = now();
     forward_kinematics_vjp(model_, params, states_, body_adjoints_, *gradient);
     gradient->root_pos += direct_.root_pos;
     gradient->root_exp_map += direct_.root_exp_map;
     gradient->joint_dof += direct_.joint_dof;
-    if (profiling_) profile_.fk_vjp += seconds_since(tic);
+    if (profiling_) profile_.fk_vjp += (now() - tic);
   }
   if (profiling_) ++profile_.evaluations;
   return losses;

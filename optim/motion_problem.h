@@ -7,8 +7,10 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <string>
 
+#include "geometry/heightfield.h"
 #include "geometry/signed_distance.h"
 #include "kinematics/body_constraint.h"
 #include "kinematics/motion.h"
@@ -17,6 +19,9 @@
 #include "optim/term_context.h"
 
 namespace motionopt {
+
+class HeightfieldSignedDistance;
+class HeightMaxTable;
 
 enum class ProblemKind {
   kTerrainContact,  // SPEC terms 1-9 (motion_terrain_contact_loss)
@@ -34,6 +39,7 @@ struct EvaluationProfile {
   int evaluations = 0;
   double forward_kinematics = 0, world_points = 0, sdf_query = 0, point_adjoints = 0,
          fk_vjp = 0;
+  double query_culling = 0;  // part of sdf_query: choosing the points that need a query
   std::array<double, kNumLossTypes> terms{};
 };
 
@@ -45,6 +51,9 @@ class MotionProblem {
   MotionProblem(const Model& model, const MotionFrames& source, const BodyPoints& body_points,
                 const SignedDistance* sdf, const BodyConstraints& body_constraints,
                 const LossWeights& weights, ProblemKind kind = ProblemKind::kTerrainContact);
+  ~MotionProblem();
+  MotionProblem(const MotionProblem&) = delete;
+  MotionProblem& operator=(const MotionProblem&) = delete;
 
   // Loss at `params` (T frames, the model's dofs); gradient of TOTAL into `gradient` when not
   // null. On a non-finite value or gradient, Evaluation::error names the term.
@@ -62,7 +71,21 @@ class MotionProblem {
   bool enabled(LossType type) const { return enabled_[static_cast<int>(type)]; }
   double weight(LossType type) const { return term_weight_[static_cast<int>(type)]; }
 
-  void set_profiling(bool on) { profiling_ = on; }
+  // Query culling: with the terrain's heightfield known (found automatically when the SDF is a
+  // HeightfieldSignedDistance; settable for other backends over the same heightfield), points
+  // of bodies whose contact label is 0 (or all points when CONTACT is off) that lie strictly
+  // above their column are not sent to the SDF: they cannot penetrate and no term reads their
+  // distance. Their world_points().phi is +inf. Results are identical with or without.
+  void set_culling_heightfield(const Heightfield* heightfield);
+  // Points sent to the SDF in the last evaluation.
+  std::size_t last_query_count() const { return last_query_count_; }
+
+  // `thread_cpu_clock`: time stages with this thread's CPU clock instead of the wall clock
+  // (meaningful when running single-threaded on a busy machine).
+  void set_profiling(bool on, bool thread_cpu_clock = false) {
+    profiling_ = on;
+    cpu_clock_ = thread_cpu_clock;
+  }
   const EvaluationProfile& profile() const { return profile_; }
   void reset_profile() { profile_ = EvaluationProfile(); }
 
@@ -71,6 +94,7 @@ class MotionProblem {
   LossValues evaluate_terms(const MotionParams& params, const std::array<double, kNumLossTypes>& w,
                             MotionParams* gradient);
   std::string diagnose_gradient(const MotionParams& params);
+  void query_culled(bool gradients);
 
   const Model& model_;
   const SignedDistance* sdf_;
@@ -82,16 +106,29 @@ class MotionProblem {
   std::array<bool, kNumLossTypes> enabled_{};
   std::array<double, kNumLossTypes> term_weight_{};
   bool needs_points_ = false;
+  const Heightfield* culling_hf_ = nullptr;
+  std::unique_ptr<HeightMaxTable> height_table_;
+  const HeightfieldSignedDistance* hf_sdf_ = nullptr;  // warm-started queries when set
+  std::size_t last_query_count_ = 0;
 
   // Workspace, sized once.
   BodyStates states_;
   BodyAdjoints body_adjoints_;
   WorldPoints points_;
   std::vector<Vec3> point_adjoints_;
+  std::vector<unsigned char> query_mask_;   // T * P
+  std::vector<int> frame_query_begin_;      // T + 1
+  std::vector<int> query_index_;            // compact -> world point index
+  std::vector<Vec3> query_pos_, query_grad_;
+  std::vector<double> query_phi_;
+  std::vector<int> hint_cells_, query_hints_;
+  std::vector<double> body_radius_;  // B: bound on |local point|  // T * P argmin cells of the last evaluation
   MotionParams direct_;
   TermScratch scratch_;
 
   bool profiling_ = false;
+  bool cpu_clock_ = false;
+  double now() const;
   EvaluationProfile profile_;
 };
 

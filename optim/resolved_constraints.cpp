@@ -44,6 +44,15 @@ ResolvedConstraints resolve_body_constraints(const Model& model,
       out.entries.push_back(r);
     }
   }
+  out.frame_begin.assign(static_cast<size_t>(num_frames) + 1, 0);
+  for (const ResolvedConstraint& r : out.entries)
+    for (int t = r.start_frame; t <= r.end_frame; ++t) ++out.frame_begin[t + 1];
+  for (int t = 0; t < num_frames; ++t) out.frame_begin[t + 1] += out.frame_begin[t];
+  out.by_frame.resize(out.frame_begin[num_frames]);
+  std::vector<int> fill(out.frame_begin.begin(), out.frame_begin.end() - 1);
+  for (int k = 0; k < static_cast<int>(out.entries.size()); ++k)
+    for (int t = out.entries[k].start_frame; t <= out.entries[k].end_frame; ++t)
+      out.by_frame[fill[t]++] = k;
   return out;
 }
 

@@ -29,6 +29,10 @@ struct ResolvedConstraint {
 
 struct ResolvedConstraints {
   std::vector<ResolvedConstraint> entries;
+  // Entries covering frame t: by_frame[frame_begin[t] .. frame_begin[t+1]) (indices into
+  // entries, in entry order).
+  std::vector<int> frame_begin;
+  std::vector<int> by_frame;
   // (T-1) * B, velocity index major: 1 where SLIDING is zeroed for body b (index t*B+b).
   std::vector<unsigned char> sliding_mask;
 };

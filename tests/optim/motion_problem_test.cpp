@@ -2,6 +2,7 @@
 // over analytic terrains and the exact heightfield; thread-count determinism; error reports.
 #include "optim/motion_problem.h"
 
+#include <iostream>
 #include <memory>
 
 #include <tbb/global_control.h>
@@ -252,6 +253,58 @@ TEST(AlignContactsToBodies, ExpandsContactBodyColumnsAndRejectsOtherWidths) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("3 columns"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("5 (bodies) or 2"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace motionopt
+
+namespace motionopt {
+namespace {
+
+TEST(MotionProblem, QueryCullingOnRandomMotionsOverStepsChangesNothing) {
+  const Model model = testing::make_test_model();
+  const Heightfield hf = testing::make_test_heightfield();
+  HeightfieldSignedDistance sdf(hf);
+  for (unsigned seed = 0; seed < 20; ++seed) {
+    const MotionFrames source = testing::random_motion(model, 30, seed, 0.3 + 0.05 * (seed % 8), 0.1);
+    LossWeights w;
+    MotionProblem culled(model, source, testing::make_test_body_points(model), &sdf,
+                         testing::make_test_constraints(model, 30), w);
+    MotionProblem full(model, source, testing::make_test_body_points(model), &sdf,
+                       testing::make_test_constraints(model, 30), w);
+    full.set_culling_heightfield(nullptr);
+    const MotionParams p = testing::perturbed(culled.source().params, 0.05, seed);
+    MotionParams g1, g2;
+    const LossValues v1 = culled.evaluate(p, &g1).losses;
+    const LossValues v2 = full.evaluate(p, &g2).losses;
+    for (int i = 0; i < kNumLossTypes; ++i) EXPECT_EQ(v1.values[i], v2.values[i]) << seed << " " << i;
+    EXPECT_TRUE(g1.root_pos == g2.root_pos && g1.root_exp_map == g2.root_exp_map &&
+                g1.joint_dof == g2.joint_dof) << seed;
+    EXPECT_GT(v1[LossType::kContact], 0.0);
+  }
+}
+
+TEST(MotionProblem, QueryCullingChangesNothingButTheQueryCount) {
+  for (const std::string name : {"teaser", "sfu"}) {
+    const testing::ParcCase c = testing::load_parc_case(name);
+    const HeightfieldSignedDistance sdf(c.heightfield);
+    MotionProblem culled(c.model, c.input, c.body_points, &sdf, c.constraints, c.weights);
+    MotionProblem full(c.model, c.input, c.body_points, &sdf, c.constraints, c.weights);
+    full.set_culling_heightfield(nullptr);
+    for (const MotionFrames* at : {&c.input, &c.parc_opt}) {
+      const MotionParams p = params_from_motion(c.model, *at);
+      MotionParams g1, g2;
+      const LossValues v1 = culled.evaluate(p, &g1).losses;
+      const LossValues v2 = full.evaluate(p, &g2).losses;
+      for (int i = 0; i < kNumLossTypes; ++i) EXPECT_EQ(v1.values[i], v2.values[i]) << name << " " << i;
+      EXPECT_TRUE(g1.root_pos == g2.root_pos && g1.root_exp_map == g2.root_exp_map &&
+                  g1.joint_dof == g2.joint_dof)
+          << name;
+      EXPECT_LT(culled.last_query_count(), full.last_query_count());
+      std::cout << "  " << name << ": " << culled.last_query_count() << " of "
+                << full.last_query_count() << " points queried\n";
+    }
   }
 }
 

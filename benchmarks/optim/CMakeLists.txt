@@ -1,0 +1,3 @@
+motionopt_benchmark(optimizer_benchmark SOURCES optimizer_benchmark.cpp
+  LIBS motionopt_optim motionopt_sdf nlohmann_json::nlohmann_json TBB::tbb)
+target_include_directories(optimizer_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/tests/optim)
