@@ -105,6 +105,20 @@ void check_region(const Heightfield& hf, const HeightfieldCellRect& r) {
   }
 }
 
+// Runs fn(k) for every point k: in place for small batches (a task costs more than they do),
+// else in parallel. Points are independent, so the split does not change any result.
+template <typename Fn>
+void for_each_point(std::size_t count, const Fn& fn) {
+  if (count < 2 * kParallelGrain) {
+    for (std::size_t k = 0; k < count; ++k) fn(k);
+    return;
+  }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, kParallelGrain),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t k = r.begin(); k != r.end(); ++k) fn(k);
+                    });
+}
+
 }  // namespace
 
 HeightfieldSignedDistance::HeightfieldSignedDistance(const Heightfield& heightfield)
@@ -353,19 +367,11 @@ void HeightfieldSignedDistance::query_capped(const Eigen::Vector3d* points, std:
         "positive, got " +
         std::to_string(max_distance));
   }
-  auto run = [&](std::size_t begin, std::size_t end) {
-    for (std::size_t k = begin; k < end; ++k) {
-      const HeightfieldSdfSample s = sample_capped(points[k], max_distance);
-      values[k] = s.value;
-      if (gradients) gradients[k] = s.gradient;
-    }
-  };
-  if (count < 2 * kParallelGrain) {
-    run(0, count);
-    return;
-  }
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, kParallelGrain),
-                    [&](const tbb::blocked_range<std::size_t>& r) { run(r.begin(), r.end()); });
+  for_each_point(count, [&](std::size_t k) {
+    const HeightfieldSdfSample s = sample_capped(points[k], max_distance);
+    values[k] = s.value;
+    if (gradients) gradients[k] = s.gradient;
+  });
 }
 
 HeightfieldSdfSample HeightfieldSignedDistance::sample_impl(const Eigen::Vector3d& p,
@@ -403,38 +409,22 @@ void HeightfieldSignedDistance::query_in_region(const HeightfieldCellRect& regio
                                                 const Eigen::Vector3d* points, std::size_t count,
                                                 double* values, Eigen::Vector3d* gradients) const {
   check_region(hf_, region);
-  auto run = [&](std::size_t begin, std::size_t end) {
-    for (std::size_t k = begin; k < end; ++k) {
-      const HeightfieldSdfSample s = sample_in_region(points[k], region);
-      values[k] = s.value;
-      if (gradients) gradients[k] = s.gradient;
-    }
-  };
-  if (count < 2 * kParallelGrain) {
-    run(0, count);
-    return;
-  }
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, kParallelGrain),
-                    [&](const tbb::blocked_range<std::size_t>& r) { run(r.begin(), r.end()); });
+  for_each_point(count, [&](std::size_t k) {
+    const HeightfieldSdfSample s = sample_in_region(points[k], region);
+    values[k] = s.value;
+    if (gradients) gradients[k] = s.gradient;
+  });
 }
 
 void HeightfieldSignedDistance::query_with_hints(const Eigen::Vector3d* points, std::size_t count,
                                                  double* values, Eigen::Vector3d* gradients,
                                                  int* hint_cells) const {
-  auto run = [&](std::size_t begin, std::size_t end) {
-    for (std::size_t k = begin; k < end; ++k) {
-      const HeightfieldSdfSample s = sample(points[k], hint_cells[k]);
-      values[k] = s.value;
-      if (gradients) gradients[k] = s.gradient;
-      hint_cells[k] = s.cell;
-    }
-  };
-  if (count < 2 * kParallelGrain) {
-    run(0, count);
-    return;
-  }
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, kParallelGrain),
-                    [&](const tbb::blocked_range<std::size_t>& r) { run(r.begin(), r.end()); });
+  for_each_point(count, [&](std::size_t k) {
+    const HeightfieldSdfSample s = sample(points[k], hint_cells[k]);
+    values[k] = s.value;
+    if (gradients) gradients[k] = s.gradient;
+    hint_cells[k] = s.cell;
+  });
 }
 
 HeightfieldSdfSample heightfield_sdf_brute_force(const Heightfield& hf, const Eigen::Vector3d& p,

@@ -51,7 +51,8 @@ class HeightfieldSignedDistance : public SignedDistance {
 
   // One point, everything the search knows. `hint_cell` (a flat cell index, e.g. the `cell`
   // of this point in the previous optimizer iteration; -1 for none) only speeds the search
-  // up: any box's distance is an upper bound, so the result does not depend on it.
+  // up: any box's distance is an upper bound, so the value does not depend on it. At exact
+  // ties (the medial axis) the hinted box wins, so gradient and cell may follow the hint.
   HeightfieldSdfSample sample(const Eigen::Vector3d& p, int hint_cell = -1) const;
   // Batch with warm starts: hint_cells[k] is read as a hint and overwritten with the new
   // argmin cell. gradients may be null.
