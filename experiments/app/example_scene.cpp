@@ -236,6 +236,11 @@ MotionFrames example_walk_motion(const Model& model, const ExampleMotionOptions&
       // Sunk into the ground by 2.5 to 4.5 cm and drifting back and forth along x.
       root.z() -= 0.035 + 0.01 * std::sin(2.0 * kPi * time / 1.7 + sink_phase);
       root.x() += 0.03 * std::sin(2.0 * kPi * time / 2.3 + drift_phase);
+      // A wobbling root rotation (an exactly identity root could never move under PARC's
+      // exp-map cut-off, whose gradient is zero there).
+      motion.root_rot[t] = quat_from_exp_map(
+          Vec3(0.02 * std::sin(2.0 * kPi * time / 1.3 + drift_phase),
+               0.02 * std::sin(2.0 * kPi * time / 1.1 + sink_phase), 0.01));
       for (int b = 1; b < B; ++b) {
         Vec3 omega;
         for (int a = 0; a < 3; ++a) {

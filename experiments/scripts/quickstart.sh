@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# Quick start: build motionopt if needed, generate the bundled example if absent, optimize the
+# perturbed stairs walk on its heightfield and print every term before and after, plus
+# penetration depth, foot sliding and contact distance in metres.
+#   experiments/scripts/quickstart.sh            (heightfield terrain, a second or so)
+#   experiments/scripts/quickstart.sh overhang   (mesh terrain with a roof slab, vdb backend)
+# Environment: MOTIONOPT_BUILD_DIR (default: build), MOTIONOPT_JOBS (default: 2).
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+build=${MOTIONOPT_BUILD_DIR:-$root/build}
+exe=$build/experiments/cli/motionopt
+example=$root/example/generated
+
+if [ ! -x "$exe" ]; then
+  echo "== building motionopt in $build"
+  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+        -DMOTIONOPT_BUILD_TESTS=OFF -DMOTIONOPT_BUILD_BENCHMARKS=OFF >/dev/null
+  ninja -C "$build" -j "${MOTIONOPT_JOBS:-2}" motionopt
+fi
+
+if [ ! -f "$example/walk_stairs.pkl" ]; then
+  echo "== generating the example in $example"
+  "$exe" example --out-dir "$example" >/dev/null
+fi
+
+config=$example/example.yaml
+out=$example/walk_stairs_opt.pkl
+if [ "${1:-}" = "overhang" ]; then
+  config=$example/example_overhang.yaml
+  out=$example/walk_overhang_opt.pkl
+fi
+summary=${out%.pkl}.summary.json
+
+echo "== motionopt optimize --config $(basename "$config") --motion walk_stairs.pkl"
+"$exe" optimize --config "$config" --motion "$example/walk_stairs.pkl" --out "$out" \
+                --summary "$summary" --quiet
+
+python3 - "$summary" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+b, a = s["before"], s["after"]
+print(f"\n{'term':<24}{'before':>14}{'after':>14}")
+order = ["ROOT_POS_LOSS", "ROOT_ROT_LOSS", "JOINT_ROT_LOSS", "SMOOTHNESS_LOSS",
+         "PENETRATION_LOSS", "CONTACT_LOSS", "SLIDING_LOSS", "BODY_CONSTRAINT_LOSS",
+         "JERK_LOSS", "JERK_SIMPLE_LOSS", "TOTAL"]
+for name in sorted(b, key=lambda n: order.index(n) if n in order else len(order)):
+    print(f"{name:<24}{b[name]:>14.6g}{a[name]:>14.6g}")
+mb, ma = s["metrics_before"], s["metrics_after"]
+rows = [("max penetration (m)", "max_penetration_m"),
+        ("mean penetration (m)", "mean_penetration_m"),
+        ("foot sliding (m)", "foot_sliding_m"),
+        ("contact distance (m)", "contact_distance_m")]
+print()
+for label, key in rows:
+    print(f"{label:<24}{mb[key]:>14.4f}{ma[key]:>14.4f}")
+print(f"\n{s['iterations']} iterations in {s['seconds']:.2f} s "
+      f"({1000 * s['seconds_per_iter']:.1f} ms/iter, {s['threads']} threads, "
+      f"{s['backend']} SDF, {s['frames']} frames x {s['points_per_frame']} points)")
+print(f"result: {s['output']}")
+PY
