@@ -168,10 +168,8 @@ int run(const Options& o) {
                              : (o.quick ? std::vector<double>{0.1}
                                         : std::vector<double>{0.1, 0.05, 0.025});
   const double min_seconds = o.min_seconds > 0 ? o.min_seconds : (o.quick ? 0.05 : 0.5);
-  const SdfOptions defaults;
-  // Points deeper than the vdb interior band read as the band's constant; they are kept
-  // out of the comparison (inside points are drawn down to this depth).
-  const double interior_depth = defaults.interior_band;
+  // Inside points are drawn down to this depth (contacts rarely go deeper).
+  const double interior_depth = 0.3;
   const double exterior_reach = 1.0;  // "0-1 m from the surface"
 
   Table summary{"backends", "SDF backends per terrain (errors over all sampled points)", {}};
@@ -188,8 +186,8 @@ int run(const Options& o) {
 
   nlohmann::json config = {{"quick", o.quick},           {"points", num_points},
                            {"voxel_sizes", voxels},      {"seed", o.seed},
-                           {"exterior_band", exterior_reach},
-                           {"interior_band", defaults.interior_band},
+                           {"exterior_reach", exterior_reach}, {"interior_depth", interior_depth},
+                           {"vdb_bands", "library defaults, at least 3.5 voxels"},
                            {"threads", {1, 2}},          {"min_seconds", min_seconds},
                            {"max_voxels", o.max_voxels},
                            {"terrains", nlohmann::json::array()},
@@ -218,7 +216,8 @@ int run(const Options& o) {
     // Active voxels ~ surface area x band thickness / voxel^3: skip grids too big to build here.
     const double area = surface_area(terrain.mesh);
     for (double v : voxels) {
-      const double estimate = area * (exterior_reach + interior_depth + 4 * v) / (v * v * v);
+      const SdfOptions vo = backend_options("vdb", v);
+      const double estimate = area * (vo.exterior_band + vo.interior_band + 2 * v) / (v * v * v);
       if (estimate > o.max_voxels) {
         std::cerr << "  vdb " << v << ": skipped (about " << estimate << " voxels > --max-voxels)\n";
         config["skipped"].push_back({{"terrain", named.name}, {"voxel_size", v},
@@ -237,11 +236,8 @@ int run(const Options& o) {
         sdf = std::move(reference);
         build_s = ref_build;
       } else {
-        SdfOptions options;
-        options.backend = r.backend;
-        if (r.voxel_size > 0) options.voxel_size = r.voxel_size;
-        options.exterior_band = exterior_reach + 2 * options.voxel_size;
-        options.interior_band = defaults.interior_band + 2 * options.voxel_size;
+        // The library's vdb defaults: thin bands, exact far field beyond them.
+        const SdfOptions options = backend_options(r.backend, r.voxel_size);
         const double rss_before = current_rss_mib();
         Stopwatch clock;
         try {

@@ -22,6 +22,15 @@ Terrain mesh_terrain(TriangleMesh mesh, const std::string& source) {
   return terrain_from_mesh(std::move(mesh));
 }
 
+SdfOptions backend_options(const std::string& backend, double voxel_size) {
+  SdfOptions o;
+  o.backend = backend;
+  if (voxel_size > 0) o.voxel_size = voxel_size;
+  o.exterior_band = std::max(o.exterior_band, 3.5 * o.voxel_size);
+  o.interior_band = std::max(o.interior_band, 3.5 * o.voxel_size);
+  return o;
+}
+
 std::vector<NamedTerrain> parc_heightfield_terrains() {
   std::vector<NamedTerrain> out;
   const std::filesystem::path dir = std::filesystem::path(shared_dir()) / "parc" / "motions";

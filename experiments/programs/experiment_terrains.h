@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "geometry/sdf_factory.h"
 #include "geometry/terrain.h"
 
 namespace motionopt::experiments {
@@ -20,6 +21,10 @@ struct NamedTerrain {
 inline constexpr double kFloorDepth = 2.0;
 Terrain heightfield_terrain(const Heightfield& heightfield, const std::string& source);
 Terrain mesh_terrain(TriangleMesh mesh, const std::string& source);
+
+// Options for `backend` with the library's defaults, vdb at `voxel_size` metres with its
+// bands widened where needed to the 3 voxels (plus half a voxel) it requires.
+SdfOptions backend_options(const std::string& backend, double voxel_size);
 
 // The heightfields of PARC's motion files in <shared>/parc/motions/ (empty when absent).
 std::vector<NamedTerrain> parc_heightfield_terrains();

@@ -136,10 +136,7 @@ int run(const Options& o) {
         sdf = std::make_unique<HeightfieldSignedDistance>(
             upper_envelope(scene.mesh, o.envelope_dx));
       } else {
-        SdfOptions options;
-        options.backend = backend;
-        options.voxel_size = o.vdb_voxel;
-        sdf = make_signed_distance(terrain, options);
+        sdf = make_signed_distance(terrain, backend_options(backend, o.vdb_voxel));
       }
       MotionProblem problem(model, motion, points, sdf.get(), no_constraints, sfu.weights);
       const OptimizationResult r = optimize(problem, motion, iters, sfu.step_size);

@@ -71,9 +71,7 @@ Measurement time_iterations(MotionProblem& problem, const MotionFrames& motion,
 
 std::unique_ptr<SignedDistance> make_backend(const Terrain& terrain, const std::string& backend,
                                              double voxel, double* build_s) {
-  SdfOptions options;
-  options.backend = backend;
-  options.voxel_size = voxel;
+  const SdfOptions options = backend_options(backend, voxel);
   Stopwatch clock;
   auto sdf = make_signed_distance(terrain, options);
   *build_s = clock.seconds();
