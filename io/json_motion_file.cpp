@@ -1,6 +1,7 @@
 #include "io/json_motion_file.h"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -209,9 +210,17 @@ BodyConstraints read_body_constraints_json(const std::string& path, const Model&
       if (!start.is_number_integer() || !end.is_number_integer()) {
         throw std::invalid_argument(entry + ": start_frame and end_frame must be integers");
       }
+      // get<int> would wrap a wider number into some other frame.
+      auto frame = [&](const Json& v, const char* field) {
+        const int64_t value = v.get<int64_t>();
+        if (value < std::numeric_limits<int>::min() || value > std::numeric_limits<int>::max())
+          throw std::invalid_argument(entry + ": " + field + ": expected a frame index, got " +
+                                      v.dump());
+        return static_cast<int>(value);
+      };
       BodyConstraint c;
-      c.start_frame = start.get<int>();
-      c.end_frame = end.get<int>();
+      c.start_frame = frame(start, "start_frame");
+      c.end_frame = frame(end, "end_frame");
       c.point = vec3_from_json(get("point", "constraint_point"), entry + ": point");
       out[b].push_back(c);
     }

@@ -44,6 +44,15 @@ int64_t integer(const PickleValue& v, const std::string& what, const std::string
   return v.as_int();
 }
 
+// A frame index: an int that fits in int (a wider one would wrap into some other frame).
+int frame_index(const PickleValue& v, const std::string& what, const std::string& field) {
+  const int64_t value = integer(v, what, field);
+  if (value < std::numeric_limits<int>::min() || value > std::numeric_limits<int>::max()) {
+    fail(what, field, "expected a frame index, got " + std::to_string(value));
+  }
+  return static_cast<int>(value);
+}
+
 std::vector<Vec3> vec3_rows(const NdArray& a) {
   std::vector<double> d = a.to_doubles();
   std::vector<Vec3> out(d.size() / 3);
@@ -154,8 +163,8 @@ void parse_constraints(const PickleValue& v, const Model& model, const std::stri
       const PickleValue* point = find_either(*entry, "constraint_point", "point");
       if (!start || !end || !point) fail(what, entry_field, "expected start_frame_idx, end_frame_idx and constraint_point");
       BodyConstraint c;
-      c.start_frame = static_cast<int>(integer(*start, what, entry_field + ".start_frame_idx"));
-      c.end_frame = static_cast<int>(integer(*end, what, entry_field + ".end_frame_idx"));
+      c.start_frame = frame_index(*start, what, entry_field + ".start_frame_idx");
+      c.end_frame = frame_index(*end, what, entry_field + ".end_frame_idx");
       NdArray p = ndarray_from_value(*point, DType::kFloat32, what + ": " + entry_field + ".constraint_point");
       require_shape(p, {3}, what + ": " + entry_field + ".constraint_point", "x, y, z");
       const std::vector<double> pv = p.to_doubles();

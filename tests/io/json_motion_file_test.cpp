@@ -168,5 +168,38 @@ TEST(JsonMotionFile, MalformedJsonIsRejectedWithFileAndField) {
             std::string::npos);
 }
 
+// 2^32 and 2^32 + 1 would wrap to frames 0 and 1 in an int: refused, not read as those.
+TEST(JsonMotionFile, FrameIndicesBeyondIntAreRejected) {
+  const std::string base = test::parc_dir() + "/cases/sfu";
+  const MotionFile f = read_parc_motion_file(base + "/input.pkl", test::humanoid());
+  const nlohmann::json wide = {{"start_frame_idx", 4294967296LL},
+                               {"end_frame_idx", 4294967297LL},
+                               {"constraint_point", {0.0, 0.0, 0.0}}};
+
+  nlohmann::json ms = nlohmann::json::parse(json_from_motion_file(f, test::humanoid()));
+  ms["misc_data"]["opt:body_constraints"][1] = nlohmann::json::array({wide});
+  const std::string ms_error = error_of(ms.dump());
+  EXPECT_NE(ms_error.find("bad.json: misc_data.opt:body_constraints[1]"), std::string::npos)
+      << ms_error;
+  EXPECT_NE(ms_error.find("expected a frame index, got 4294967296"), std::string::npos)
+      << ms_error;
+
+  nlohmann::json lists = nlohmann::json::array();
+  for (int b = 0; b < test::humanoid().num_bodies(); ++b) lists.push_back(nlohmann::json::array());
+  lists[1].push_back({{"start_frame", 4294967296LL},
+                      {"end_frame", 4294967297LL},
+                      {"point", {0.0, 0.0, 0.0}}});
+  test::ScratchDir dir;
+  test::write_text(dir.file("c.json"), lists.dump());
+  try {
+    read_body_constraints_json(dir.file("c.json"), test::humanoid(), f.motion.num_frames());
+    FAIL() << "expected an exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("start_frame: expected a frame index, got 4294967296"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace motionopt
