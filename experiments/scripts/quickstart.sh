@@ -13,8 +13,12 @@ example=$root/example/generated
 
 if [ ! -x "$exe" ]; then
   echo "== building motionopt in $build"
-  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
-        -DMOTIONOPT_BUILD_TESTS=OFF -DMOTIONOPT_BUILD_BENCHMARKS=OFF >/dev/null
+  if [ -f "$build/CMakeCache.txt" ]; then
+    cmake "$build" >/dev/null  # keep that build's own options
+  else
+    cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+          -DMOTIONOPT_BUILD_TESTS=OFF -DMOTIONOPT_BUILD_BENCHMARKS=OFF >/dev/null
+  fi
   ninja -C "$build" -j "${MOTIONOPT_JOBS:-2}" motionopt
 fi
 
