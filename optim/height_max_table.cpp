@@ -5,43 +5,62 @@
 
 namespace motionopt {
 
-HeightMaxTable::HeightMaxTable(const Heightfield& hf) : nx_(hf.nx), ny_(hf.ny) {
-  levels_.push_back(hf.heights);
-  for (int size = 2; size <= std::max(nx_, ny_); size *= 2) {
-    const std::vector<double>& prev = levels_.back();
+namespace {
+template <class Op>
+std::vector<std::vector<double>> build_levels(const std::vector<double>& base, int nx, int ny, Op op) {
+  std::vector<std::vector<double>> levels{base};
+  for (int size = 2; size <= std::max(nx, ny); size *= 2) {
+    const std::vector<double>& prev = levels.back();
     const int half = size / 2;
     std::vector<double> next(prev.size());
-    for (int i = 0; i < nx_; ++i) {
-      for (int j = 0; j < ny_; ++j) {
-        double h = prev[i * ny_ + j];
-        if (i + half < nx_) h = std::max(h, prev[(i + half) * ny_ + j]);
-        if (j + half < ny_) h = std::max(h, prev[i * ny_ + j + half]);
-        if (i + half < nx_ && j + half < ny_) h = std::max(h, prev[(i + half) * ny_ + j + half]);
-        next[i * ny_ + j] = h;
+    for (int i = 0; i < nx; ++i) {
+      for (int j = 0; j < ny; ++j) {
+        double h = prev[i * ny + j];
+        if (i + half < nx) h = op(h, prev[(i + half) * ny + j]);
+        if (j + half < ny) h = op(h, prev[i * ny + j + half]);
+        if (i + half < nx && j + half < ny) h = op(h, prev[(i + half) * ny + j + half]);
+        next[i * ny + j] = h;
       }
     }
-    levels_.push_back(std::move(next));
+    levels.push_back(std::move(next));
   }
+  return levels;
+}
+}  // namespace
+
+HeightMaxTable::HeightMaxTable(const Heightfield& hf) : nx_(hf.nx), ny_(hf.ny) {
+  levels_ = build_levels(hf.heights, nx_, ny_, [](double a, double b) { return std::max(a, b); });
+  min_levels_ = build_levels(hf.heights, nx_, ny_, [](double a, double b) { return std::min(a, b); });
 }
 
 double HeightMaxTable::max_over(int i0, int j0, int i1, int j1) const {
+  return reduce<true>(i0, j0, i1, j1);
+}
+double HeightMaxTable::min_over(int i0, int j0, int i1, int j1) const {
+  return reduce<false>(i0, j0, i1, j1);
+}
+
+template <bool kMax>
+double HeightMaxTable::reduce(int i0, int j0, int i1, int j1) const {
   i0 = std::max(i0, 0);
   j0 = std::max(j0, 0);
   i1 = std::min(i1, nx_ - 1);
   j1 = std::min(j1, ny_ - 1);
-  if (i0 > i1 || j0 > j1) return -std::numeric_limits<double>::infinity();
+  constexpr double kEmpty = kMax ? -std::numeric_limits<double>::infinity()
+                                 : std::numeric_limits<double>::infinity();
+  if (i0 > i1 || j0 > j1) return kEmpty;
   const int extent = std::min(i1 - i0 + 1, j1 - j0 + 1);
   int k = 0;
   while ((2 << k) <= extent && k + 1 < static_cast<int>(levels_.size())) ++k;
   const int s = 1 << k;
-  const std::vector<double>& level = levels_[k];
-  double h = -std::numeric_limits<double>::infinity();
+  const std::vector<double>& level = kMax ? levels_[k] : min_levels_[k];
+  double h = kEmpty;
   // Blocks of side s starting every s cells, the last one flush with the far edge.
   for (int i = i0;; i += s) {
     const int bi = std::min(i, i1 - s + 1);
     for (int j = j0;; j += s) {
       const int bj = std::min(j, j1 - s + 1);
-      h = std::max(h, level[bi * ny_ + bj]);
+      h = kMax ? std::max(h, level[bi * ny_ + bj]) : std::min(h, level[bi * ny_ + bj]);
       if (bj + s > j1) break;
     }
     if (bi + s > i1) break;

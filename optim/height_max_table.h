@@ -1,4 +1,4 @@
-// Highest column of a heightfield over any rectangle of cells in O(1) blocks: square
+// Highest (and lowest) column of a heightfield over any rectangle of cells in O(1) blocks: square
 // sparse table, level k holding the max over 2^k x 2^k cells. Built once per terrain; used
 // to cull SDF queries (a point above every column near it cannot be inside the solid).
 #pragma once
@@ -14,10 +14,15 @@ class HeightMaxTable {
   explicit HeightMaxTable(const Heightfield& hf);
   // Max height over cells [i0, i1] x [j0, j1] (clipped to the grid); -inf when empty.
   double max_over(int i0, int j0, int i1, int j1) const;
+  // Lowest column over the same (clipped) rectangle; +inf when empty.
+  double min_over(int i0, int j0, int i1, int j1) const;
 
  private:
+  template <bool kMax>
+  double reduce(int i0, int j0, int i1, int j1) const;
   int nx_ = 0, ny_ = 0;
-  std::vector<std::vector<double>> levels_;  // levels_[k][i * ny + j]
+  std::vector<std::vector<double>> levels_;  // levels_[k][i * ny + j], max
+  std::vector<std::vector<double>> min_levels_;
 };
 
 }  // namespace motionopt

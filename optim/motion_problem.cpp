@@ -123,6 +123,35 @@ void mark_body_queries(const CullGrid& g, const HeightMaxTable& table, const Vec
   for (int k = 0; k < n; ++k) need[k] = x[k].z() - h_max <= upper;
 }
 
+// The exact blocky SDF where it is plain: x over the interior of cell (i, j) at d = z - h
+// from its top, and every column within |d| (one cell of margin) no higher (d > 0) or no
+// lower (d < 0, window inside the grid: off the grid is air) than h. Then the closest
+// surface point is straight above/below: phi = d, gradient +z, the same bits the
+// heightfield backend computes (sqrt(d * d) == |d|). False when the shortcut does not apply.
+bool plain_column_sdf(const CullGrid& g, const HeightMaxTable& table, const Vec3& x,
+                      double* phi, Vec3* gradient) {
+  int i = 0, j = 0;
+  if (footing(g, x, &i, &j) != Footing::kCell) return false;
+  const double h = g.height(i, j);
+  const double d = x.z() - h;
+  if (d == 0.0) return false;
+  const double r = std::abs(d);
+  const int i0 = floor_to_int((x.x() - r - g.x0) * g.inv_dx) - 1;
+  const int j0 = floor_to_int((x.y() - r - g.y0) * g.inv_dx) - 1;
+  const int i1 = floor_to_int((x.x() + r - g.x0) * g.inv_dx) + 1;
+  const int j1 = floor_to_int((x.y() + r - g.y0) * g.inv_dx) + 1;
+  if (d > 0.0) {
+    if (table.max_over(i0, j0, i1, j1) > h) return false;
+    *phi = d;
+  } else {
+    if (i0 < 0 || j0 < 0 || i1 >= g.nx || j1 >= g.ny) return false;
+    if (table.min_over(i0, j0, i1, j1) < h) return false;
+    *phi = -(h - x.z());
+  }
+  if (gradient) *gradient = Vec3::UnitZ();
+  return true;
+}
+
 bool all_finite(const MotionParams& g) {
   return g.root_pos.allFinite() && g.root_exp_map.allFinite() && g.joint_dof.allFinite();
 }
@@ -292,6 +321,22 @@ void MotionProblem::query_culled(bool gradients) {
     }
     frame_query_begin_[t + 1] = n;
   });
+  // With the exact heightfield backend, plain cases are answered here (same bits as the
+  // backend); the rest go to the SDF.
+  for_each_index(T, 10.0 * P, [&](int t) {
+    int n = 0;
+    for (int i = t * P; i < (t + 1) * P; ++i) {
+      if (!query_mask_[i]) continue;
+      if (hf_sdf_ && plain_column_sdf(grid, *height_table_, points_.pos[i], &points_.phi[i],
+                           gradients ? &points_.phi_grad[i] : nullptr)) {
+        query_mask_[i] = 0;
+      } else {
+        ++n;
+      }
+    }
+    frame_query_begin_[t + 1] = n;
+  });
+  frame_query_begin_[0] = 0;
   for (int t = 0; t < T; ++t) frame_query_begin_[t + 1] += frame_query_begin_[t];
   const int total = frame_query_begin_[T];
   last_query_count_ = total;

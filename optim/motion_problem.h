@@ -75,7 +75,11 @@ class MotionProblem {
   // HeightfieldSignedDistance; settable for other backends over the same heightfield), points
   // of bodies whose contact label is 0 (or all points when CONTACT is off) that lie strictly
   // above their column are not sent to the SDF: they cannot penetrate and no term reads their
-  // distance. Their world_points().phi is +inf. Results are identical with or without.
+  // distance. Their world_points().phi is +inf. With the exact heightfield backend, points in
+  // plain spots (straight above/below a column top with no other column near enough) are
+  // answered without the backend, bit for bit as it would. Results are identical with or
+  // without culling for the exact backend; for an approximate backend over the same
+  // heightfield, culling trusts the exact terrain about which points are outside.
   void set_culling_heightfield(const Heightfield* heightfield);
   // Points sent to the SDF in the last evaluation.
   std::size_t last_query_count() const { return last_query_count_; }

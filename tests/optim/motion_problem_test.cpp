@@ -264,9 +264,13 @@ namespace {
 
 TEST(MotionProblem, QueryCullingOnRandomMotionsOverStepsChangesNothing) {
   const Model model = testing::make_test_model();
-  const Heightfield hf = testing::make_test_heightfield();
-  HeightfieldSignedDistance sdf(hf);
+  // Random steps, and plateaus of 3 x 3 equal cells (where plain spots answer directly).
+  Heightfield steps = testing::make_test_heightfield();
+  Heightfield plateaus = steps;
+  for (int i = 0; i < plateaus.nx; ++i)
+    for (int j = 0; j < plateaus.ny; ++j) plateaus.height(i, j) = steps.height(i / 3 * 3, j / 3 * 3);
   for (unsigned seed = 0; seed < 20; ++seed) {
+    HeightfieldSignedDistance sdf(seed % 2 ? steps : plateaus);
     const MotionFrames source = testing::random_motion(model, 30, seed, 0.3 + 0.05 * (seed % 8), 0.1);
     LossWeights w;
     MotionProblem culled(model, source, testing::make_test_body_points(model), &sdf,
