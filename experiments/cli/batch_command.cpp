@@ -84,9 +84,10 @@ void add_batch_command(CLI::App& app) {
       "batch",
       "Optimize every clip of a manifest (PARC/MimicKit motions: [{file, weight}] or a list of "
       "paths), in parallel, resumable, shardable; writes batch_summary.json");
-  command->add_option("--manifest", flags->manifest, "Manifest YAML")->required()->check(CLI::ExistingFile);
+  command->add_option("--manifest", flags->manifest, "Manifest YAML; else motions_yaml_path")
+      ->check(CLI::ExistingFile);
   add_config_options(*command, flags->config, /*required=*/true);
-  command->add_option("--out-dir,-o", flags->out_dir, "Output folder")->required();
+  command->add_option("--out-dir,-o", flags->out_dir, "Output folder; else output_folder_path");
   command->add_option("--jobs,-j", flags->jobs, "Clips run at once")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -100,6 +101,13 @@ void add_batch_command(CLI::App& app) {
   command->callback([flags]() {
     // Load once here so a bad config fails the batch up front, not every clip.
     const Config config = load_config_with_overrides(flags->config);
+    if (flags->manifest.empty() && !config.motions_yaml_path.empty())
+      flags->manifest = resolve_input_path(config.motions_yaml_path, config);
+    if (flags->manifest.empty())
+      throw UsageError("batch: no manifest (use --manifest or the config key motions_yaml_path)");
+    if (flags->out_dir.empty()) flags->out_dir = config.output_folder_path;
+    if (flags->out_dir.empty())
+      throw UsageError("batch: no output folder (use --out-dir or the config key output_folder_path)");
     const ShardSpec shard =
         flags->shard.empty() ? shard_from_environment() : parse_shard(flags->shard);
     const BatchPlan plan =

@@ -106,5 +106,19 @@ TEST(SubcommandsTest, ConvertRoundTripsThroughJsonAndMimicKit) {
   EXPECT_EQ(run_cli({"convert", shared(kCase + "input.pkl"), (dir / "c.json").string()}).exit_code, 2);
 }
 
+TEST(SubcommandsTest, ExampleIsDeterministicForItsSeed) {
+  const fs::path dir = test_dir();
+  for (const char* name : {"a", "b"})
+    ASSERT_EQ(run_cli({"example", "--out-dir", (dir / name).string(), "--seed", "5"}).exit_code, 0);
+  ASSERT_EQ(run_cli({"example", "--out-dir", (dir / "c").string(), "--seed", "6"}).exit_code, 0);
+  for (const char* file : {"walk_stairs.pkl", "overhang_terrain.obj", "clips/walk_seed51.pkl",
+                           "humanoid_example.xml", "example.yaml"})
+    EXPECT_EQ(read_all(dir / "a" / file), read_all(dir / "b" / file)) << file;
+  EXPECT_NE(read_all(dir / "a/walk_stairs.pkl"), read_all(dir / "c/walk_stairs.pkl"));
+  // The character it writes is the project's example/humanoid_example.xml.
+  EXPECT_EQ(read_all(dir / "a/humanoid_example.xml"),
+            read_all(std::string(MOTIONOPT_SOURCE_DIR) + "/example/humanoid_example.xml"));
+}
+
 }  // namespace
 }  // namespace motionopt
