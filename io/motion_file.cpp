@@ -154,38 +154,63 @@ bool exact_frames_match(const Model& model, const MotionFile& file) {
   return true;
 }
 
-MotionFileFormat detect_motion_file_format(const std::string& path) {
+namespace {
+
+std::string lower_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  if (ext == ".json") return MotionFileFormat::kJson;
-  const std::string data = read_file_bytes(path);
-  if (!data.empty() && (data[0] == '{' || data[0] == '[' || data[0] == ' ' || data[0] == '\n')) {
-    return MotionFileFormat::kJson;
-  }
-  PickleValue root = read_pickle(data, path);
+  return ext;
+}
+
+// A pickle starts with an opcode (0x80 PROTO for protocols 2+), never with these.
+bool looks_like_json(const std::string& data) {
+  return !data.empty() && (data[0] == '{' || data[0] == '[' || data[0] == ' ' || data[0] == '\n');
+}
+
+MotionFileFormat pickle_format(const PickleValue& root, const std::string& path) {
   if (is_parc_ms_root(root)) return MotionFileFormat::kParcMs;
   if (is_mimickit_root(root)) return MotionFileFormat::kMimicKit;
   throw std::invalid_argument(path + ": not a motion file: a pickle without motion_data (PARC ms) "
                               "or frames (MimicKit) keys");
 }
 
+}  // namespace
+
+MotionFileFormat detect_motion_file_format(const std::string& path) {
+  if (lower_extension(path) == ".json") return MotionFileFormat::kJson;
+  const std::string data = read_file_bytes(path);
+  if (looks_like_json(data)) return MotionFileFormat::kJson;
+  return pickle_format(read_pickle(data, path), path);
+}
+
 MotionFile read_motion_file(const std::string& path, const Model& model, MotionFileFormat format) {
-  if (format == MotionFileFormat::kAuto) format = detect_motion_file_format(path);
+  if (format == MotionFileFormat::kAuto && lower_extension(path) == ".json") {
+    format = MotionFileFormat::kJson;
+  }
   switch (format) {
     case MotionFileFormat::kParcMs: return read_parc_motion_file(path, model);
     case MotionFileFormat::kMimicKit: return read_mimickit_file(path, model);
     case MotionFileFormat::kJson: return read_json_motion_file(path, model);
     case MotionFileFormat::kAuto: break;
   }
-  throw std::logic_error("read_motion_file: unreachable");
+  // Detection needs the bytes and the outer pickle; read and parse them once for both.
+  const std::string data = read_file_bytes(path);
+  if (looks_like_json(data)) {
+    MotionFile f = motion_file_from_json(data, model, path);
+    f.source = path;
+    return f;
+  }
+  const PickleValue root = read_pickle(data, path);
+  if (pickle_format(root, path) == MotionFileFormat::kMimicKit) {
+    return motion_file_from_mimickit(root, model, path);
+  }
+  return motion_file_from_parc_sections(parc_sections_from_ms_root(root, path), model, path);
 }
 
 void write_motion_file(const std::string& path, const MotionFile& file, const Model& model,
                        MotionFileFormat format, const WriteOptions& options) {
   if (format == MotionFileFormat::kAuto) {
-    std::string ext = std::filesystem::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-    format = ext == ".json" ? MotionFileFormat::kJson : MotionFileFormat::kParcMs;
+    format = lower_extension(path) == ".json" ? MotionFileFormat::kJson : MotionFileFormat::kParcMs;
   }
   switch (format) {
     case MotionFileFormat::kParcMs: write_parc_motion_file(path, file, model, options); return;

@@ -244,7 +244,10 @@ bool is_parc_ms_root(const PickleValue& root) {
 }
 
 PickleValue parc_sections_from_ms_bytes(const std::string& data, const std::string& what) {
-  PickleValue root = read_pickle(data, what);
+  return parc_sections_from_ms_root(read_pickle(data, what), what);
+}
+
+PickleValue parc_sections_from_ms_root(const PickleValue& root, const std::string& what) {
   if (!is_parc_ms_root(root)) fail(what, "motion_data", "missing: not a PARC ms file (expected keys motion_data, terrain_data, misc_data)");
   PickleValue sections = PickleValue::dict();
   for (const char* key : kSections) {

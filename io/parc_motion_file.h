@@ -23,6 +23,9 @@ MotionFile motion_file_from_parc_sections(const PickleValue& sections, const Mod
 // The ms bytes from sections (each section pickled into bytes) and back.
 std::string parc_ms_bytes_from_sections(const PickleValue& sections);
 PickleValue parc_sections_from_ms_bytes(const std::string& data, const std::string& what);
+// Same from the outer pickle already parsed (read_motion_file parses it once to detect the
+// format).
+PickleValue parc_sections_from_ms_root(const PickleValue& root, const std::string& what);
 
 // True when a top-level pickle dict has the ms keys.
 bool is_parc_ms_root(const PickleValue& root);

@@ -54,6 +54,14 @@ TEST(MotionFile, DetectsFormatsByExtensionAndKeys) {
   EXPECT_EQ(read_motion_file(dir.file("b.json"), model).motion.root_pos, f.motion.root_pos);
   test::write_text(dir.file("other.pkl"), write_pickle(PickleValue::list()));
   EXPECT_THROW(detect_motion_file_format(dir.file("other.pkl")), std::invalid_argument);
+  // Reading with kAuto detects from the same bytes it reads.
+  for (const char* name : {"a.pkl", "d.data"}) {
+    const MotionFile g = read_motion_file(dir.file(name), model);
+    EXPECT_EQ(g.motion.root_pos, f.motion.root_pos) << name;
+    EXPECT_EQ(g.source, dir.file(name));
+  }
+  EXPECT_FALSE(read_motion_file(dir.file("a.pkl"), model).exact_frames.has_value());
+  EXPECT_THROW(read_motion_file(dir.file("other.pkl"), model), std::invalid_argument);
 }
 
 TEST(MotionFile, MsToJsonToMsKeepsEveryValueBitForBit) {
