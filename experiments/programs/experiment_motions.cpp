@@ -205,6 +205,7 @@ ContactMeasures measure_contacts(const Model& model, const BodyPoints& points,
   const int T = motion.num_frames(), B = model.num_bodies();
   ContactMeasures m;
   m.max_depth_per_frame.assign(T, 0.0);
+  m.contact_gap_per_frame.assign(T, 0.0);
   std::vector<double> body_min_phi(static_cast<size_t>(T) * B, 1e300);
   long long total_points = 0, inside = 0;
   for (int t = 0; t < T; ++t) {
@@ -235,15 +236,20 @@ ContactMeasures measure_contacts(const Model& model, const BodyPoints& points,
   if (per_body) {
     double gap = 0.0;
     for (int t = 0; t < T; ++t) {
+      int in_frame = 0;
       for (int b = 0; b < B; ++b) {
         if (c[t][b] <= 0.5 || points[b].empty()) continue;
-        gap += std::max(0.0, body_min_phi[static_cast<size_t>(t) * B + b]);
+        const double g = std::max(0.0, body_min_phi[static_cast<size_t>(t) * B + b]);
+        gap += g;
+        m.contact_gap_per_frame[t] += g;
+        ++in_frame;
         ++m.contact_count;
         if (t + 1 < T && c[t + 1][b] > 0.5) {
           const Vec3 step = states.position(t + 1, b) - states.position(t, b);
           m.sliding_distance += step.head<2>().norm();
         }
       }
+      if (in_frame) m.contact_gap_per_frame[t] /= in_frame;
     }
     m.contact_gap_mean = m.contact_count ? gap / m.contact_count : 0.0;
   }

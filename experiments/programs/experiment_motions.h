@@ -54,6 +54,8 @@ BodyPoints densify(const BodyPoints& points, int factor);
 // What a motion does on a terrain, judged with `exact` (an exact SDF of the true terrain).
 struct ContactMeasures {
   std::vector<double> max_depth_per_frame;  // max over points of max(0, -phi)
+  // Mean over the frame's contact bodies of max(0, min_p phi); 0 without contacts.
+  std::vector<double> contact_gap_per_frame;
   double max_depth = 0.0;                   // over the motion
   double penetration_sum = 0.0;             // PENETRATION: sum of max(0, -phi) over points
   double penetrating_fraction = 0.0;        // fraction of points with phi < 0

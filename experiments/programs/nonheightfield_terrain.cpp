@@ -116,8 +116,9 @@ int run(const Options& o) {
                  "sliding_before", "sliding_after", "total_start", "total_final",
                  "optimize_s"},
                 {"optimize_s"}};
-  Table per_frame{"per_frame", "Deepest penetration per frame (m), true mesh",
-                  {"terrain", "backend", "frame", "penetration_before", "penetration_after"}};
+  Table per_frame{"per_frame", "Deepest penetration and contact gap per frame (m), true mesh",
+                  {"terrain", "backend", "frame", "penetration_before", "penetration_after",
+                   "contact_gap_before", "contact_gap_after"}};
 
   const BodyConstraints no_constraints;
   for (const Scene& scene : scenes(height)) {
@@ -151,7 +152,8 @@ int run(const Options& o) {
                        after.sliding_distance, r.initial.total(), r.final.total(), r.seconds});
       for (int t = 0; t < motion.num_frames(); ++t) {
         per_frame.add_row({scene.name, backend, std::int64_t{t}, before.max_depth_per_frame[t],
-                           after.max_depth_per_frame[t]});
+                           after.max_depth_per_frame[t], before.contact_gap_per_frame[t],
+                           after.contact_gap_per_frame[t]});
       }
       std::cerr << "  " << backend << ": penetration after " << after.penetration_sum
                 << ", max depth " << after.max_depth << ", contact gap "

@@ -75,7 +75,8 @@ def plot_sdf(plt, results_dir, out_dir):
         ax.grid(True, which="both", alpha=0.3)
         if labels:
             ax.legend(fontsize=8)
-    fig.suptitle("SDF backends: error versus speed (points 0-1 m from the surface and inside)")
+    fig.suptitle("SDF backends: error versus speed (points 0-1 m from the surface and inside; "
+                 "exact backends have error ~0, drawn at 1e-12)", fontsize=10)
     fig.tight_layout()
     path = os.path.join(out_dir, "sdf_error_vs_speed.png")
     fig.savefig(path, dpi=110)
@@ -95,9 +96,9 @@ def plot_lines(plt, data, x_key, x_label, title, path, group_keys=("backend",),
         threads = pts[0].get("threads")
         style = "--" if str(threads) == "2" else "-"
         ax.plot([number(r[x_key]) for r in pts], [number(r[y_key]) for r in pts], style,
-                marker="o", color=f"C{i % 10}", label=" ".join(key) +
-                (f" ({threads} thr)" if threads is not None and "threads" not in group_keys
-                 else ""))
+                marker="o", color=f"C{i % 10}",
+                label=", ".join(f"{k} {v}" if k == "threads" else v
+                                for k, v in zip(group_keys, key)))
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel(x_label)
@@ -134,28 +135,36 @@ def plot_penetration(plt, results_dir, out_dir):
     data = rows(load(results_dir, "nonheightfield_terrain"), "per_frame")
     if not data:
         return None
-    terrains = sorted({r["terrain"] for r in data})
-    fig, axes = plt.subplots(len(terrains), 1, figsize=(9, 3.2 * len(terrains)), squeeze=False)
-    for ax, terrain in zip(axes[:, 0], terrains):
+    terrains = list(dict.fromkeys(r["terrain"] for r in data))  # in the program's order
+    has_gap = "contact_gap_after" in data[0]
+    columns = [("penetration", "deepest penetration (m)")]
+    if has_gap:
+        columns.append(("contact_gap", "contact gap of bodies in contact (m)"))
+    fig, axes = plt.subplots(len(terrains), len(columns),
+                             figsize=(7 * len(columns), 3.0 * len(terrains)), squeeze=False)
+    for row, terrain in enumerate(terrains):
         subset = [r for r in data if r["terrain"] == terrain]
-        backends = sorted({r["backend"] for r in subset})
-        first = [r for r in subset if r["backend"] == backends[0]]
-        first.sort(key=lambda r: number(r["frame"]))
-        ax.plot([number(r["frame"]) for r in first],
-                [number(r["penetration_before"]) for r in first], "k--", label="before")
-        for i, b in enumerate(backends):
-            pts = sorted([r for r in subset if r["backend"] == b], key=lambda r: number(r["frame"]))
-            ax.plot([number(r["frame"]) for r in pts],
-                    [number(r["penetration_after"]) for r in pts], color=f"C{i}",
-                    label=f"after, optimized with {b}")
-        ax.set_title(f"{terrain}: deepest penetration per frame (measured on the exact mesh)")
-        ax.set_xlabel("frame")
-        ax.set_ylabel("max depth (m)")
-        ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=8)
+        backends = list(dict.fromkeys(r["backend"] for r in subset))
+        for col, (key, label) in enumerate(columns):
+            ax = axes[row][col]
+            first = sorted([r for r in subset if r["backend"] == backends[0]],
+                           key=lambda r: number(r["frame"]))
+            ax.plot([number(r["frame"]) for r in first],
+                    [number(r[key + "_before"]) for r in first], "k--", label="before")
+            for i, b in enumerate(backends):
+                pts = sorted([r for r in subset if r["backend"] == b],
+                             key=lambda r: number(r["frame"]))
+                ax.plot([number(r["frame"]) for r in pts], [number(r[key + "_after"]) for r in pts],
+                        color=f"C{i}", label=f"after, optimized with {b}")
+            ax.set_title(f"{terrain}: {label}, judged on the true mesh", fontsize=10)
+            ax.set_xlabel("frame")
+            ax.set_ylabel(label.split(" (")[0] + " (m)")
+            ax.grid(True, alpha=0.3)
+            if row == 0:
+                ax.legend(fontsize=7)
     fig.tight_layout()
     path = os.path.join(out_dir, "nonheightfield_penetration.png")
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=100)
     plt.close(fig)
     return path
 
