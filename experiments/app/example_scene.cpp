@@ -159,7 +159,6 @@ MotionFrames example_walk_motion(const Model& model, const ExampleMotionOptions&
   std::vector<Eigen::Vector4d> jitter(static_cast<size_t>(B) * 3);
   for (auto& j : jitter) j = Eigen::Vector4d(phase(), phase(), 0.5 + 1.5 * uniform(rng), 0.0);
 
-  const int pelvis = 0;
   const int torso = model.require_body("torso"), head = model.require_body("head");
   const int r_thigh = model.require_body("right_thigh"), l_thigh = model.require_body("left_thigh");
   const int r_shin = model.require_body("right_shin"), l_shin = model.require_body("left_shin");
@@ -168,7 +167,6 @@ MotionFrames example_walk_motion(const Model& model, const ExampleMotionOptions&
             l_arm = model.require_body("left_upper_arm");
   const int r_elbow = model.require_body("right_lower_arm"),
             l_elbow = model.require_body("left_lower_arm");
-  (void)pelvis;
 
   // Feet first, then the root height they allow, smoothed, then the legs by IK.
   // Ducking under the roof: knees dip and the torso leans forward; the perturbed walk

@@ -141,7 +141,6 @@ OptimizeReport run_optimize(const OptimizeRequest& request) {
   report.before = result.initial_losses;
   report.after = result.final_losses;
   report.error = result.error;
-  report.points_per_frame = 0;
   for (const auto& body : body_points) report.points_per_frame += static_cast<int>(body.size());
   if (!request.simplified) {
     report.metrics_before = contact_metrics(model, source, body_points, *sdf.sdf);
