@@ -70,6 +70,45 @@ TEST(OptimizeCommandTest, ParcCaseImprovesAndWritesEveryTerm) {
   EXPECT_LT(s["after"]["TOTAL"].get<double>(), s["before"]["TOTAL"].get<double>());
 }
 
+TEST(OptimizeCommandTest, MeshTerrainWithOverhangOnTheVdbBackend) {
+  const fs::path dir = test_dir();
+  const fs::path ex = make_example(dir);
+  auto run = [&](const std::string& config, const std::string& name, int iters) {
+    const CliResult r = run_cli({"optimize", "--config", (ex / config).string(), "--motion",
+                                 (ex / "walk_stairs.pkl").string(), "--out",
+                                 (dir / (name + ".pkl")).string(), "--summary",
+                                 (dir / (name + ".json")).string(), "--set",
+                                 "num_iters=" + std::to_string(iters), "--set",
+                                 "terrain.voxel_size=0.04", "-q"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return read_json(dir / (name + ".json"));
+  };
+  const nlohmann::json ground = run("example.yaml", "ground", 0);
+  const nlohmann::json roof = run("example_overhang.yaml", "roof", 30);
+  EXPECT_EQ(roof["backend"], "vdb");
+  // The barely ducking head goes into the roof slab, which the heightfield does not have.
+  EXPECT_GT(roof["before"]["PENETRATION_LOSS"].get<double>(),
+            ground["before"]["PENETRATION_LOSS"].get<double>() + 1.0);
+  EXPECT_LT(roof["after"]["PENETRATION_LOSS"].get<double>(),
+            0.1 * roof["before"]["PENETRATION_LOSS"].get<double>());
+}
+
+TEST(OptimizeCommandTest, WritesMimicKitWhenAsked) {
+  const fs::path dir = test_dir();
+  const fs::path ex = make_example(dir);
+  const std::string character = (ex / "humanoid_example.xml").string();
+  const CliResult r = run_cli({"optimize", "--config", (ex / "example.yaml").string(), "--motion",
+                               (ex / "walk_stairs.pkl").string(), "--out",
+                               (dir / "mk.pkl").string(), "--format", "mimickit", "--set",
+                               "num_iters=3", "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // MimicKit files hold no terrain: eval needs it from the source.
+  const CliResult e = run_cli({"eval", "--char", character, "--motion", (dir / "mk.pkl").string(),
+                               "--source", (ex / "walk_stairs.pkl").string()});
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  EXPECT_GT(nlohmann::json::parse(e.out)["ROOT_POS_LOSS"].get<double>(), 0.0);
+}
+
 TEST(OptimizeCommandTest, FrameStrideSubsamplesLikeParc) {
   const fs::path dir = test_dir();
   const fs::path ex = make_example(dir);
