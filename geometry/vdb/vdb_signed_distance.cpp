@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -237,7 +238,13 @@ void VdbSignedDistance::query(const Eigen::Vector3d* points, std::size_t count, 
       continue;
     }
     // No far field: the clamped grid (background +-band, gradient fading to zero).
-    const Eigen::Vector3d q = (points[i] - m.origin) * m.inv_voxel;
+    if (!points[i].allFinite()) {
+      values[i] = std::numeric_limits<double>::quiet_NaN();
+      if (g) g->setConstant(values[i]);
+      continue;
+    }
+    // Beyond 1e9 voxels every corner is background; the clamp keeps the index an int.
+    const Eigen::Vector3d q = ((points[i] - m.origin) * m.inv_voxel).cwiseMax(-1e9).cwiseMin(1e9);
     const openvdb::Vec3d xyz(q.x(), q.y(), q.z());
     const openvdb::Coord c = openvdb::Coord::floor(xyz);
     float corner[2][2][2];

@@ -102,6 +102,25 @@ TEST(VdbSignedDistance, FarFieldAnswersBeyondTheBand) {
   }
 }
 
+TEST(VdbSignedDistance, WithoutAFarFieldFarPointsGetTheBandAndNonFiniteOnesNaN) {
+  const VdbSignedDistance sdf(testing::box_mesh(kLo, kHi), vdb_options(0.02, 0.1, 0.1), nullptr);
+  // A few metres away and a billion voxels away: the same clamped band value.
+  const Eigen::Vector3d points[] = {{5.0, 0.4, 0.3}, {1e12, 0.4, -4e11}, {-3e10, 2e11, 7e9}};
+  double values[3];
+  Eigen::Vector3d gradients[3];
+  sdf.query(points, 3, values, gradients);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(values[k], 0.1, 1e-6) << points[k].transpose();
+    EXPECT_EQ(gradients[k].norm(), 0.0) << points[k].transpose();
+  }
+  const Eigen::Vector3d nan_point(std::nan(""), 0.4, 0.3);
+  double v;
+  Eigen::Vector3d g;
+  sdf.query(&nan_point, 1, &v, &g);
+  EXPECT_TRUE(std::isnan(v));
+  EXPECT_TRUE(g.array().isNaN().all());
+}
+
 TEST(VdbSignedDistance, CachesGridsKeyedByMeshAndSettings) {
   const std::filesystem::path dir =
       std::filesystem::path(MOTIONOPT_BINARY_DIR) / "test-vdb-cache" /
