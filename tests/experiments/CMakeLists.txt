@@ -13,6 +13,9 @@ if(EXPERIMENTS_TEST_SOURCES AND TARGET motionopt_app)
   endif()
 endif()
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/viewer/CMakeLists.txt)
-  add_subdirectory(viewer)
-endif()
+# The viewer's and the experiment programs' own test folders.
+foreach(dir viewer programs)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
