@@ -64,6 +64,8 @@ inline int floor_to_int(double v) {
 inline Footing footing(const CullGrid& g, const Vec3& x, int* i, int* j) {
   constexpr double kBorder = 1e-6;  // in cells; wide enough for any rounding of the cell index
   const double gx = (x.x() - g.x0) * g.inv_dx, gy = (x.y() - g.y0) * g.inv_dx;
+  // Non-finite or huge coordinates: let the backend answer (a NaN must reach the loss).
+  if (!(std::abs(gx) < 1e9 && std::abs(gy) < 1e9 && std::isfinite(x.z()))) return Footing::kBorder;
   const int fi = floor_to_int(gx), fj = floor_to_int(gy);
   const double rx = gx - fi, ry = gy - fj;
   if (rx < kBorder || rx > 1.0 - kBorder || ry < kBorder || ry > 1.0 - kBorder) return Footing::kBorder;
@@ -264,13 +266,16 @@ MotionProblem::MotionProblem(const Model& model, const MotionFrames& source,
 Evaluation MotionProblem::evaluate(const MotionParams& params, MotionParams* gradient) {
   Evaluation result;
   result.losses = evaluate_terms(params, term_weight_, gradient);
+  std::string bad;
   for (int i = 0; i < kNumLossTypes; ++i) {
     if (!std::isfinite(result.losses.values[i])) {
-      result.error = std::string("non-finite value of ") +
-                     loss_type_name(static_cast<LossType>(i)) + " (" +
-                     std::to_string(result.losses.values[i]) + ")";
-      return result;
+      bad += (bad.empty() ? "" : ", ") + std::string(loss_type_name(static_cast<LossType>(i))) +
+             " (" + std::to_string(result.losses.values[i]) + ")";
     }
+  }
+  if (!bad.empty()) {
+    result.error = "non-finite value of " + bad;
+    return result;
   }
   if (gradient && !all_finite(*gradient)) {
     result.error = diagnose_gradient(params);

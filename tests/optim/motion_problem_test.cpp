@@ -170,6 +170,38 @@ TEST(MotionProblem, ZeroWeightSkipsContactAndSliding) {
   EXPECT_EQ(v[LossType::kSliding], 0.0);
 }
 
+TEST(MotionProblem, BitIdenticalForOneAndTwoThreadsOnTeaser) {
+  const testing::ParcCase c = testing::load_parc_case("teaser");
+  const HeightfieldSignedDistance sdf(c.heightfield);
+  MotionProblem problem(c.model, c.input, c.body_points, &sdf, c.constraints, c.weights);
+  const MotionParams target = params_from_motion(c.model, c.parc_opt);
+  auto run = [&](int threads, MotionParams& g) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    return problem.evaluate(target, &g).losses;
+  };
+  MotionParams g1, g2;
+  const LossValues v1 = run(1, g1);
+  const LossValues v2 = run(2, g2);
+  for (int i = 0; i < kNumLossTypes; ++i) EXPECT_EQ(v1.values[i], v2.values[i]) << i;
+  EXPECT_TRUE(g1.root_pos == g2.root_pos && g1.root_exp_map == g2.root_exp_map &&
+              g1.joint_dof == g2.joint_dof);
+}
+
+TEST(MotionProblem, NaNParamsReachTheLoss) {
+  const Model model = testing::make_test_model();
+  const Heightfield hf = testing::make_test_heightfield();
+  HeightfieldSignedDistance sdf(hf);
+  const MotionFrames source = testing::random_motion(model, 8, 2);
+  LossWeights w = LossWeights::none();
+  w.w_penetration = 1;
+  MotionProblem problem(model, source, testing::make_test_body_points(model), &sdf, {}, w);
+  MotionParams p = problem.source().params;
+  p.joint_dof(3, 0) = std::nan("");
+  const Evaluation e = problem.evaluate(p, nullptr);
+  EXPECT_FALSE(e.ok());
+  EXPECT_NE(e.error.find("PENETRATION_LOSS"), std::string::npos) << e.error;
+}
+
 TEST(MotionProblem, BitIdenticalForOneAndTwoThreads) {
   const Model model = testing::make_test_model();
   const Heightfield hf = testing::make_test_heightfield();
