@@ -1,4 +1,5 @@
 // End-to-end: parc_parity --quick on the shared PARC cases, then checks on what it wrote.
+#include <filesystem>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -72,6 +73,20 @@ TEST_F(ParcParity, OptimizationEndsWherePARCEnds) {
     EXPECT_NEAR(ours, parc, 0.02 * parc) << r.at("case");
     EXPECT_LT(r.at("root_pos_max_diff_m").get<double>(), 0.01) << r.at("case");
   }
+}
+
+// Reproducibility: a second run on one thread computes the same numbers as the first run on
+// all threads (timing columns aside), as make_manifest.py --compare judges it.
+TEST_F(ParcParity, SameNumbersOnOneThread) {
+  if (!std::filesystem::exists("/usr/bin/python3")) GTEST_SKIP() << "no /usr/bin/python3";
+  ASSERT_EQ(exit_code_, 0);
+  const std::string base = testing::output_dir("parc_parity_determinism");
+  ASSERT_EQ(testing::run_program(PARC_PARITY_EXE, "--threads 1", base + "/b/parc_parity"), 0);
+  std::filesystem::create_directories(base + "/a");
+  std::filesystem::copy(*out_, base + "/a/parc_parity");
+  const std::string cmd = "/usr/bin/python3 '" + std::string(MOTIONOPT_SCRIPTS_DIR) +
+                          "/make_manifest.py' --compare '" + base + "/a' '" + base + "/b'";
+  EXPECT_EQ(std::system(cmd.c_str()), 0);
 }
 
 }  // namespace

@@ -25,6 +25,7 @@ inline std::string output_dir(const std::string& program) {
 
 // Exit code of `exe args --out out_dir` (stdout and stderr to out_dir/log.txt).
 inline int run_program(const std::string& exe, const std::string& args, const std::string& out) {
+  std::filesystem::create_directories(out);
   const std::string cmd = "'" + exe + "' " + args + " --out '" + out + "' > '" + out +
                           "/log.txt' 2>&1";
   const int status = std::system(cmd.c_str());
