@@ -14,7 +14,8 @@ class SignedDistance {
   virtual ~SignedDistance() = default;
   // Values and gradients for `count` world points. `gradients` may be null (values only).
   // Thread-safe: may be called concurrently from many threads on disjoint outputs;
-  // deterministic (a point's result does not depend on the batch it comes in).
+  // deterministic (a point's result does not depend on the batch it comes in). A point with a
+  // NaN or infinite coordinate gets NaN value and gradient.
   virtual void query(const Eigen::Vector3d* points, std::size_t count, double* values,
                      Eigen::Vector3d* gradients) const = 0;
   // Backend name as used in configs: "heightfield", "vdb", "mesh-exact", "embree".

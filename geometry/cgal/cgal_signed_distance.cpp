@@ -13,6 +13,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -101,6 +102,11 @@ void CgalSignedDistance::query(const Eigen::Vector3d* points, std::size_t count,
   const Mesh& m = impl_->mesh;
   for (std::size_t i = 0; i < count; ++i) {
     const Eigen::Vector3d& p = points[i];
+    if (!p.allFinite()) {  // CGAL's exact predicates trap (SIGFPE) on NaN
+      values[i] = std::numeric_limits<double>::quiet_NaN();
+      if (gradients) gradients[i].setConstant(values[i]);
+      continue;
+    }
     const Point q(p.x(), p.y(), p.z());
     const auto [c, face] = impl_->tree->closest_point_and_primitive(q);
     const Eigen::Vector3d closest(c.x(), c.y(), c.z());

@@ -120,6 +120,11 @@ void EmbreeSignedDistance::query(const Eigen::Vector3d* points, std::size_t coun
   int previous_triangle = -1;
   for (std::size_t i = 0; i < count; ++i) {
     const Eigen::Vector3d& p = points[i];
+    if (!p.allFinite()) {  // Embree would find no triangle and report +inf
+      values[i] = std::numeric_limits<double>::quiet_NaN();
+      if (gradients) gradients[i].setConstant(values[i]);
+      continue;
+    }
     double bound = std::numeric_limits<double>::infinity();
     if (previous_triangle >= 0) {
       const Eigen::Vector3i& t = mesh.triangles[previous_triangle];
