@@ -18,7 +18,7 @@ class SurfaceProjector {
   SurfaceProjector(const SurfaceProjector&) = delete;
   SurfaceProjector& operator=(const SurfaceProjector&) = delete;
 
-  // Closest point of the surface to p (world).
+  // Closest point of the surface to p (world); NaN when p is not finite.
   Eigen::Vector3d closest_point(const Eigen::Vector3d& p) const;
   // First surface hit straight down from p (world), if any.
   std::optional<Eigen::Vector3d> drop_to_ground(const Eigen::Vector3d& p) const;

@@ -1,6 +1,7 @@
 // SurfaceProjector (geometry/surface_projection.h) on top of EmbreeMeshQuery.
 #include "geometry/surface_projection.h"
 
+#include <limits>
 #include <stdexcept>
 
 #include "geometry/embree/embree_mesh_query.h"
@@ -18,7 +19,10 @@ SurfaceProjector::SurfaceProjector(const TriangleMesh& mesh)
 SurfaceProjector::~SurfaceProjector() = default;
 
 Eigen::Vector3d SurfaceProjector::closest_point(const Eigen::Vector3d& p) const {
-  return impl_->query.closest_point(p).point;
+  const ClosestPointOnMesh c = impl_->query.closest_point(p);
+  // No triangle found (p not finite): the default point would be the origin, a real place.
+  if (c.triangle < 0) return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  return c.point;
 }
 
 // Only up-facing triangles count as ground, so a point inside the solid falls through the

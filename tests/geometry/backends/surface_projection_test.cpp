@@ -23,6 +23,13 @@ TEST(SurfaceProjector, ClosestPointIsOnTheSurfaceAndAtTheExactDistance) {
   }
 }
 
+TEST(SurfaceProjector, ClosestPointOfANonFinitePointIsNaN) {
+  const SurfaceProjector projector(
+      testing::box_mesh(Eigen::Vector3d(0, 0, -1), Eigen::Vector3d(2, 2, 0.5)));
+  const Eigen::Vector3d c = projector.closest_point(Eigen::Vector3d(1.0, std::nan(""), 0.0));
+  EXPECT_TRUE(c.array().isNaN().all()) << c.transpose();
+}
+
 TEST(SurfaceProjector, DropsToTheGroundBelow) {
   // The L prism: a step at z = 1 for x in [1, 2], a tower to z = 2 for x in [0, 1].
   const SurfaceProjector projector(testing::l_prism_mesh());
