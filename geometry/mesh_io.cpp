@@ -100,6 +100,8 @@ void save_mesh(const TriangleMesh& mesh, const std::string& path) {
       out << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
     }
   }
+  // Buffered bytes reach the disk at close: a full disk shows only there.
+  out.close();
   if (!out) throw std::runtime_error(path + ": write failed");
 }
 

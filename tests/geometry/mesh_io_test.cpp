@@ -1,6 +1,7 @@
 #include "geometry/mesh_io.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -106,6 +107,23 @@ TEST(MeshIo, ClearErrors) {
     expect_error_naming_file(path, "not a finite number");
   }
   EXPECT_THROW(save_mesh(TriangleMesh{}, temp_path("out.stl")), std::runtime_error);
+}
+
+TEST(MeshIo, SaveReportsAWriteThatFailsAtClose) {
+  // /dev/full takes the open and the buffered writes and fails the flush (ENOSPC).
+  const std::string path = temp_path("full.obj");
+  std::remove(path.c_str());
+  if (!std::ifstream("/dev/full").good() || symlink("/dev/full", path.c_str()) != 0)
+    GTEST_SKIP() << "no /dev/full";
+  const TriangleMesh mesh = heightfield_to_mesh(
+      random_heightfield(HeightfieldGrid{2, 2, 0.1, {0.0, 0.0}}, 0.0, 1.0, 1), 0.3);
+  try {
+    save_mesh(mesh, path);
+    ADD_FAILURE() << "no error writing to /dev/full";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": write failed"), std::string::npos) << e.what();
+  }
+  std::remove(path.c_str());
 }
 
 }  // namespace
