@@ -93,8 +93,12 @@ double max_height_in(const CullGrid& g, const HeightMaxTable& table, double xlo,
 // - Else CONTACT needs the first argmin of max(0, phi): u = min_i (z_i - h_i) bounds the
 //   minimum from above, and a point with z_i - (highest column within u of the body) > u has
 //   phi_i > u, so it can neither be the argmin nor tie with it.
-void mark_body_queries(const CullGrid& g, const HeightMaxTable& table, const Vec3& centre, double radius, const Vec3* x,
-                       int n, bool contact, unsigned char* need) {
+// `anchor` / `anchor_phi` (may be null): a position per point where the exact phi is known
+// (NaN: unknown); phi being 1-Lipschitz, phi(x) lies within |x - anchor| of it, which
+// tightens the bounds of the CONTACT case (a small margin covers rounding).
+void mark_body_queries(const CullGrid& g, const HeightMaxTable& table, const Vec3& centre,
+                       double radius, const Vec3* x, int n, bool contact, const Vec3* anchor,
+                       const double* anchor_phi, unsigned char* need) {
   if (!contact &&
       centre.z() - radius > max_height_in(g, table, centre.x() - radius, centre.y() - radius,
                                           centre.x() + radius, centre.y() + radius)) {
@@ -119,10 +123,22 @@ void mark_body_queries(const CullGrid& g, const HeightMaxTable& table, const Vec
     std::fill(need, need + n, 1);
     return;
   }
+  constexpr double kMargin = 1e-9;
+  if (anchor) {
+    for (int k = 0; k < n; ++k) {
+      if (!std::isnan(anchor_phi[k]))
+        upper = std::min(upper, anchor_phi[k] + (x[k] - anchor[k]).norm() + kMargin);
+    }
+  }
   const double reach = radius + upper;
   const double h_max = max_height_in(g, table, centre.x() - reach, centre.y() - reach,
                                      centre.x() + reach, centre.y() + reach);
-  for (int k = 0; k < n; ++k) need[k] = x[k].z() - h_max <= upper;
+  for (int k = 0; k < n; ++k) {
+    need[k] = x[k].z() - h_max <= upper;
+    if (need[k] && anchor && !std::isnan(anchor_phi[k])) {
+      need[k] = anchor_phi[k] - (x[k] - anchor[k]).norm() - kMargin <= upper;
+    }
+  }
 }
 
 // The exact blocky SDF where it is plain: x over the interior of cell (i, j) at d = z - h
@@ -251,6 +267,8 @@ MotionProblem::MotionProblem(const Model& model, const MotionFrames& source,
     set_culling_heightfield(&hf_sdf->heightfield());
     hf_sdf_ = hf_sdf;
     hint_cells_.assign(static_cast<size_t>(T) * layout_.num_points(), -1);
+    anchor_pos_.assign(hint_cells_.size(), Vec3::Zero());
+    anchor_phi_.assign(hint_cells_.size(), std::numeric_limits<double>::quiet_NaN());
   }
   body_radius_.assign(B, 0.0);
   for (int i = 0; i < layout_.num_points(); ++i) {
@@ -317,8 +335,10 @@ void MotionProblem::query_culled(bool gradients) {
       const int first = t * P + layout_.body_offset[b];
       const int count = layout_.count(b);
       if (count == 0) continue;
-      mark_body_queries(grid, *height_table_, states_.position(t, b), body_radius_[b], &points_.pos[first], count,
-                        contact_on && source_.contacts[t * B + b] != 0.0, &query_mask_[first]);
+      mark_body_queries(grid, *height_table_, states_.position(t, b), body_radius_[b],
+                        &points_.pos[first], count, contact_on && source_.contacts[t * B + b] != 0.0,
+                        hf_sdf_ ? &anchor_pos_[first] : nullptr,
+                        hf_sdf_ ? &anchor_phi_[first] : nullptr, &query_mask_[first]);
       for (int i = first; i < first + count; ++i) {
         if (!query_mask_[i]) points_.phi[i] = std::numeric_limits<double>::infinity();
         n += query_mask_[i];
@@ -335,6 +355,8 @@ void MotionProblem::query_culled(bool gradients) {
       if (hf_sdf_ && plain_column_sdf(grid, *height_table_, points_.pos[i], &points_.phi[i],
                            gradients ? &points_.phi_grad[i] : nullptr)) {
         query_mask_[i] = 0;
+        anchor_pos_[i] = points_.pos[i];
+        anchor_phi_[i] = points_.phi[i];
       } else {
         ++n;
       }
@@ -375,7 +397,11 @@ void MotionProblem::query_culled(bool gradients) {
                   gradients ? query_grad_.data() + first : nullptr);
     }
     for (int k = first; k < first + count; ++k) {
-      if (hf_sdf_) hint_cells_[query_index_[k]] = query_hints_[k];
+      if (hf_sdf_) {
+        hint_cells_[query_index_[k]] = query_hints_[k];
+        anchor_pos_[query_index_[k]] = query_pos_[k];
+        anchor_phi_[query_index_[k]] = query_phi_[k];
+      }
       points_.phi[query_index_[k]] = query_phi_[k];
       if (gradients) points_.phi_grad[query_index_[k]] = query_grad_[k];
     }

@@ -126,7 +126,11 @@ class MotionProblem {
   std::vector<Vec3> query_pos_, query_grad_;
   std::vector<double> query_phi_;
   std::vector<int> hint_cells_, query_hints_;
-  std::vector<double> body_radius_;  // B: bound on |local point|  // T * P argmin cells of the last evaluation
+  std::vector<double> body_radius_;  // B: bound on |local point|
+  // Exact backend only: where each point's exact phi was last computed, and that phi (NaN:
+  // never). Used only as bounds, so results do not depend on the history.
+  std::vector<Vec3> anchor_pos_;
+  std::vector<double> anchor_phi_;  // T * P argmin cells of the last evaluation
   MotionParams direct_;
   TermScratch scratch_;
 

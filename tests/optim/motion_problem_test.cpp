@@ -8,6 +8,8 @@
 #include <tbb/global_control.h>
 
 #include "geometry/heightfield_sdf.h"
+#include "optim/adam.h"
+#include "optim/motion_objective.h"
 #include "optim_test_support.h"
 
 namespace motionopt {
@@ -318,6 +320,31 @@ TEST(MotionProblem, QueryCullingOnRandomMotionsOverStepsChangesNothing) {
     EXPECT_TRUE(g1.root_pos == g2.root_pos && g1.root_exp_map == g2.root_exp_map &&
                 g1.joint_dof == g2.joint_dof) << seed;
     EXPECT_GT(v1[LossType::kContact], 0.0);
+  }
+}
+
+// Culling keeps state between evaluations (anchors of exact distances, search hints): whole
+// Adam runs must still be bit-identical to uncull ones.
+TEST(MotionProblem, QueryCullingKeepsAdamRunsBitIdentical) {
+  for (const std::string name : {"teaser", "sfu"}) {
+    const testing::ParcCase c = testing::load_parc_case(name);
+    const HeightfieldSignedDistance sdf(c.heightfield);
+    MotionProblem culled(c.model, c.input, c.body_points, &sdf, c.constraints, c.weights);
+    MotionProblem full(c.model, c.input, c.body_points, &sdf, c.constraints, c.weights);
+    full.set_culling_heightfield(nullptr);
+    AdamOptions o;
+    o.max_iterations = 60;
+    o.learning_rate = 3e-3;
+    std::vector<double> x1, x2;
+    pack_params(culled.source().params, x1);
+    x2 = x1;
+    MotionObjective f1(culled), f2(full);
+    const AdamSummary s1 = adam_minimize(f1, o, x1);
+    const AdamSummary s2 = adam_minimize(f2, o, x2);
+    EXPECT_EQ(s1.last_cost, s2.last_cost) << name;
+    EXPECT_TRUE(x1 == x2) << name;
+    std::cout << "  " << name << ": last evaluation queried " << culled.last_query_count() << " of "
+              << full.last_query_count() << " points\n";
   }
 }
 
