@@ -13,8 +13,9 @@ namespace motionopt {
 enum class JointType { kRoot, kHinge, kSpherical, kFixed };
 
 struct JointLimits {
-  // Radians. For spherical joints one [lower, upper] per original hinge axis (x, y, z order
-  // as written in MJCF); empty when the MJCF gives no range.
+  // Radians. Hinge: one [lower, upper]. Spherical from three MJCF hinges: one per hinge, in
+  // the order written (left empty unless all three are limited); from a ball joint: its one
+  // range (MuJoCo's bound on the rotation angle). Empty when the MJCF gives no range.
   std::vector<double> lower, upper;
 };
 
