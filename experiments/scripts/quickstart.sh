@@ -34,10 +34,12 @@ if [ "${1:-}" = "overhang" ]; then
   out=$example/walk_overhang_opt.pkl
 fi
 summary=${out%.pkl}.summary.json
+log=${out%.pkl}.log.jsonl
+report=$example/report.html
 
 echo "== motionopt optimize --config $(basename "$config") --motion walk_stairs.pkl"
 "$exe" optimize --config "$config" --motion "$example/walk_stairs.pkl" --out "$out" \
-                --summary "$summary" --quiet
+                --summary "$summary" --set "log_file=$log" --quiet
 
 python3 - "$summary" <<'PY'
 import json, sys
@@ -62,3 +64,11 @@ print(f"\n{s['iterations']} iterations in {s['seconds']:.2f} s "
       f"{s['backend']} SDF, {s['frames']} frames x {s['points_per_frame']} points)")
 print(f"result: {s['output']}")
 PY
+
+# The before/after page (needs the viewer bundle: experiments/viewer/build.sh).
+if "$exe" view --char "$example/humanoid_example.xml" --motion "$example/walk_stairs.pkl" \
+               --compare "$out" --log "$log" --out "$report" --force >/dev/null; then
+  echo "report: $report"
+else
+  echo "report: not written (see the message above)"
+fi

@@ -37,15 +37,17 @@ LossLog parse_loss_log(const std::string& text, const std::string& source_name) 
     const std::string where = source_name + ":" + std::to_string(line_number);
     nlohmann::json entry = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
     if (!entry.is_object()) throw std::runtime_error(where + ": expected a JSON object");
-    if (!entry.contains("iteration") || !entry["iteration"].is_number()) {
+    // The optimizer writes PARC's logging keys ("Iteration", "TOTAL WEIGHTED LOSS").
+    const char* iteration_key = entry.contains("Iteration") ? "Iteration" : "iteration";
+    if (!entry.contains(iteration_key) || !entry[iteration_key].is_number()) {
       throw std::runtime_error(where + ": field 'iteration': expected a number");
     }
-    log.iterations.push_back(entry["iteration"].get<double>());
+    log.iterations.push_back(entry[iteration_key].get<double>());
     for (auto& values : log.values) values.push_back(std::numeric_limits<double>::quiet_NaN());
     for (const auto& [key, value] : entry.items()) {
-      if (key == "iteration") continue;
+      if (key == iteration_key || key == "Time (min)" || key == "seconds") continue;
       if (value.is_number()) {
-        add_value(log, index, key, value.get<double>());
+        add_value(log, index, key == "TOTAL WEIGHTED LOSS" ? "TOTAL" : key, value.get<double>());
       } else if ((key == "terms" || key == "losses") && value.is_object()) {
         for (const auto& [term, term_value] : value.items()) {
           if (term_value.is_number()) add_value(log, index, term, term_value.get<double>());

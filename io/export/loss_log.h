@@ -2,7 +2,9 @@
 // {"iteration": 10, "TOTAL": 1.5, "terms": {"penetration": 0.2, ...}}. Numbers beside
 // "iteration" at the top level count as terms too, so a flat
 // {"iteration": 10, "TOTAL": 1.5, "penetration": 0.2} reads the same; so does an object
-// under "losses". Other fields (strings, arrays) are ignored.
+// under "losses". The optimizer's own log (PARC's keys: "Iteration", "Time (min)",
+// "TOTAL WEIGHTED LOSS", the terms) reads the same, its total as "TOTAL". Other fields
+// (strings, arrays) are ignored.
 #pragma once
 
 #include <string>

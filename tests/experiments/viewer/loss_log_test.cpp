@@ -21,6 +21,16 @@ TEST(LossLogTest, ReadsNestedAndFlatTermsWithTotalFirst) {
   EXPECT_EQ(log.values[2][1], 0.25);
 }
 
+TEST(LossLogTest, ReadsTheOptimizersParcStyleKeys) {
+  const LossLog log = parse_loss_log(
+      "{\"exp_name\": \"a\", \"Iteration\": 25, \"Time (min)\": 0.5, "
+      "\"TOTAL WEIGHTED LOSS\": 7, \"PENETRATION_LOSS\": 0.5}\n",
+      "run.log");
+  ASSERT_EQ(log.terms, (std::vector<std::string>{"TOTAL", "PENETRATION_LOSS"}));
+  ASSERT_EQ(log.iterations, (std::vector<double>{25}));
+  EXPECT_EQ(log.values[0], (std::vector<double>{7}));
+}
+
 TEST(LossLogTest, ErrorsNameFileAndLine) {
   try {
     parse_loss_log("{\"iteration\": 0, \"TOTAL\": 1}\n{\"TOTAL\": 2}\n", "run.log");
