@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include <tbb/global_control.h>
+#include <tbb/task_arena.h>
 
 #ifndef MOTIONOPT_SHARED_DIR
 #define MOTIONOPT_SHARED_DIR "../shared"
@@ -148,6 +149,8 @@ void write_results(const std::string& out_dir, const std::string& program,
   }
   j["notes"] = notes;
   j["peak_rss_mib"] = peak_rss_mib();
+  // Threads TBB would use here (a ThreadLimit in force lowers it).
+  j["max_concurrency"] = tbb::this_task_arena::max_concurrency();
   write_file(dir / "results.json", j.dump(1) + "\n");
   write_file(dir / "results.md", md.str());
 }

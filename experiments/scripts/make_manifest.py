@@ -164,6 +164,7 @@ def make_manifest(results_dir, build_dir, quick):
             entry["threads"] = config.get("threads")
             entry["results_digest"] = results_digest(results)
             entry["peak_rss_mib"] = results.get("peak_rss_mib")
+            entry["max_concurrency"] = results.get("max_concurrency")
             entry["files"] = {f: sha256_file(os.path.join(results_dir, name, f))
                               for f in sorted(os.listdir(os.path.join(results_dir, name)))
                               if f.endswith((".json", ".csv"))}
