@@ -17,6 +17,9 @@ namespace motionopt {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+// Nesting of <body> and of <default> elements; the parser recurses, so a hostile file
+// nested far deeper would overflow the stack. Real characters nest a few tens deep.
+constexpr int kMaxNesting = 1000;
 
 using AttributeMap = std::map<std::string, std::string>;
 // Per default class: element tag (joint, geom, mesh...) -> attributes.
@@ -210,7 +213,10 @@ class MjcfParser {
     }
   }
 
-  void parse_default(const pugi::xml_node& node, const std::string& parent) {
+  void parse_default(const pugi::xml_node& node, const std::string& parent, int depth = 0) {
+    if (depth > kMaxNesting)
+      fail("<default>", "class",
+           "defaults nested deeper than " + std::to_string(kMaxNesting) + " levels");
     std::string name = node.attribute("class").as_string();
     if (name.empty()) {
       if (!parent.empty()) fail("<default> inside class " + in_quotes(parent), "class", "missing");
@@ -224,7 +230,8 @@ class MjcfParser {
       for (const pugi::xml_attribute& a : element.attributes()) attrs[a.name()] = a.value();
     }
     classes_[name] = cls;
-    for (const pugi::xml_node& child : node.children("default")) parse_default(child, name);
+    for (const pugi::xml_node& child : node.children("default"))
+      parse_default(child, name, depth + 1);
   }
 
   void parse_mesh_asset(const pugi::xml_node& node) {
@@ -275,7 +282,7 @@ class MjcfParser {
           fail("<worldbody>", "body",
                "expected exactly one top body (the root), found a second one " +
                    in_quotes(node.attribute("name").as_string()));
-        parse_body(node, -1, "main");
+        parse_body(node, -1, "main", 0);
       } else if (tag == "geom") {
         const std::string cls = element_class(node, "main", "<worldbody> geom");
         const std::string type = attribute(node, "type", cls).value_or("sphere");
@@ -315,8 +322,12 @@ class MjcfParser {
     std::vector<double> range;  // radians, empty when unlimited
   };
 
-  void parse_body(const pugi::xml_node& node, int parent, const std::string& inherited_class) {
+  void parse_body(const pugi::xml_node& node, int parent, const std::string& inherited_class,
+                  int depth) {
     const int index = static_cast<int>(spec_.bodies.size());
+    if (depth > kMaxNesting)
+      fail("body #" + std::to_string(index), "<body>",
+           "bodies nested deeper than " + std::to_string(kMaxNesting) + " levels");
     Body body;
     body.parent = parent;
     body.name = node.attribute("name").as_string();
@@ -351,7 +362,8 @@ class MjcfParser {
     }
     assign_joint(joints, index, context, body);
     spec_.bodies.push_back(body);
-    for (const pugi::xml_node& child : node.children("body")) parse_body(child, index, childclass);
+    for (const pugi::xml_node& child : node.children("body"))
+      parse_body(child, index, childclass, depth + 1);
   }
 
   JointElement parse_joint(const pugi::xml_node& node, const std::string& inherited,

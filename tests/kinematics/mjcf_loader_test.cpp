@@ -308,6 +308,37 @@ INSTANTIATE_TEST_SUITE_P(
       return std::string(info.param.label);
     });
 
+std::string nested(const std::string& open, const std::string& close, int depth) {
+  std::string xml;
+  for (int k = 0; k < depth; ++k) xml += open;
+  for (int k = 0; k < depth; ++k) xml += close;
+  return xml;
+}
+
+// Deep enough to overflow the stack of a recursive parser without the nesting bound.
+TEST(MjcfLoader, RefusesAbsurdNestingInsteadOfOverflowingTheStack) {
+  const std::string bodies = "<mujoco><worldbody>" +
+                             nested("<body name=\"b\">", "</body>", 200000) +
+                             "</worldbody></mujoco>";
+  const std::string defaults = "<mujoco>" + nested("<default class=\"c\">", "</default>", 200000) +
+                               "<worldbody><body name=\"r\"/></worldbody></mujoco>";
+  for (const std::string* xml : {&bodies, &defaults}) {
+    try {
+      parse_mjcf_string(*xml, "deep.xml", "");
+      FAIL() << "no error";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("deep.xml: "), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("nested deeper than 1000 levels"), std::string::npos)
+          << e.what();
+    }
+  }
+  // A long but sane chain still loads.
+  const ModelSpec chain = parse_mjcf_string(
+      "<mujoco><worldbody>" + nested("<body name=\"b\">", "</body>", 500) + "</worldbody></mujoco>",
+      "chain.xml", "");
+  EXPECT_EQ(chain.bodies.size(), 500u);
+}
+
 TEST(MjcfLoader, LoadMjcfReportsModelErrorsWithTheFileName) {
   const std::filesystem::path path = std::filesystem::temp_directory_path() /
                                      ("motionopt_dup_" + std::to_string(::getpid()) + ".xml");
