@@ -4,6 +4,7 @@
 
 #include "tests/common/finite_difference.h"
 #include "tests/geometry/backends/backend_test_meshes.h"
+#include "tests/geometry/backends/sdf_contract.h"
 
 namespace motionopt {
 namespace {
@@ -75,16 +76,9 @@ TEST(CgalSignedDistance, WeldsDuplicatedVertices) {
   EXPECT_NEAR(sdf.value(Eigen::Vector3d(0.5, 0.6, 1.3)), 0.6, 1e-12);
 }
 
-// As the heightfield SDF: a NaN point (from NaN parameters) must not read as a distance.
 TEST(CgalSignedDistance, NonFinitePointsGetNaN) {
-  const CgalSignedDistance sdf(testing::box_mesh(kLo, kHi));
-  const Eigen::Vector3d points[] = {{0.5, std::nan(""), 0.3}, {0.5, 0.4, 0.3}};
-  double values[2];
-  Eigen::Vector3d gradients[2];
-  sdf.query(points, 2, values, gradients);
-  EXPECT_TRUE(std::isnan(values[0])) << values[0];
-  EXPECT_TRUE(gradients[0].array().isNaN().all()) << gradients[0].transpose();
-  EXPECT_NEAR(values[1], testing::box_sdf(kLo, kHi, points[1]), 1e-12);
+  testing::expect_nan_at_non_finite_points(CgalSignedDistance(testing::box_mesh(kLo, kHi)),
+                                           Eigen::Vector3d(0.5, 0.4, 0.3));
 }
 
 TEST(CgalSignedDistance, NameAndMemory) {

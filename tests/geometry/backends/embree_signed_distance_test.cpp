@@ -6,6 +6,7 @@
 
 #include "tests/common/finite_difference.h"
 #include "tests/geometry/backends/backend_test_meshes.h"
+#include "tests/geometry/backends/sdf_contract.h"
 
 namespace motionopt {
 namespace {
@@ -95,16 +96,9 @@ TEST(EmbreeSignedDistance, DeterministicAcrossBatchesAndThreads) {
   }
 }
 
-// As the heightfield SDF: a NaN point (from NaN parameters) must not read as a distance.
 TEST(EmbreeSignedDistance, NonFinitePointsGetNaN) {
-  const EmbreeSignedDistance sdf(testing::box_mesh(kLo, kHi));
-  const Eigen::Vector3d points[] = {{0.5, std::nan(""), 0.3}, {0.5, 0.4, 0.3}};
-  double values[2];
-  Eigen::Vector3d gradients[2];
-  sdf.query(points, 2, values, gradients);
-  EXPECT_TRUE(std::isnan(values[0])) << values[0];
-  EXPECT_TRUE(gradients[0].array().isNaN().all()) << gradients[0].transpose();
-  EXPECT_NEAR(values[1], testing::box_sdf(kLo, kHi, points[1]), 1e-12);
+  testing::expect_nan_at_non_finite_points(EmbreeSignedDistance(testing::box_mesh(kLo, kHi)),
+                                           Eigen::Vector3d(0.5, 0.4, 0.3));
 }
 
 TEST(EmbreeSignedDistance, NameAndMemory) {

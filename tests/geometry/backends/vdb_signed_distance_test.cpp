@@ -7,6 +7,7 @@
 #include "geometry/embree/embree_signed_distance.h"
 #include "tests/common/finite_difference.h"
 #include "tests/geometry/backends/backend_test_meshes.h"
+#include "tests/geometry/backends/sdf_contract.h"
 
 namespace motionopt {
 namespace {
@@ -113,12 +114,14 @@ TEST(VdbSignedDistance, WithoutAFarFieldFarPointsGetTheBandAndNonFiniteOnesNaN) 
     EXPECT_NEAR(values[k], 0.1, 1e-6) << points[k].transpose();
     EXPECT_EQ(gradients[k].norm(), 0.0) << points[k].transpose();
   }
-  const Eigen::Vector3d nan_point(std::nan(""), 0.4, 0.3);
-  double v;
-  Eigen::Vector3d g;
-  sdf.query(&nan_point, 1, &v, &g);
-  EXPECT_TRUE(std::isnan(v));
-  EXPECT_TRUE(g.array().isNaN().all());
+  testing::expect_nan_at_non_finite_points(sdf, Eigen::Vector3d(0.5, 0.4, 0.3));
+}
+
+TEST(VdbSignedDistance, NonFinitePointsGetNaNWithAFarFieldToo) {
+  const TriangleMesh mesh = testing::box_mesh(kLo, kHi);
+  const VdbSignedDistance sdf(mesh, vdb_options(0.02, 0.1, 0.1),
+                              std::make_shared<EmbreeSignedDistance>(mesh));
+  testing::expect_nan_at_non_finite_points(sdf, Eigen::Vector3d(0.5, 0.4, 0.3));
 }
 
 TEST(VdbSignedDistance, CachesGridsKeyedByMeshAndSettings) {
