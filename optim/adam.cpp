@@ -18,15 +18,16 @@ std::string AdamOptions::invalid_reason() const {
     return bad("learning_rate", learning_rate, "a finite value > 0");
   if (!(beta1 >= 0.0 && beta1 < 1.0)) return bad("beta1", beta1, "a value in [0, 1)");
   if (!(beta2 >= 0.0 && beta2 < 1.0)) return bad("beta2", beta2, "a value in [0, 1)");
-  if (!(epsilon >= 0.0) || !std::isfinite(epsilon)) return bad("epsilon", epsilon, "a finite value >= 0");
+  if (!(epsilon >= 0.0) || !std::isfinite(epsilon))
+    return bad("epsilon", epsilon, "a finite value >= 0");
   return {};
 }
 
 std::string AdamSummary::brief_report() const {
   std::ostringstream s;
-  const char* why = termination == AdamTermination::kMaxIterations     ? "max iterations"
+  const char* why = termination == AdamTermination::kMaxIterations      ? "max iterations"
                     : termination == AdamTermination::kNumericalFailure ? "numerical failure"
-                                                                         : "stopped by callback";
+                                                                        : "stopped by callback";
   s << "Adam: " << why << " after " << iterations << " steps, cost " << initial_cost << " -> "
     << last_cost << " (" << total_seconds << " s)";
   if (!message.empty()) s << ": " << message;
@@ -35,7 +36,8 @@ std::string AdamSummary::brief_report() const {
 
 AdamSummary adam_minimize(FirstOrderFunction& f, const AdamOptions& options,
                           std::vector<double>& x) {
-  if (const std::string why = options.invalid_reason(); !why.empty()) throw std::invalid_argument(why);
+  if (const std::string why = options.invalid_reason(); !why.empty())
+    throw std::invalid_argument(why);
   const int n = f.num_parameters();
   if (static_cast<int>(x.size()) != n) {
     throw std::invalid_argument("adam_minimize: x has " + std::to_string(x.size()) +

@@ -16,8 +16,8 @@
 namespace motionopt {
 
 struct AdamIterationSummary {
-  int iteration = 0;          // 0-based, as PARC's loop counter
-  double cost = 0.0;          // f at the iterate before this step
+  int iteration = 0;  // 0-based, as PARC's loop counter
+  double cost = 0.0;  // f at the iterate before this step
   double gradient_norm = 0.0;
   double elapsed_seconds = 0.0;
 };
@@ -39,11 +39,11 @@ struct AdamOptions {
 
 struct AdamSummary {
   AdamTermination termination = AdamTermination::kMaxIterations;
-  int iterations = 0;           // steps taken
+  int iterations = 0;  // steps taken
   double initial_cost = 0.0;
-  double last_cost = 0.0;       // cost of the last evaluated iterate
+  double last_cost = 0.0;  // cost of the last evaluated iterate
   double total_seconds = 0.0;
-  std::string message;          // why it stopped (the evaluation error on failure)
+  std::string message;  // why it stopped (the evaluation error on failure)
   std::string brief_report() const;
 };
 

@@ -44,8 +44,10 @@ BodyConstraints compute_approx_body_constraints(const MotionFrames& motion, cons
   const std::vector<std::vector<double>> contacts = align_contacts_to_bodies(model, motion);
   const bool parc = options.projection == ConstraintProjection::kParcColumnSgd;
   if (parc && !terrain.heightfield) {
-    throw std::invalid_argument("compute_approx_body_constraints: PARC's projection needs a "
-                                "heightfield terrain; '" + terrain.source + "' is a mesh");
+    throw std::invalid_argument(
+        "compute_approx_body_constraints: PARC's projection needs a "
+        "heightfield terrain; '" +
+        terrain.source + "' is a mesh");
   }
   const SurfaceProjector projector(terrain.mesh);
 
@@ -63,9 +65,9 @@ BodyConstraints compute_approx_body_constraints(const MotionFrames& motion, cons
         mean += states.position(t, b) + states.rotation(t, b) * offset;
       }
       mean /= static_cast<double>(last - first + 1);
-      constraints[b].push_back({first, last,
-                                parc ? parc_project_point(*terrain.heightfield, mean)
-                                     : projector.closest_point(mean)});
+      constraints[b].push_back(
+          {first, last,
+           parc ? parc_project_point(*terrain.heightfield, mean) : projector.closest_point(mean)});
     }
   };
   for (const std::string& foot : options.feet) add_body(foot, true);

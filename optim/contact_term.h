@@ -8,6 +8,7 @@
 namespace motionopt {
 
 // Returns the unweighted value; adds weight * gradient to `adjoints` when not null.
-double contact_term(const TermInputs& in, double weight, TermScratch& scratch, TermAdjoints* adjoints);
+double contact_term(const TermInputs& in, double weight, TermScratch& scratch,
+                    TermAdjoints* adjoints);
 
 }  // namespace motionopt

@@ -7,7 +7,8 @@ namespace motionopt {
 
 namespace {
 template <class Op>
-std::vector<std::vector<double>> build_levels(const std::vector<double>& base, int nx, int ny, Op op) {
+std::vector<std::vector<double>> build_levels(const std::vector<double>& base, int nx, int ny,
+                                              Op op) {
   std::vector<std::vector<double>> levels{base};
   for (int size = 2; size <= std::max(nx, ny); size *= 2) {
     const std::vector<double>& prev = levels.back();
@@ -30,7 +31,8 @@ std::vector<std::vector<double>> build_levels(const std::vector<double>& base, i
 
 HeightMaxTable::HeightMaxTable(const Heightfield& hf) : nx_(hf.nx), ny_(hf.ny) {
   levels_ = build_levels(hf.heights, nx_, ny_, [](double a, double b) { return std::max(a, b); });
-  min_levels_ = build_levels(hf.heights, nx_, ny_, [](double a, double b) { return std::min(a, b); });
+  min_levels_ =
+      build_levels(hf.heights, nx_, ny_, [](double a, double b) { return std::min(a, b); });
 }
 
 double HeightMaxTable::max_over(int i0, int j0, int i1, int j1) const {
@@ -46,8 +48,8 @@ double HeightMaxTable::reduce(int i0, int j0, int i1, int j1) const {
   j0 = std::max(j0, 0);
   i1 = std::min(i1, nx_ - 1);
   j1 = std::min(j1, ny_ - 1);
-  constexpr double kEmpty = kMax ? -std::numeric_limits<double>::infinity()
-                                 : std::numeric_limits<double>::infinity();
+  constexpr double kEmpty =
+      kMax ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
   if (i0 > i1 || j0 > j1) return kEmpty;
   const int extent = std::min(i1 - i0 + 1, j1 - j0 + 1);
   int k = 0;

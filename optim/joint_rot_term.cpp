@@ -38,7 +38,8 @@ double joint_rot_term(const TermInputs& in, double weight, TermScratch& scratch,
       if (body.joint == JointType::kHinge) {
         g[0] += u.dot(body.hinge_axis);
       } else if (body.joint == JointType::kSpherical) {
-        const Vec3 w(in.params.joint_dof(t, body.dof_offset), in.params.joint_dof(t, body.dof_offset + 1),
+        const Vec3 w(in.params.joint_dof(t, body.dof_offset),
+                     in.params.joint_dof(t, body.dof_offset + 1),
                      in.params.joint_dof(t, body.dof_offset + 2));
         const Vec3 gw = exp_map_angle_gradient(w, cur, u);
         for (int k = 0; k < 3; ++k) g[k] += gw[k];

@@ -12,12 +12,16 @@ LossWeights LossWeights::none() {
 }
 
 std::string LossWeights::invalid_reason() const {
-  const std::pair<const char*, double> fields[] = {
-      {"w_root_pos", w_root_pos},       {"w_root_rot", w_root_rot},
-      {"w_joint_rot", w_joint_rot},     {"w_smoothness", w_smoothness},
-      {"w_penetration", w_penetration}, {"w_contact", w_contact},
-      {"w_sliding", w_sliding},         {"w_body_constraints", w_body_constraints},
-      {"w_jerk", w_jerk},               {"max_jerk", max_jerk}};
+  const std::pair<const char*, double> fields[] = {{"w_root_pos", w_root_pos},
+                                                   {"w_root_rot", w_root_rot},
+                                                   {"w_joint_rot", w_joint_rot},
+                                                   {"w_smoothness", w_smoothness},
+                                                   {"w_penetration", w_penetration},
+                                                   {"w_contact", w_contact},
+                                                   {"w_sliding", w_sliding},
+                                                   {"w_body_constraints", w_body_constraints},
+                                                   {"w_jerk", w_jerk},
+                                                   {"max_jerk", max_jerk}};
   for (const auto& [name, value] : fields) {
     if (!std::isfinite(value) || value < 0.0) {
       return std::string("LossWeights: ") + name + " = " + std::to_string(value) +

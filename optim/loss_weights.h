@@ -12,11 +12,11 @@ struct LossWeights {
   double w_joint_rot = 1.0;
   double w_smoothness = 10.0;
   double w_penetration = 100.0;
-  double w_contact = 100.0;       // 0 skips CONTACT entirely (PARC)
-  double w_sliding = 1000.0;      // 0 skips SLIDING entirely (PARC)
+  double w_contact = 100.0;   // 0 skips CONTACT entirely (PARC)
+  double w_sliding = 1000.0;  // 0 skips SLIDING entirely (PARC)
   double w_body_constraints = 500.0;
   double w_jerk = 1.0;
-  double max_jerk = 1000.0;       // J in m/s^3; threshold J * dt^3
+  double max_jerk = 1000.0;  // J in m/s^3; threshold J * dt^3
 
   // All term weights zero (handy to switch on one term).
   static LossWeights none();

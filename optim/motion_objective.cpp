@@ -25,7 +25,8 @@ int MotionObjective::num_parameters() const {
   return problem_.num_frames() * (6 + problem_.model().num_dofs());
 }
 
-bool MotionObjective::evaluate(const double* x, double* cost, double* gradient, std::string* error) {
+bool MotionObjective::evaluate(const double* x, double* cost, double* gradient,
+                               std::string* error) {
   const int T = problem_.num_frames(), D = problem_.model().num_dofs();
   unpack_params(x, T, D, params_);
   last_ = problem_.evaluate(params_, gradient ? &gradient_ : nullptr);

@@ -15,11 +15,11 @@ LossResult to_result(const MotionProblem& problem, const Evaluation& e) {
   r.total = e.losses.total();
   for (int i = 0; i < kNumLossTypes; ++i) {
     const LossType t = static_cast<LossType>(i);
-    const bool defined = problem.kind() == ProblemKind::kTerrainContact
-                             ? t != LossType::kJerkSimple
-                             : (t == LossType::kRootPos || t == LossType::kRootRot ||
-                                t == LossType::kJointRot || t == LossType::kJerkSimple ||
-                                t == LossType::kTotal);
+    const bool defined =
+        problem.kind() == ProblemKind::kTerrainContact
+            ? t != LossType::kJerkSimple
+            : (t == LossType::kRootPos || t == LossType::kRootRot || t == LossType::kJointRot ||
+               t == LossType::kJerkSimple || t == LossType::kTotal);
     if (defined) r.losses[t] = e.losses[t];
   }
   return r;
@@ -31,7 +31,7 @@ MotionFrames optimize(MotionProblem& problem, const MotionFrames& source,
   for (int i = 0; i < kNumLossTypes - 1; ++i) {
     const LossType t = static_cast<LossType>(i);
     const bool defined = problem.kind() == ProblemKind::kTerrainContact ? t != LossType::kJerkSimple
-                                                                       : problem.enabled(t);
+                                                                        : problem.enabled(t);
     if (defined) logged.push_back(t);
   }
   LoggerOptions lo;
@@ -48,7 +48,8 @@ MotionFrames optimize(MotionProblem& problem, const MotionFrames& source,
   adam.max_iterations = options.num_iters;
   adam.learning_rate = options.step_size;
   adam.callback = [&](const AdamIterationSummary& it) {
-    if (logger.due(it.iteration)) logger.log(it.iteration, it.elapsed_seconds, objective.last().losses, logged);
+    if (logger.due(it.iteration))
+      logger.log(it.iteration, it.elapsed_seconds, objective.last().losses, logged);
     return true;
   };
   std::vector<double> x;
@@ -60,7 +61,8 @@ MotionFrames optimize(MotionProblem& problem, const MotionFrames& source,
   const Evaluation final_eval = problem.evaluate(r.params, nullptr);
   r.final_losses = final_eval.losses;
   r.initial_losses = problem.evaluate(problem.source().params, nullptr).losses;
-  r.error = r.adam.termination == AdamTermination::kNumericalFailure ? r.adam.message : std::string();
+  r.error =
+      r.adam.termination == AdamTermination::kNumericalFailure ? r.adam.message : std::string();
   logger.finish(r.ok() ? std::string()
                        : (options.exp_name.empty() ? "" : options.exp_name + ": ") +
                              "stopped: " + r.error + "; returning the last finite iterate");

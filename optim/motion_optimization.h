@@ -41,9 +41,9 @@ struct OptimizationOptions {
   int num_iters = 200;
   double step_size = 1e-3;
   LossWeights weights;
-  std::string exp_name;   // names the run in logs
-  bool use_wandb = false; // see optimization_logger.h
-  std::string log_file;   // JSON lines; empty: none
+  std::string exp_name;    // names the run in logs
+  bool use_wandb = false;  // see optimization_logger.h
+  std::string log_file;    // JSON lines; empty: none
   bool print_progress = true;
   int log_every = 25;
 };

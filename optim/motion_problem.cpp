@@ -10,8 +10,8 @@
 
 #include "geometry/heightfield_sdf.h"
 #include "optim/body_constraint_term.h"
-#include "optim/height_max_table.h"
 #include "optim/contact_term.h"
+#include "optim/height_max_table.h"
 #include "optim/jerk_simple_term.h"
 #include "optim/jerk_term.h"
 #include "optim/joint_rot_term.h"
@@ -25,21 +25,31 @@
 namespace motionopt {
 namespace {
 
-
 using TermFunction = double (*)(const TermInputs&, double, TermScratch&, TermAdjoints*);
 TermFunction term_function(LossType type) {
   switch (type) {
-    case LossType::kRootPos: return root_pos_term;
-    case LossType::kRootRot: return root_rot_term;
-    case LossType::kJointRot: return joint_rot_term;
-    case LossType::kSmoothness: return smoothness_term;
-    case LossType::kPenetration: return penetration_term;
-    case LossType::kContact: return contact_term;
-    case LossType::kSliding: return sliding_term;
-    case LossType::kBodyConstraint: return body_constraint_term;
-    case LossType::kJerk: return jerk_term;
-    case LossType::kJerkSimple: return jerk_simple_term;
-    default: return nullptr;
+    case LossType::kRootPos:
+      return root_pos_term;
+    case LossType::kRootRot:
+      return root_rot_term;
+    case LossType::kJointRot:
+      return joint_rot_term;
+    case LossType::kSmoothness:
+      return smoothness_term;
+    case LossType::kPenetration:
+      return penetration_term;
+    case LossType::kContact:
+      return contact_term;
+    case LossType::kSliding:
+      return sliding_term;
+    case LossType::kBodyConstraint:
+      return body_constraint_term;
+    case LossType::kJerk:
+      return jerk_term;
+    case LossType::kJerkSimple:
+      return jerk_simple_term;
+    default:
+      return nullptr;
   }
 }
 
@@ -48,8 +58,12 @@ TermFunction term_function(LossType type) {
 enum class Footing { kBorder, kOffGrid, kCell };
 struct CullGrid {
   explicit CullGrid(const Heightfield& hf)
-      : x0(hf.min_point.x() - 0.5 * hf.dx), y0(hf.min_point.y() - 0.5 * hf.dx),
-        inv_dx(1.0 / hf.dx), nx(hf.nx), ny(hf.ny), heights(hf.heights.data()) {}
+      : x0(hf.min_point.x() - 0.5 * hf.dx),
+        y0(hf.min_point.y() - 0.5 * hf.dx),
+        inv_dx(1.0 / hf.dx),
+        nx(hf.nx),
+        ny(hf.ny),
+        heights(hf.heights.data()) {}
   double x0, y0, inv_dx;
   int nx, ny;
   const double* heights;
@@ -68,7 +82,8 @@ inline Footing footing(const CullGrid& g, const Vec3& x, int* i, int* j) {
   if (!(std::abs(gx) < 1e9 && std::abs(gy) < 1e9 && std::isfinite(x.z()))) return Footing::kBorder;
   const int fi = floor_to_int(gx), fj = floor_to_int(gy);
   const double rx = gx - fi, ry = gy - fj;
-  if (rx < kBorder || rx > 1.0 - kBorder || ry < kBorder || ry > 1.0 - kBorder) return Footing::kBorder;
+  if (rx < kBorder || rx > 1.0 - kBorder || ry < kBorder || ry > 1.0 - kBorder)
+    return Footing::kBorder;
   if (fi < 0 || fj < 0 || fi >= g.nx || fj >= g.ny) return Footing::kOffGrid;
   *i = fi;
   *j = fj;
@@ -78,10 +93,9 @@ inline Footing footing(const CullGrid& g, const Vec3& x, int* i, int* j) {
 // Highest column among the cells meeting [lo, hi] (x, y), one cell of margin; -inf when none.
 double max_height_in(const CullGrid& g, const HeightMaxTable& table, double xlo, double ylo,
                      double xhi, double yhi) {
-  return table.max_over(floor_to_int((xlo - g.x0) * g.inv_dx) - 1,
-                        floor_to_int((ylo - g.y0) * g.inv_dx) - 1,
-                        floor_to_int((xhi - g.x0) * g.inv_dx) + 1,
-                        floor_to_int((yhi - g.y0) * g.inv_dx) + 1);
+  return table.max_over(
+      floor_to_int((xlo - g.x0) * g.inv_dx) - 1, floor_to_int((ylo - g.y0) * g.inv_dx) - 1,
+      floor_to_int((xhi - g.x0) * g.inv_dx) + 1, floor_to_int((yhi - g.y0) * g.inv_dx) + 1);
 }
 
 // Marks which points of one body-frame need an exact distance.
@@ -115,8 +129,10 @@ void mark_body_queries(const CullGrid& g, const HeightMaxTable& table, const Vec
     const bool touching = in_cell && above <= 0.0;  // phi <= 0 for sure
     need[k] = f == Footing::kBorder || touching;
     surely_touching |= touching;
-    if (!in_cell) all_over_cells = false;
-    else upper = std::min(upper, above);
+    if (!in_cell)
+      all_over_cells = false;
+    else
+      upper = std::min(upper, above);
   }
   if (!contact || surely_touching) return;
   if (!all_over_cells) {
@@ -146,8 +162,8 @@ void mark_body_queries(const CullGrid& g, const HeightMaxTable& table, const Vec
 // lower (d < 0, window inside the grid: off the grid is air) than h. Then the closest
 // surface point is straight above/below: phi = d, gradient +z, the same bits the
 // heightfield backend computes (sqrt(d * d) == |d|). False when the shortcut does not apply.
-bool plain_column_sdf(const CullGrid& g, const HeightMaxTable& table, const Vec3& x,
-                      double* phi, Vec3* gradient) {
+bool plain_column_sdf(const CullGrid& g, const HeightMaxTable& table, const Vec3& x, double* phi,
+                      Vec3* gradient) {
   int i = 0, j = 0;
   if (footing(g, x, &i, &j) != Footing::kCell) return false;
   const double h = g.height(i, j);
@@ -177,7 +193,7 @@ bool all_finite(const MotionParams& g) {
 }  // namespace
 
 std::vector<std::vector<double>> align_contacts_to_bodies(const Model& model,
-                                                           const MotionFrames& motion) {
+                                                          const MotionFrames& motion) {
   const int T = motion.num_frames();
   const int B = model.num_bodies();
   std::vector<std::vector<double>> out(T, std::vector<double>(B, 0.0));
@@ -194,10 +210,10 @@ std::vector<std::vector<double>> align_contacts_to_bodies(const Model& model,
     } else if (row.size() == contact_bodies.size()) {
       for (size_t k = 0; k < row.size(); ++k) out[t][contact_bodies[k]] = row[k];
     } else {
-      throw std::invalid_argument(
-          "contacts: frame " + std::to_string(t) + " has " + std::to_string(row.size()) +
-          " columns, expected " + std::to_string(B) + " (bodies) or " +
-          std::to_string(contact_bodies.size()) + " (contact bodies)");
+      throw std::invalid_argument("contacts: frame " + std::to_string(t) + " has " +
+                                  std::to_string(row.size()) + " columns, expected " +
+                                  std::to_string(B) + " (bodies) or " +
+                                  std::to_string(contact_bodies.size()) + " (contact bodies)");
     }
   }
   return out;
@@ -227,7 +243,8 @@ MotionProblem::MotionProblem(const Model& model, const MotionFrames& source,
   source_.body_rot_vel.resize(source_.body_vel.size());
   for (int t = 0; t + 1 < T; ++t) {
     for (int b = 0; b < B; ++b) {
-      source_.body_vel[t * B + b] = source_.states.position(t + 1, b) - source_.states.position(t, b);
+      source_.body_vel[t * B + b] =
+          source_.states.position(t + 1, b) - source_.states.position(t, b);
       source_.body_rot_vel[t * B + b] =
           angle_between(source_.states.rotation(t, b), source_.states.rotation(t + 1, b));
     }
@@ -239,7 +256,7 @@ MotionProblem::MotionProblem(const Model& model, const MotionFrames& source,
   }
 
   layout_ = kind == ProblemKind::kTerrainContact ? make_body_point_layout(body_points, B)
-                                                  : make_body_point_layout(BodyPoints(B), B);
+                                                 : make_body_point_layout(BodyPoints(B), B);
   if (kind == ProblemKind::kTerrainContact) {
     constraints_ = resolve_body_constraints(model, body_constraints, layout_, T);
   } else {
@@ -312,7 +329,8 @@ std::string MotionProblem::diagnose_gradient(const MotionParams& params) {
     w[i] = term_weight_[i];
     evaluate_terms(params, w, &g);
     if (!all_finite(g)) {
-      culprits += (culprits.empty() ? "" : ", ") + std::string(loss_type_name(static_cast<LossType>(i)));
+      culprits +=
+          (culprits.empty() ? "" : ", ") + std::string(loss_type_name(static_cast<LossType>(i)));
     }
   }
   if (culprits.empty()) culprits = "the forward-kinematics VJP";
@@ -335,10 +353,10 @@ void MotionProblem::query_culled(bool gradients) {
       const int first = t * P + layout_.body_offset[b];
       const int count = layout_.count(b);
       if (count == 0) continue;
-      mark_body_queries(grid, *height_table_, states_.position(t, b), body_radius_[b],
-                        &points_.pos[first], count, contact_on && source_.contacts[t * B + b] != 0.0,
-                        hf_sdf_ ? &anchor_pos_[first] : nullptr,
-                        hf_sdf_ ? &anchor_phi_[first] : nullptr, &query_mask_[first]);
+      mark_body_queries(
+          grid, *height_table_, states_.position(t, b), body_radius_[b], &points_.pos[first], count,
+          contact_on && source_.contacts[t * B + b] != 0.0, hf_sdf_ ? &anchor_pos_[first] : nullptr,
+          hf_sdf_ ? &anchor_phi_[first] : nullptr, &query_mask_[first]);
       for (int i = first; i < first + count; ++i) {
         if (!query_mask_[i]) points_.phi[i] = std::numeric_limits<double>::infinity();
         n += query_mask_[i];
@@ -353,7 +371,7 @@ void MotionProblem::query_culled(bool gradients) {
     for (int i = t * P; i < (t + 1) * P; ++i) {
       if (!query_mask_[i]) continue;
       if (hf_sdf_ && plain_column_sdf(grid, *height_table_, points_.pos[i], &points_.phi[i],
-                           gradients ? &points_.phi_grad[i] : nullptr)) {
+                                      gradients ? &points_.phi_grad[i] : nullptr)) {
         query_mask_[i] = 0;
         anchor_pos_[i] = points_.pos[i];
         anchor_phi_[i] = points_.phi[i];
@@ -443,9 +461,8 @@ LossValues MotionProblem::evaluate_terms(const MotionParams& params,
   forward_kinematics(model_, params, states_);
   if (profiling_) profile_.forward_kinematics += (now() - tic);
 
-  const bool sdf_gradients =
-      want && (w[static_cast<int>(LossType::kPenetration)] != 0.0 ||
-               w[static_cast<int>(LossType::kContact)] != 0.0);
+  const bool sdf_gradients = want && (w[static_cast<int>(LossType::kPenetration)] != 0.0 ||
+                                      w[static_cast<int>(LossType::kContact)] != 0.0);
   if (needs_points_) {
     if (profiling_) tic = now();
     for_each_index(T, 30.0 * P, [&](int t) {
@@ -489,8 +506,8 @@ LossValues MotionProblem::evaluate_terms(const MotionParams& params,
     }
   }
   TermAdjoints adjoints{body_adjoints_, point_adjoints_, direct_};
-  const TermInputs inputs{model_, source_, layout_, constraints_, params,
-                          states_, points_, weights_.max_jerk};
+  const TermInputs inputs{model_, source_, layout_, constraints_,
+                          params, states_, points_, weights_.max_jerk};
 
   LossValues losses;
   double total = 0.0;
@@ -514,7 +531,8 @@ LossValues MotionProblem::evaluate_terms(const MotionParams& params,
         for (int b = 0; b < B; ++b) {
           const Vec3& p = states_.position(t, b);
           Vec3 dp = Vec3::Zero(), dr = Vec3::Zero();
-          for (int i = t * P + layout_.body_offset[b]; i < t * P + layout_.body_offset[b + 1]; ++i) {
+          for (int i = t * P + layout_.body_offset[b]; i < t * P + layout_.body_offset[b + 1];
+               ++i) {
             const Vec3& g = point_adjoints_[i];
             dp += g;
             dr += (points_.pos[i] - p).cross(g);

@@ -37,8 +37,7 @@ struct Evaluation {
 // Seconds spent per stage, accumulated over evaluations while profiling is on.
 struct EvaluationProfile {
   int evaluations = 0;
-  double forward_kinematics = 0, world_points = 0, sdf_query = 0, point_adjoints = 0,
-         fk_vjp = 0;
+  double forward_kinematics = 0, world_points = 0, sdf_query = 0, point_adjoints = 0, fk_vjp = 0;
   double query_culling = 0;  // part of sdf_query: choosing the points that need a query
   std::array<double, kNumLossTypes> terms{};
 };
@@ -120,9 +119,9 @@ class MotionProblem {
   BodyAdjoints body_adjoints_;
   WorldPoints points_;
   std::vector<Vec3> point_adjoints_;
-  std::vector<unsigned char> query_mask_;   // T * P
-  std::vector<int> frame_query_begin_;      // T + 1
-  std::vector<int> query_index_;            // compact -> world point index
+  std::vector<unsigned char> query_mask_;  // T * P
+  std::vector<int> frame_query_begin_;     // T + 1
+  std::vector<int> query_index_;           // compact -> world point index
   std::vector<Vec3> query_pos_, query_grad_;
   std::vector<double> query_phi_;
   std::vector<int> hint_cells_, query_hints_;
@@ -144,6 +143,6 @@ class MotionProblem {
 // model's contact bodies (others 0) when given per contact body; zeros when absent. Throws
 // std::invalid_argument naming both widths when the width matches neither.
 std::vector<std::vector<double>> align_contacts_to_bodies(const Model& model,
-                                                           const MotionFrames& motion);
+                                                          const MotionFrames& motion);
 
 }  // namespace motionopt

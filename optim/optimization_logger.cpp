@@ -3,9 +3,8 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <stdexcept>
-
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 namespace motionopt {
 
@@ -13,10 +12,13 @@ OptimizationLogger::OptimizationLogger(const LoggerOptions& options) : options_(
   terminal_ = isatty(STDERR_FILENO) != 0;
   if (!options_.log_file.empty()) {
     file_.open(options_.log_file, std::ios::out | std::ios::trunc);
-    if (!file_) throw std::runtime_error(options_.log_file + ": cannot open the log file for writing");
+    if (!file_)
+      throw std::runtime_error(options_.log_file + ": cannot open the log file for writing");
   }
   if (options_.use_wandb && options_.print) {
-    std::fprintf(stderr, "use_wandb: W&B is not linked into C++; replay %s with experiments/scripts/wandb_replay.py\n",
+    std::fprintf(stderr,
+                 "use_wandb: W&B is not linked into C++; replay %s with "
+                 "experiments/scripts/wandb_replay.py\n",
                  options_.log_file.empty() ? "a log_file" : options_.log_file.c_str());
   }
 }
@@ -48,7 +50,8 @@ void OptimizationLogger::log(int iteration, double elapsed, const LossValues& lo
   } else {
     std::string line = name + ": iter " + std::to_string(iteration) + " time " +
                        std::to_string(elapsed) + " s TOTAL " + std::to_string(losses.total());
-    for (LossType t : terms) line += std::string(" ") + loss_type_name(t) + " " + std::to_string(losses[t]);
+    for (LossType t : terms)
+      line += std::string(" ") + loss_type_name(t) + " " + std::to_string(losses[t]);
     std::fprintf(stderr, "%s\n", line.c_str());
   }
   std::fflush(stderr);

@@ -16,11 +16,11 @@ namespace motionopt {
 
 struct LoggerOptions {
   std::string exp_name;
-  std::string log_file;     // empty: no file
-  bool use_wandb = false;   // only prints how to replay the log into W&B
-  bool print = true;        // terminal output at all
+  std::string log_file;    // empty: no file
+  bool use_wandb = false;  // only prints how to replay the log into W&B
+  bool print = true;       // terminal output at all
   int every = 25;
-  int total_iterations = 0; // for the ETA
+  int total_iterations = 0;  // for the ETA
 };
 
 class OptimizationLogger {

@@ -1,12 +1,12 @@
 // Deterministic helpers: a parallel loop over frames and a sequential sum.
 #pragma once
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <numeric>
 #include <vector>
-
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 namespace motionopt {
 

@@ -16,7 +16,8 @@ double box_sdf(const Vec3& p, const Vec3& centre, const Vec3& half, Vec3* g) {
   const Vec3 qp = q.cwiseMax(0.0);
   const double outside = qp.norm();
   int k = 0;
-  for (int i = 1; i < 3; ++i) if (q[i] > q[k]) k = i;
+  for (int i = 1; i < 3; ++i)
+    if (q[i] > q[k]) k = i;
   const double inside = std::min(q[k], 0.0);
   if (g) {
     g->setZero();

@@ -7,6 +7,7 @@
 namespace motionopt {
 
 // Returns the unweighted value; adds weight * gradient to `adjoints` when not null.
-double penetration_term(const TermInputs& in, double weight, TermScratch& scratch, TermAdjoints* adjoints);
+double penetration_term(const TermInputs& in, double weight, TermScratch& scratch,
+                        TermAdjoints* adjoints);
 
 }  // namespace motionopt

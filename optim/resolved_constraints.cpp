@@ -6,14 +6,12 @@
 
 namespace motionopt {
 
-ResolvedConstraints resolve_body_constraints(const Model& model,
-                                             const BodyConstraints& constraints,
+ResolvedConstraints resolve_body_constraints(const Model& model, const BodyConstraints& constraints,
                                              const BodyPointLayout& layout, int num_frames) {
   const int B = model.num_bodies();
   if (!constraints.empty() && static_cast<int>(constraints.size()) != B) {
     throw std::invalid_argument("body constraints: " + std::to_string(constraints.size()) +
-                                " lists given, expected one per body (" + std::to_string(B) +
-                                ")");
+                                " lists given, expected one per body (" + std::to_string(B) + ")");
   }
   ResolvedConstraints out;
   out.sliding_mask.assign(static_cast<size_t>(std::max(0, num_frames - 1)) * B, 0);

@@ -38,8 +38,7 @@ struct ResolvedConstraints {
 };
 
 // Throws std::invalid_argument when constraints.size() is neither 0 nor num_bodies.
-ResolvedConstraints resolve_body_constraints(const Model& model,
-                                             const BodyConstraints& constraints,
+ResolvedConstraints resolve_body_constraints(const Model& model, const BodyConstraints& constraints,
                                              const BodyPointLayout& layout, int num_frames);
 
 }  // namespace motionopt

@@ -9,8 +9,8 @@ double root_pos_term(const TermInputs& in, double weight, TermScratch& scratch,
   const int T = in.params.num_frames();
   zero_fill(scratch.frame_sum, T);
   for_each_index(T, 10, [&](int t) {
-    const Vec3 d = in.params.root_pos.row(t).transpose() -
-                   in.source.params.root_pos.row(t).transpose();
+    const Vec3 d =
+        in.params.root_pos.row(t).transpose() - in.source.params.root_pos.row(t).transpose();
     scratch.frame_sum[t] = d.squaredNorm();
     if (adjoints) adjoints->params.root_pos.row(t) += (2.0 * weight) * d.transpose();
   });

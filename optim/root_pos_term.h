@@ -7,6 +7,7 @@
 namespace motionopt {
 
 // Returns the unweighted value; adds weight * gradient to `adjoints` when not null.
-double root_pos_term(const TermInputs& in, double weight, TermScratch& scratch, TermAdjoints* adjoints);
+double root_pos_term(const TermInputs& in, double weight, TermScratch& scratch,
+                     TermAdjoints* adjoints);
 
 }  // namespace motionopt

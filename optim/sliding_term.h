@@ -9,6 +9,7 @@
 namespace motionopt {
 
 // Returns the unweighted value; adds weight * gradient to `adjoints` when not null.
-double sliding_term(const TermInputs& in, double weight, TermScratch& scratch, TermAdjoints* adjoints);
+double sliding_term(const TermInputs& in, double weight, TermScratch& scratch,
+                    TermAdjoints* adjoints);
 
 }  // namespace motionopt

@@ -20,8 +20,8 @@ double smoothness_term(const TermInputs& in, double weight, TermScratch& scratch
     double sum = 0.0;
     for (int b = 0; b < B; ++b) {
       const int i = t * B + b;
-      const Vec3 e = (in.states.position(t + 1, b) - in.states.position(t, b)) -
-                     in.source.body_vel[i];
+      const Vec3 e =
+          (in.states.position(t + 1, b) - in.states.position(t, b)) - in.source.body_vel[i];
       const Quat& r0 = in.states.rotation(t, b);
       const Quat& r1 = in.states.rotation(t + 1, b);
       const double g = angle_between(r0, r1) - in.source.body_rot_vel[i];

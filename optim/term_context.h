@@ -46,9 +46,9 @@ struct TermInputs {
 };
 
 struct TermAdjoints {
-  BodyAdjoints& body;          // on body positions and (world-frame) rotations
-  std::vector<Vec3>& point;    // T * P, on world sample points
-  MotionParams& params;        // direct, added after the FK VJP
+  BodyAdjoints& body;        // on body positions and (world-frame) rotations
+  std::vector<Vec3>& point;  // T * P, on world sample points
+  MotionParams& params;      // direct, added after the FK VJP
 };
 
 // Reused buffers, sized on first use.

@@ -3,13 +3,11 @@
 //   optimizer_benchmark --benchmark_filter=Teaser
 // PARC (PyTorch, 2 threads): ~0.17 s/iter for TEASER (58 frames x 304 points), ~3 s/iter for
 // 254 frames.
+#include <benchmark/benchmark.h>
 #include <sys/resource.h>
-
-#include <memory>
-
 #include <tbb/global_control.h>
 
-#include <benchmark/benchmark.h>
+#include <memory>
 
 #include "geometry/heightfield_sdf.h"
 #include "geometry/sdf_factory.h"
@@ -18,7 +16,6 @@
 #include "optim/approx_body_constraints.h"
 #include "optim/motion_objective.h"
 #include "optim/motion_problem.h"
-#define MOTIONOPT_BINARY_DIR ""
 #include "optim_test_support.h"
 
 namespace motionopt {
@@ -125,7 +122,9 @@ void run_iterations(benchmark::State& state, int frames, const std::string& back
 }
 
 void BM_TeaserIteration_Heightfield(benchmark::State& st) { run_iterations(st, 58, "heightfield"); }
-void BM_Frames254Iteration_Heightfield(benchmark::State& st) { run_iterations(st, 254, "heightfield"); }
+void BM_Frames254Iteration_Heightfield(benchmark::State& st) {
+  run_iterations(st, 254, "heightfield");
+}
 void BM_TeaserIteration_Vdb(benchmark::State& st) { run_iterations(st, 58, "vdb"); }
 void BM_Frames254Iteration_Vdb(benchmark::State& st) { run_iterations(st, 254, "vdb"); }
 void BM_Frames10000Iteration_Heightfield(benchmark::State& st) {
@@ -145,20 +144,51 @@ void BM_TeaserSdfQuery(benchmark::State& state) {
   std::vector<int> hints(pts.size(), -1);
   const auto& hf = dynamic_cast<const HeightfieldSignedDistance&>(*s.sdf);
   for (auto _ : state) {
-    if (state.range(0)) hf.query_with_hints(pts.data(), pts.size(), phi.data(), grad.data(), hints.data());
-    else hf.query(pts.data(), pts.size(), phi.data(), grad.data());
+    if (state.range(0))
+      hf.query_with_hints(pts.data(), pts.size(), phi.data(), grad.data(), hints.data());
+    else
+      hf.query(pts.data(), pts.size(), phi.data(), grad.data());
   }
   state.counters["ns_per_point_cpu"] = benchmark::Counter(
-      static_cast<double>(pts.size()), benchmark::Counter::kIsIterationInvariantRate |
-                                           benchmark::Counter::kInvert);
+      static_cast<double>(pts.size()),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_TeaserSdfQuery)->Arg(0)->Arg(1)->MeasureProcessCPUTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TeaserSdfQuery)
+    ->Arg(0)
+    ->Arg(1)
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMicrosecond);
 
-BENCHMARK(BM_TeaserIteration_Heightfield)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
-BENCHMARK(BM_Frames254Iteration_Heightfield)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
-BENCHMARK(BM_TeaserIteration_Vdb)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
-BENCHMARK(BM_Frames254Iteration_Vdb)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
-BENCHMARK(BM_Frames10000Iteration_Heightfield)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime()->Iterations(10);
+BENCHMARK(BM_TeaserIteration_Heightfield)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
+BENCHMARK(BM_Frames254Iteration_Heightfield)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
+BENCHMARK(BM_TeaserIteration_Vdb)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
+BENCHMARK(BM_Frames254Iteration_Vdb)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
+BENCHMARK(BM_Frames10000Iteration_Heightfield)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->Iterations(10);
 
 }  // namespace
 }  // namespace motionopt

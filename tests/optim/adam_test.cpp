@@ -1,9 +1,9 @@
 #include "optim/adam.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
-
-#include <gtest/gtest.h>
 
 namespace motionopt {
 namespace {

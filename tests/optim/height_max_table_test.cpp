@@ -1,9 +1,9 @@
 #include "optim/height_max_table.h"
 
+#include <gtest/gtest.h>
+
 #include <limits>
 #include <random>
-
-#include <gtest/gtest.h>
 
 namespace motionopt {
 namespace {
@@ -27,8 +27,10 @@ TEST(HeightMaxTable, MatchesBruteForceOnEveryRectangleShape) {
               hi = std::max(hi, hf.height(i, j));
               lo = std::min(lo, hf.height(i, j));
             }
-          ASSERT_EQ(table.max_over(i0, j0, i1, j1), hi) << i0 << " " << j0 << " " << i1 << " " << j1;
-          ASSERT_EQ(table.min_over(i0, j0, i1, j1), lo) << i0 << " " << j0 << " " << i1 << " " << j1;
+          ASSERT_EQ(table.max_over(i0, j0, i1, j1), hi)
+              << i0 << " " << j0 << " " << i1 << " " << j1;
+          ASSERT_EQ(table.min_over(i0, j0, i1, j1), lo)
+              << i0 << " " << j0 << " " << i1 << " " << j1;
         }
 }
 

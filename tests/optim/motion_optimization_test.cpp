@@ -35,9 +35,9 @@ TEST_P(ParcOptimization, ReachesPARCsLoss) {
             << parc_total << "\n";
   EXPECT_LE(report.final_losses.total(), 1.01 * parc_total);
   // The returned frames are the returned params; contacts are the input's.
-  const LossResult again = motion_terrain_contact_loss(params_from_motion(c.model, result), c.input,
-                                                       c.body_points, sdf, c.model, c.weights,
-                                                       c.constraints);
+  const LossResult again =
+      motion_terrain_contact_loss(params_from_motion(c.model, result), c.input, c.body_points, sdf,
+                                  c.model, c.weights, c.constraints);
   EXPECT_NEAR(again.total, report.final_losses.total(), 1e-6 * again.total);
   EXPECT_EQ(result.contacts, c.input.contacts);
   EXPECT_EQ(result.num_frames(), c.input.num_frames());
@@ -65,8 +65,9 @@ TEST(MotionContactOptimization, WritesOneJsonLinePerLoggedIteration) {
     const nlohmann::json j = nlohmann::json::parse(line);
     iterations.push_back(j["Iteration"].get<int>());
     EXPECT_EQ(j["exp_name"], "unit");
-    for (const char* key : {"Time (min)", "TOTAL WEIGHTED LOSS", "ROOT_POS_LOSS", "PENETRATION_LOSS",
-                            "CONTACT_LOSS", "SLIDING_LOSS", "BODY_CONSTRAINT_LOSS", "JERK_LOSS"})
+    for (const char* key :
+         {"Time (min)", "TOTAL WEIGHTED LOSS", "ROOT_POS_LOSS", "PENETRATION_LOSS", "CONTACT_LOSS",
+          "SLIDING_LOSS", "BODY_CONSTRAINT_LOSS", "JERK_LOSS"})
       EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(iterations, (std::vector<int>{0, 25, 50}));
@@ -123,8 +124,8 @@ TEST(MotionContactOptimization, NaNStopsTheRunNamingTheTermAndReturnsTheLastFini
   o.weights.w_penetration = 1;
   o.print_progress = false;
   OptimizationReport report;
-  const MotionFrames out =
-      motion_contact_optimization(source, testing::make_test_body_points(model), sdf, model, o, {}, &report);
+  const MotionFrames out = motion_contact_optimization(
+      source, testing::make_test_body_points(model), sdf, model, o, {}, &report);
   ASSERT_FALSE(report.ok());
   EXPECT_NE(report.error.find("PENETRATION_LOSS"), std::string::npos) << report.error;
   EXPECT_LT(report.adam.iterations, o.num_iters);

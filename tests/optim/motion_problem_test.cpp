@@ -2,10 +2,10 @@
 // over analytic terrains and the exact heightfield; thread-count determinism; error reports.
 #include "optim/motion_problem.h"
 
+#include <tbb/global_control.h>
+
 #include <iostream>
 #include <memory>
-
-#include <tbb/global_control.h>
 
 #include "geometry/heightfield_sdf.h"
 #include "optim/adam.h"
@@ -15,8 +15,8 @@
 namespace motionopt {
 namespace {
 
-using testing::blocks;
 using testing::block_sizes;
+using testing::blocks;
 
 struct FdResult {
   double analytic_norm = 0, numeric_norm = 0, error_norm = 0;
@@ -57,17 +57,38 @@ LossWeights only(LossType type) {
   LossWeights w = LossWeights::none();
   w.max_jerk = 300.0;  // threshold 0.011 m per frame^3: some jerks above, some below
   switch (type) {
-    case LossType::kRootPos: w.w_root_pos = 1; break;
-    case LossType::kRootRot: w.w_root_rot = 1; break;
-    case LossType::kJointRot: w.w_joint_rot = 1; break;
-    case LossType::kSmoothness: w.w_smoothness = 1; break;
-    case LossType::kPenetration: w.w_penetration = 1; break;
-    case LossType::kContact: w.w_contact = 1; break;
-    case LossType::kSliding: w.w_sliding = 1; break;
-    case LossType::kBodyConstraint: w.w_body_constraints = 1; break;
-    case LossType::kJerk: w.w_jerk = 1; break;
-    case LossType::kJerkSimple: w.w_jerk = 1; break;
-    default: break;
+    case LossType::kRootPos:
+      w.w_root_pos = 1;
+      break;
+    case LossType::kRootRot:
+      w.w_root_rot = 1;
+      break;
+    case LossType::kJointRot:
+      w.w_joint_rot = 1;
+      break;
+    case LossType::kSmoothness:
+      w.w_smoothness = 1;
+      break;
+    case LossType::kPenetration:
+      w.w_penetration = 1;
+      break;
+    case LossType::kContact:
+      w.w_contact = 1;
+      break;
+    case LossType::kSliding:
+      w.w_sliding = 1;
+      break;
+    case LossType::kBodyConstraint:
+      w.w_body_constraints = 1;
+      break;
+    case LossType::kJerk:
+      w.w_jerk = 1;
+      break;
+    case LossType::kJerkSimple:
+      w.w_jerk = 1;
+      break;
+    default:
+      break;
   }
   return w;
 }
@@ -75,9 +96,12 @@ LossWeights only(LossType type) {
 enum class TerrainKind { kPlane, kBall, kHeightfield };
 std::unique_ptr<SignedDistance> make_terrain(TerrainKind kind, const Heightfield& hf) {
   switch (kind) {
-    case TerrainKind::kPlane: return std::make_unique<testing::PlaneSdf>(Vec3(0.1, -0.2, 1.0), 0.4);
-    case TerrainKind::kBall: return std::make_unique<testing::BallSdf>(Vec3(0.3, 0.2, -2.6), 3.0);
-    default: return std::make_unique<HeightfieldSignedDistance>(hf);
+    case TerrainKind::kPlane:
+      return std::make_unique<testing::PlaneSdf>(Vec3(0.1, -0.2, 1.0), 0.4);
+    case TerrainKind::kBall:
+      return std::make_unique<testing::BallSdf>(Vec3(0.3, 0.2, -2.6), 3.0);
+    default:
+      return std::make_unique<HeightfieldSignedDistance>(hf);
   }
 }
 const char* terrain_name(TerrainKind k) {
@@ -101,7 +125,8 @@ TEST_P(TermGradient, MatchesCentralDifferences) {
     MotionProblem problem(model, source, points, sdf.get(), constraints, only(type), kind);
     const MotionParams target = testing::perturbed(problem.source().params, 0.05, seed + 10);
     const double value = problem.evaluate(target, nullptr).losses[type];
-    ASSERT_GT(value, 0.0) << loss_type_name(type) << " is 0 on this motion; the check means nothing";
+    ASSERT_GT(value, 0.0) << loss_type_name(type)
+                          << " is 0 on this motion; the check means nothing";
     // Smaller steps on the blocky heightfield so fewer differences straddle a kink.
     const double h = terrain_kind == TerrainKind::kHeightfield ? 1e-7 : 1e-6;
     const FdResult r = finite_difference(problem, target, h);
@@ -118,19 +143,19 @@ std::string term_test_name(const ::testing::TestParamInfo<TermGradient::ParamTyp
   std::string n = loss_type_name(std::get<0>(info.param));
   n = n.substr(0, n.size() - 5);  // drop _LOSS
   std::string out;
-  for (char c : n) if (c != '_') out += c;
+  for (char c : n)
+    if (c != '_') out += c;
   return out + "_" + terrain_name(std::get<1>(info.param));
 }
 
 INSTANTIATE_TEST_SUITE_P(
     AllTerms, TermGradient,
-    ::testing::Combine(::testing::Values(LossType::kRootPos, LossType::kRootRot,
-                                         LossType::kJointRot, LossType::kSmoothness,
-                                         LossType::kPenetration, LossType::kContact,
-                                         LossType::kSliding, LossType::kBodyConstraint,
-                                         LossType::kJerk, LossType::kJerkSimple),
-                       ::testing::Values(TerrainKind::kPlane, TerrainKind::kBall,
-                                         TerrainKind::kHeightfield)),
+    ::testing::Combine(
+        ::testing::Values(LossType::kRootPos, LossType::kRootRot, LossType::kJointRot,
+                          LossType::kSmoothness, LossType::kPenetration, LossType::kContact,
+                          LossType::kSliding, LossType::kBodyConstraint, LossType::kJerk,
+                          LossType::kJerkSimple),
+        ::testing::Values(TerrainKind::kPlane, TerrainKind::kBall, TerrainKind::kHeightfield)),
     term_test_name);
 
 TEST(MotionProblem, TotalIsTheWeightedSumOfTerms) {
@@ -143,13 +168,12 @@ TEST(MotionProblem, TotalIsTheWeightedSumOfTerms) {
   MotionProblem problem(model, source, points, &sdf, testing::make_test_constraints(model, 10), w);
   const MotionParams target = testing::perturbed(problem.source().params, 0.05, 8);
   const LossValues v = problem.evaluate(target, nullptr).losses;
-  const double expected = w.w_root_pos * v[LossType::kRootPos] + w.w_root_rot * v[LossType::kRootRot] +
-                          w.w_joint_rot * v[LossType::kJointRot] +
-                          w.w_smoothness * v[LossType::kSmoothness] +
-                          w.w_penetration * v[LossType::kPenetration] +
-                          w.w_contact * v[LossType::kContact] + w.w_sliding * v[LossType::kSliding] +
-                          w.w_body_constraints * v[LossType::kBodyConstraint] +
-                          w.w_jerk * v[LossType::kJerk];
+  const double expected =
+      w.w_root_pos * v[LossType::kRootPos] + w.w_root_rot * v[LossType::kRootRot] +
+      w.w_joint_rot * v[LossType::kJointRot] + w.w_smoothness * v[LossType::kSmoothness] +
+      w.w_penetration * v[LossType::kPenetration] + w.w_contact * v[LossType::kContact] +
+      w.w_sliding * v[LossType::kSliding] + w.w_body_constraints * v[LossType::kBodyConstraint] +
+      w.w_jerk * v[LossType::kJerk];
   EXPECT_NEAR(v.total(), expected, 1e-12 * std::abs(expected));
   for (LossType t : {LossType::kPenetration, LossType::kContact, LossType::kSliding,
                      LossType::kBodyConstraint, LossType::kJerk})
@@ -302,10 +326,12 @@ TEST(MotionProblem, QueryCullingOnRandomMotionsOverStepsChangesNothing) {
   Heightfield steps = testing::make_test_heightfield();
   Heightfield plateaus = steps;
   for (int i = 0; i < plateaus.nx; ++i)
-    for (int j = 0; j < plateaus.ny; ++j) plateaus.height(i, j) = steps.height(i / 3 * 3, j / 3 * 3);
+    for (int j = 0; j < plateaus.ny; ++j)
+      plateaus.height(i, j) = steps.height(i / 3 * 3, j / 3 * 3);
   for (unsigned seed = 0; seed < 20; ++seed) {
     HeightfieldSignedDistance sdf(seed % 2 ? steps : plateaus);
-    const MotionFrames source = testing::random_motion(model, 30, seed, 0.3 + 0.05 * (seed % 8), 0.1);
+    const MotionFrames source =
+        testing::random_motion(model, 30, seed, 0.3 + 0.05 * (seed % 8), 0.1);
     LossWeights w;
     MotionProblem culled(model, source, testing::make_test_body_points(model), &sdf,
                          testing::make_test_constraints(model, 30), w);
@@ -316,9 +342,11 @@ TEST(MotionProblem, QueryCullingOnRandomMotionsOverStepsChangesNothing) {
     MotionParams g1, g2;
     const LossValues v1 = culled.evaluate(p, &g1).losses;
     const LossValues v2 = full.evaluate(p, &g2).losses;
-    for (int i = 0; i < kNumLossTypes; ++i) EXPECT_EQ(v1.values[i], v2.values[i]) << seed << " " << i;
+    for (int i = 0; i < kNumLossTypes; ++i)
+      EXPECT_EQ(v1.values[i], v2.values[i]) << seed << " " << i;
     EXPECT_TRUE(g1.root_pos == g2.root_pos && g1.root_exp_map == g2.root_exp_map &&
-                g1.joint_dof == g2.joint_dof) << seed;
+                g1.joint_dof == g2.joint_dof)
+        << seed;
     EXPECT_GT(v1[LossType::kContact], 0.0);
   }
 }
@@ -360,7 +388,8 @@ TEST(MotionProblem, QueryCullingChangesNothingButTheQueryCount) {
       MotionParams g1, g2;
       const LossValues v1 = culled.evaluate(p, &g1).losses;
       const LossValues v2 = full.evaluate(p, &g2).losses;
-      for (int i = 0; i < kNumLossTypes; ++i) EXPECT_EQ(v1.values[i], v2.values[i]) << name << " " << i;
+      for (int i = 0; i < kNumLossTypes; ++i)
+        EXPECT_EQ(v1.values[i], v2.values[i]) << name << " " << i;
       EXPECT_TRUE(g1.root_pos == g2.root_pos && g1.root_exp_map == g2.root_exp_map &&
                   g1.joint_dof == g2.joint_dof)
           << name;

@@ -2,15 +2,15 @@
 // analytic terrains, a central finite-difference checker and PARC case readers.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include "geometry/heightfield.h"
 #include "geometry/signed_distance.h"
@@ -182,7 +182,9 @@ inline std::vector<int> block_sizes(const MotionParams& p) {
 
 // ---- PARC cases -------------------------------------------------------------------------
 inline std::string shared_dir() { return MOTIONOPT_SHARED_DIR; }
-inline std::string case_dir(const std::string& name) { return shared_dir() + "/parc/cases/" + name; }
+inline std::string case_dir(const std::string& name) {
+  return shared_dir() + "/parc/cases/" + name;
+}
 
 inline nlohmann::json read_json(const std::string& path) {
   std::ifstream file(path);
@@ -206,7 +208,8 @@ inline MotionFrames motion_from_json(const nlohmann::json& md) {
     m.joint_rot.push_back(rots);
   }
   if (md.contains("body_contacts") && !md["body_contacts"].is_null())
-    for (const auto& frame : md["body_contacts"]) m.contacts.push_back(frame.get<std::vector<double>>());
+    for (const auto& frame : md["body_contacts"])
+      m.contacts.push_back(frame.get<std::vector<double>>());
   return m;
 }
 inline Heightfield heightfield_from_json(const nlohmann::json& td) {
@@ -216,7 +219,8 @@ inline Heightfield heightfield_from_json(const nlohmann::json& td) {
   hf.ny = static_cast<int>(rows[0].size());
   for (const auto& row : rows)
     for (const auto& h : row) hf.heights.push_back(h.get<double>());
-  hf.min_point = Eigen::Vector2d(td["min_point"][0].get<double>(), td["min_point"][1].get<double>());
+  hf.min_point =
+      Eigen::Vector2d(td["min_point"][0].get<double>(), td["min_point"][1].get<double>());
   hf.dx = td["dx"].get<double>();
   return hf;
 }
@@ -233,7 +237,8 @@ inline BodyConstraints constraints_from_json(const nlohmann::json& j) {
   for (const auto& body : j) {
     c.emplace_back();
     for (const auto& e : body)
-      c.back().push_back({e["start_frame"].get<int>(), e["end_frame"].get<int>(), vec3(e["point"])});
+      c.back().push_back(
+          {e["start_frame"].get<int>(), e["end_frame"].get<int>(), vec3(e["point"])});
   }
   return c;
 }

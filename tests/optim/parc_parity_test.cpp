@@ -32,7 +32,7 @@ LossValues float32_noise(MotionProblem& problem, const MotionParams& at) {
   for (unsigned s = 0; s < 5; ++s) {
     MotionParams j = at;
     std::mt19937 rng(s);
-        for (int i = 0; i < j.root_pos.size(); ++i)
+    for (int i = 0; i < j.root_pos.size(); ++i)
       j.root_pos.data()[i] += std::uniform_real_distribution<double>(-1e-6, 1e-6)(rng);
     for (int i = 0; i < j.joint_dof.size(); ++i)
       j.joint_dof.data()[i] += std::uniform_real_distribution<double>(-6e-8, 6e-8)(rng);
@@ -45,8 +45,8 @@ LossValues float32_noise(MotionProblem& problem, const MotionParams& at) {
 
 // Within 1e-4 relative, or 1e-6 absolute, or (reported separately) within twice the float32
 // noise of the term at this motion.
-void expect_losses_match(const LossValues& ours, const nlohmann::json& parc, const std::string& what,
-                         const LossValues& noise) {
+void expect_losses_match(const LossValues& ours, const nlohmann::json& parc,
+                         const std::string& what, const LossValues& noise) {
   for (int i = 0; i < kNumLossTypes; ++i) {
     const LossType type = static_cast<LossType>(i);
     const char* name = loss_type_name(type);
@@ -65,15 +65,16 @@ void expect_losses_match(const LossValues& ours, const nlohmann::json& parc, con
   }
 }
 
-void expect_gradient_matches(const MotionParams& ours, const MotionParams& parc, const std::string& what) {
+void expect_gradient_matches(const MotionParams& ours, const MotionParams& parc,
+                             const std::string& what) {
   const char* names[3] = {"root_pos", "root_rot_expmap", "joint_dof"};
   const RowMatrix* a[3] = {&ours.root_pos, &ours.root_exp_map, &ours.joint_dof};
   const RowMatrix* b[3] = {&parc.root_pos, &parc.root_exp_map, &parc.joint_dof};
   for (int k = 0; k < 3; ++k) {
     const double cosine = a[k]->cwiseProduct(*b[k]).sum() / (a[k]->norm() * b[k]->norm());
     const double rel = (*a[k] - *b[k]).norm() / b[k]->norm();
-    std::cout << "  " << what << " grad " << names[k] << ": cosine " << cosine
-              << ", rel norm err " << rel << "\n";
+    std::cout << "  " << what << " grad " << names[k] << ": cosine " << cosine << ", rel norm err "
+              << rel << "\n";
     EXPECT_GE(cosine, 0.9999) << what << " " << names[k];
     EXPECT_LE(rel, 1e-3) << what << " " << names[k];
   }
