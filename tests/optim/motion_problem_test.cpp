@@ -11,6 +11,7 @@
 #include "optim/adam.h"
 #include "optim/motion_objective.h"
 #include "optim_test_support.h"
+#include "tests/common/finite_difference.h"
 
 namespace motionopt {
 namespace {
@@ -136,6 +137,28 @@ TEST_P(TermGradient, MatchesCentralDifferences) {
     EXPECT_FALSE(r.bit_identical);
     EXPECT_LE(r.error_norm, 1e-5 * std::max(1.0, r.numeric_norm))
         << "analytic |g| = " << r.analytic_norm << ", numeric |g| = " << r.numeric_norm;
+    // Coordinate by coordinate with the project's shared checker, where the terrain is smooth
+    // (on the blocky heightfield a coordinate may straddle a kink).
+    if (terrain_kind != TerrainKind::kHeightfield) {
+      MotionObjective objective(problem);
+      std::vector<double> x;
+      pack_params(target, x);
+      Eigen::VectorXd xv = Eigen::Map<Eigen::VectorXd>(x.data(), x.size());
+      Eigen::VectorXd g(xv.size());
+      double cost = 0;
+      ASSERT_TRUE(objective.evaluate(xv.data(), &cost, g.data(), nullptr));
+      auto f = [&](const Eigen::VectorXd& v) {
+        double c = 0;
+        objective.evaluate(v.data(), &c, nullptr, nullptr);
+        return c;
+      };
+      testing::FiniteDifferenceOptions fd;
+      fd.step = 1e-6;
+      fd.fourth_order = false;
+      fd.rel_tol = 1e-5;
+      fd.abs_tol = 1e-7;
+      EXPECT_TRUE(testing::check_gradient(f, xv, g, fd));
+    }
   }
 }
 
