@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
+#include <string_view>
 
 #include "io/json_motion_file.h"
 #include "io/mimickit_file.h"
@@ -164,7 +165,7 @@ std::string lower_extension(const std::string& path) {
 
 // A pickle starts with an opcode (0x80 PROTO for protocols 2+), never with these.
 bool looks_like_json(const std::string& data) {
-  return !data.empty() && (data[0] == '{' || data[0] == '[' || data[0] == ' ' || data[0] == '\n');
+  return !data.empty() && std::string_view("{[ \t\r\n").find(data[0]) != std::string_view::npos;
 }
 
 MotionFileFormat pickle_format(const PickleValue& root, const std::string& path) {

@@ -61,6 +61,12 @@ TEST(MotionFile, DetectsFormatsByExtensionAndKeys) {
     EXPECT_EQ(g.source, dir.file(name));
   }
   EXPECT_FALSE(read_motion_file(dir.file("a.pkl"), model).exact_frames.has_value());
+  // JSON that starts with a tab or a Windows line end is JSON too.
+  for (const std::string lead : {"\t", "\r\n"}) {
+    test::write_text(dir.file("e.data"), lead + test::read_text(dir.file("d.data")));
+    EXPECT_EQ(detect_motion_file_format(dir.file("e.data")), MotionFileFormat::kJson);
+    EXPECT_EQ(read_motion_file(dir.file("e.data"), model).motion.root_pos, f.motion.root_pos);
+  }
   EXPECT_THROW(read_motion_file(dir.file("other.pkl"), model), std::invalid_argument);
 }
 
