@@ -44,6 +44,8 @@ TriangleMesh terrain_mesh(const Terrain& terrain, const SdfOptions& options) {
 }
 
 void check_vdb_size(const Terrain& terrain, const TriangleMesh& mesh, const SdfOptions& o) {
+  // A voxel size of 0 would estimate "inf GB"; VdbSignedDistance names the bad setting.
+  if (!(o.voxel_size > 0.0)) return;
   double area = 0.0;
   for (const Eigen::Vector3i& t : mesh.triangles)
     area += 0.5 * (mesh.vertices[t[1]] - mesh.vertices[t[0]])

@@ -107,6 +107,14 @@ TEST(MakeSignedDistance, RefusesAVdbGridAboveTheMemoryLimit) {
   EXPECT_NE(what.find("voxel_size"), std::string::npos) << what;
 }
 
+TEST(MakeSignedDistance, AZeroVoxelSizeIsNamedNotEstimatedAsInfiniteMemory) {
+  SdfOptions o = backend("vdb");
+  o.voxel_size = 0.0;
+  const std::string what = error_of(box_terrain(), o);
+  EXPECT_NE(what.find("voxel_size must be > 0"), std::string::npos) << what;
+  EXPECT_EQ(what.find("GB"), std::string::npos) << what;
+}
+
 }  // namespace
 }  // namespace motionopt
 
