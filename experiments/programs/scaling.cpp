@@ -240,7 +240,12 @@ int run(const Options& o) {
       grid.min_point = Eigen::Vector2d::Constant(-0.5 * (n - 1) * grid.dx);
       const Heightfield hf = boxes_heightfield(grid, std::max(1, n * n / 400), 0.05, 0.3, 10, 5);
       const std::string name = "boxes-" + std::to_string(n);
-      measure_terrain(name, heightfield_terrain(hf, name), "heightfield",
+      // Heightfield only: the heightfield backend needs no mesh (a 2000^2 blocky mesh would
+      // dominate the peak memory).
+      Terrain terrain;
+      terrain.heightfield = hf;
+      terrain.source = name;
+      measure_terrain(name, terrain, "heightfield",
                       static_cast<double>(n) * n, "cells", 0.0, xs, ys);
     }
     const PowerFit f = fit_power_law(xs, ys);
