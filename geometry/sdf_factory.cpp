@@ -70,6 +70,13 @@ void check_vdb_size(const Terrain& terrain, const TriangleMesh& mesh, const SdfO
 std::unique_ptr<SignedDistance> make_signed_distance(const Terrain& terrain,
                                                      const SdfOptions& options) {
   const std::string& name = options.backend;
+  if (!terrain.grid_file.empty()) {
+    if (name != "vdb")
+      throw std::invalid_argument(where(terrain, options) + ": the terrain is the cached grid '" +
+                                  terrain.grid_file +
+                                  "', without mesh or heightfield; only backend \"vdb\" reads it");
+    return VdbSignedDistance::open_grid_file(terrain.grid_file);
+  }
   if (name == "heightfield") {
     if (!terrain.heightfield)
       throw std::invalid_argument(where(terrain, options) +

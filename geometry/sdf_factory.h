@@ -31,6 +31,9 @@ struct SdfOptions {
 // (e.g. "heightfield" for a mesh terrain, a mesh backend for an open mesh), naming both.
 // "vdb" answers beyond its band with an exact far field: the heightfield SDF for heightfield
 // terrains, Embree for meshes (geometry/vdb/vdb_signed_distance.h).
+// A terrain.grid_file takes "vdb" only and keeps the grid's own voxel size and bands (the
+// options' are ignored); it has no far field, so beyond its band points get the band value.
+// An unreadable grid file throws std::runtime_error naming it.
 std::unique_ptr<SignedDistance> make_signed_distance(const Terrain& terrain,
                                                      const SdfOptions& options);
 

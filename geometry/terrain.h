@@ -13,8 +13,11 @@ namespace motionopt {
 
 struct Terrain {
   std::optional<Heightfield> heightfield;  // set for heightfield terrains
-  TriangleMesh mesh;                       // always set (built from the heightfield if needed)
+  TriangleMesh mesh;  // set (built from the heightfield if needed) unless grid_file is
   std::string source;
+  // A cached vdb SDF grid (.vdb) standing for the terrain: no mesh, no heightfield; only the
+  // "vdb" backend can answer for it (VdbSignedDistance::open_grid_file).
+  std::string grid_file;
 };
 
 // A heightfield terrain (validated); its mesh is heightfield_to_mesh(hf, floor_depth), the

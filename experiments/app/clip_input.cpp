@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "experiments/app/terrain_input.h"
 #include "experiments/app/usage_error.h"
 #include "io/json_motion_file.h"
 #include "optim/approx_body_constraints.h"
@@ -68,6 +69,7 @@ BodyConstraints choose_body_constraints(const Config& config, const std::string&
   }
   if (config.auto_compute_body_constraints) {
     *source = ConstraintSource::kComputed;
+    require_terrain_mesh(terrain, "auto_compute_body_constraints (projecting contacts onto it)");
     return compute_approx_body_constraints(input.motion, model, terrain);
   }
   if (input.has_body_constraints) {

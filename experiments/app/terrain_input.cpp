@@ -105,17 +105,26 @@ Terrain load_terrain_file(const std::string& path) {
     terrain.source = path;
     return terrain;
   }
-  if (ext == ".vdb")
-    throw UsageError("terrain: " + path +
-                     ": a bare .vdb grid cannot be loaded yet; give the mesh it was built from "
-                     "with terrain.cache_dir set to the grid's folder");
+  if (ext == ".vdb") {
+    Terrain terrain;
+    terrain.grid_file = path;
+    terrain.source = path;
+    return terrain;
+  }
   throw UsageError("terrain: " + path +
                    ": unknown extension (expected .pkl, .json, .obj, .ply, .stl, .off or .vdb)");
+}
+
+void require_terrain_mesh(const Terrain& terrain, const std::string& what) {
+  if (terrain.grid_file.empty()) return;
+  throw UsageError("terrain: " + terrain.grid_file + ": a .vdb grid has no mesh, and " + what +
+                   " needs one; give the mesh or ms file the grid was built from");
 }
 
 TerrainSdf make_terrain_sdf(const Terrain& terrain, const TerrainConfig& config) {
   SdfOptions options;
   options.backend = config.backend;
+  // A grid terrain: only vdb reads it (the factory names other backends as an error).
   if (options.backend == "auto") options.backend = terrain.heightfield ? "heightfield" : "vdb";
   options.voxel_size = config.voxel_size;
   options.exterior_band = config.exterior_band;

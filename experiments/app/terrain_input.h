@@ -19,14 +19,19 @@ inline constexpr double kHeightfieldMeshFloorDepth = 1.0;
 Terrain terrain_from_heightfield(const Heightfield& heightfield, const std::string& source);
 
 // Throws UsageError for a missing file or an unknown extension, std::runtime_error for a
-// file that cannot be parsed or holds no terrain.
+// file that cannot be parsed or holds no terrain. A .vdb file (a grid the vdb backend cached)
+// gives a terrain with only grid_file set: no mesh, no heightfield, its SDF the grid's (band
+// value beyond the band); the grid is read by make_terrain_sdf.
 Terrain load_terrain_file(const std::string& path);
+
+// Throws UsageError for a .vdb grid terrain, saying that `what` (e.g. "view") needs a mesh.
+void require_terrain_mesh(const Terrain& terrain, const std::string& what);
 
 struct TerrainSdf {
   std::unique_ptr<SignedDistance> sdf;
   std::string backend;  // the backend actually used ("auto" resolved)
 };
-// "auto": the exact heightfield SDF for heightfields, vdb for meshes.
+// "auto": the exact heightfield SDF for heightfields, vdb for meshes and .vdb grids.
 TerrainSdf make_terrain_sdf(const Terrain& terrain, const TerrainConfig& config);
 
 }  // namespace motionopt

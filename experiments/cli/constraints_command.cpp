@@ -37,6 +37,7 @@ void add_constraints_command(CLI::App& app) {
     } else {
       throw UsageError("terrain: " + flags->motion_path + " holds no terrain_data; give --terrain");
     }
+    require_terrain_mesh(terrain, "constraints (projecting contacts onto it)");
     if (motion.motion.contacts.empty())
       throw UsageError("motion: " + flags->motion_path + " has no contact labels");
     WriteOptions options;

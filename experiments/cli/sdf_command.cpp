@@ -51,7 +51,8 @@ void add_sdf_command(CLI::App& app) {
                       "auto, heightfield, vdb, mesh-exact or embree")
       ->check(CLI::IsMember({"auto", "heightfield", "vdb", "mesh-exact", "embree"}))
       ->capture_default_str();
-  command->add_option("--voxel-size", flags->terrain.voxel_size, "vdb voxel size (metres)")
+  command->add_option("--voxel-size", flags->terrain.voxel_size,
+                      "vdb voxel size (metres; a .vdb terrain keeps its own)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   command->add_option("--points", flags->points_path, "JSON list of [x, y, z]")

@@ -22,6 +22,7 @@ ViewerCommandInputs load_viewer_inputs(const std::string& char_path, const std::
   }
   if (!terrain_path.empty()) {
     in.terrain = load_terrain_file(terrain_path);
+    require_terrain_mesh(*in.terrain, "drawing the terrain (view, export)");
   } else if (file.terrain) {
     in.terrain = terrain_from_heightfield(*file.terrain, motion_path);
   }

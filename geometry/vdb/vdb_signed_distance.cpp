@@ -24,6 +24,9 @@ using Leaf = Tree::LeafNodeType;
 using Accessor = openvdb::tree::ValueAccessor<const Tree, /*IsSafe=*/false>;
 
 constexpr int kMeshToVolumeFlags = openvdb::tools::DISABLE_RENORMALIZATION;
+constexpr const char* kGridName = "sdf";
+constexpr const char* kExteriorBandKey = "motionopt_exterior_band";
+constexpr const char* kInteriorBandKey = "motionopt_interior_band";
 
 void initialize_openvdb() {
   static std::once_flag once;
@@ -44,7 +47,8 @@ struct Fnv1a {
 
 std::uint64_t grid_key(const TriangleMesh& mesh, const SdfOptions& o) {
   Fnv1a f;
-  const char tag[] = "motionopt-vdb-sdf-v1";
+  // v2: the file carries the world transform and band metadata (open_grid_file reads them).
+  const char tag[] = "motionopt-vdb-sdf-v2";
   f.bytes(tag, sizeof(tag));
   f.value(o.voxel_size);
   f.value(o.exterior_band);
@@ -71,6 +75,10 @@ struct VdbSignedDistance::Impl {
   bool from_cache = false;
   std::string cache_file;
 
+  void set_bands(double exterior_band, double interior_band) {
+    exterior_limit = static_cast<float>(exterior_band - voxel);
+    interior_limit = static_cast<float>(interior_band - voxel);
+  }
   // Returns false when the grid cannot answer p (some voxel outside the trusted band).
   bool sample(const Accessor& acc, const Eigen::Vector3d& p, double& value,
               Eigen::Vector3d* gradient) const;
@@ -96,8 +104,7 @@ VdbSignedDistance::VdbSignedDistance(const TriangleMesh& mesh, const SdfOptions&
   m.far_field = std::move(far_field);
   m.voxel = options.voxel_size;
   m.inv_voxel = 1.0 / options.voxel_size;
-  m.exterior_limit = static_cast<float>(options.exterior_band - options.voxel_size);
-  m.interior_limit = static_cast<float>(options.interior_band - options.voxel_size);
+  m.set_bands(options.exterior_band, options.interior_band);
   Eigen::Vector3d lo = mesh.vertices[0];
   for (const Eigen::Vector3d& v : mesh.vertices) lo = lo.cwiseMin(v);
   m.origin = lo;
@@ -111,7 +118,7 @@ VdbSignedDistance::VdbSignedDistance(const TriangleMesh& mesh, const SdfOptions&
       try {
         openvdb::io::File file(m.cache_file);
         file.open(/*delayLoad=*/false);
-        m.grid = openvdb::gridPtrCast<Grid>(file.readGrid("sdf"));
+        m.grid = openvdb::gridPtrCast<Grid>(file.readGrid(kGridName));
         file.close();
         m.from_cache = m.grid != nullptr;
       } catch (const std::exception&) {
@@ -143,8 +150,15 @@ VdbSignedDistance::VdbSignedDistance(const TriangleMesh& mesh, const SdfOptions&
     m.grid = openvdb::tools::meshToVolume<Grid>(
         adapter, *transform, static_cast<float>(options.exterior_band * m.inv_voxel),
         static_cast<float>(options.interior_band * m.inv_voxel), kMeshToVolumeFlags);
-    m.grid->setName("sdf");
+    m.grid->setName(kGridName);
     m.grid->setGridClass(openvdb::GRID_LEVEL_SET);
+    // What open_grid_file needs without the mesh (meshToVolume only read the voxel size
+    // from the transform; the points were already in index space).
+    auto world = openvdb::math::Transform::createLinearTransform(m.voxel);
+    world->postTranslate(openvdb::Vec3d(m.origin.x(), m.origin.y(), m.origin.z()));
+    m.grid->setTransform(world);
+    m.grid->insertMeta(kExteriorBandKey, openvdb::DoubleMetadata(options.exterior_band));
+    m.grid->insertMeta(kInteriorBandKey, openvdb::DoubleMetadata(options.interior_band));
     if (!m.cache_file.empty()) {
       std::filesystem::create_directories(options.cache_dir);
       // Write then rename, so a concurrent reader never sees a half-written file.
@@ -157,7 +171,62 @@ VdbSignedDistance::VdbSignedDistance(const TriangleMesh& mesh, const SdfOptions&
   }
 }
 
+VdbSignedDistance::VdbSignedDistance() : impl_(std::make_unique<Impl>()) {}
 VdbSignedDistance::~VdbSignedDistance() = default;
+
+std::unique_ptr<VdbSignedDistance> VdbSignedDistance::open_grid_file(const std::string& path) {
+  auto fail = [&](const std::string& what) -> std::runtime_error {
+    return std::runtime_error(path + ": " + what);
+  };
+  initialize_openvdb();
+  Grid::Ptr grid;
+  try {
+    openvdb::io::File file(path);
+    file.open(/*delayLoad=*/false);
+    if (!file.hasGrid(kGridName)) {
+      file.close();
+      throw fail(std::string("no grid named \"") + kGridName +
+                 "\" (expected a grid file written by the vdb SDF cache)");
+    }
+    grid = openvdb::gridPtrCast<Grid>(file.readGrid(kGridName));
+    file.close();
+  } catch (const openvdb::Exception& e) {
+    throw fail(std::string("cannot read the OpenVDB file: ") + e.what());
+  }
+  if (!grid) throw fail(std::string("grid \"") + kGridName + "\": expected a float grid");
+  const openvdb::math::Transform& transform = grid->transform();
+  const double voxel = transform.voxelSize()[0];
+  if (!transform.isLinear() || !transform.hasUniformScale() || !(voxel > 0.0) ||
+      !std::isfinite(voxel))
+    throw fail(std::string("grid \"") + kGridName +
+               "\": expected a linear transform with uniform positive voxel size");
+  auto band = [&](const char* key) {
+    const auto meta = grid->getMetadata<openvdb::DoubleMetadata>(key);
+    if (!meta)
+      throw fail(std::string("grid \"") + kGridName + "\": metadata " + key +
+                 ": missing (a cache file from before grids carried their bands; delete it "
+                 "and rebuild it from the mesh with cache_dir set)");
+    const double value = meta->value();
+    if (!(value >= 3.0 * voxel * (1.0 - 1e-9)) || !std::isfinite(value))
+      throw fail(std::string("grid \"") + kGridName + "\": metadata " + key +
+                 ": expected at least 3 voxels (" + std::to_string(3.0 * voxel) + " m), got " +
+                 std::to_string(value));
+    return value;
+  };
+  const double exterior = band(kExteriorBandKey), interior = band(kInteriorBandKey);
+
+  std::unique_ptr<VdbSignedDistance> sdf(new VdbSignedDistance());
+  Impl& m = *sdf->impl_;
+  m.grid = grid;
+  m.voxel = voxel;
+  m.inv_voxel = 1.0 / voxel;
+  const openvdb::Vec3d origin = transform.indexToWorld(openvdb::Vec3d(0.0, 0.0, 0.0));
+  m.origin = Eigen::Vector3d(origin.x(), origin.y(), origin.z());
+  m.set_bands(exterior, interior);
+  m.from_cache = true;
+  m.cache_file = path;
+  return sdf;
+}
 
 bool VdbSignedDistance::Impl::sample(const Accessor& acc, const Eigen::Vector3d& p, double& value,
                                      Eigen::Vector3d* gradient) const {

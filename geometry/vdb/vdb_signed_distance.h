@@ -12,7 +12,10 @@
 // Values switch from grid to far field with a jump below the grid's error (~1 voxel).
 //
 // Cache: with options.cache_dir set, grids are stored as <cache_dir>/sdf-<hash>.vdb, the
-// hash covering the mesh (vertices, triangles) and voxel size and band widths.
+// hash covering the mesh (vertices, triangles) and voxel size and band widths. The file holds
+// one float grid "sdf" in world units whose transform maps voxels to world positions, plus
+// the band widths as metadata (motionopt_exterior_band, motionopt_interior_band, metres), so
+// open_grid_file can answer from it without the mesh.
 #pragma once
 
 #include <memory>
@@ -38,15 +41,24 @@ class VdbSignedDistance : public SignedDistance {
   // Grid plus far field.
   std::size_t memory_bytes() const override;
 
+  // A grid file the cache wrote, on its own: no mesh, no far field. Inside the trusted band it
+  // answers exactly as the backend that wrote it; beyond the band, deep inside or outside the
+  // grid a point gets the clamped grid value (+-band) and a gradient that fades to zero, as
+  // the backend without a far field does. Throws std::runtime_error naming the file when it
+  // cannot be read or is not such a grid (no float grid "sdf", or no band metadata, as in
+  // cache files written before the cache stored it).
+  static std::unique_ptr<VdbSignedDistance> open_grid_file(const std::string& path);
+
   std::size_t grid_memory_bytes() const;
   std::size_t active_voxel_count() const;
-  bool loaded_from_cache() const;
-  std::string cache_file() const;  // empty without cache_dir
+  bool loaded_from_cache() const;  // also true for open_grid_file
+  std::string cache_file() const;  // empty without cache_dir; the file for open_grid_file
   // Values the grid answers for itself: -interior_limit < phi < exterior_limit (metres).
   double exterior_limit() const;
   double interior_limit() const;
 
  private:
+  VdbSignedDistance();
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

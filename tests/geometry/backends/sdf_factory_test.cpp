@@ -1,7 +1,9 @@
 #include "geometry/sdf_factory.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <filesystem>
 #include <thread>
 
 #include "geometry/heightfield_sdf.h"
@@ -97,6 +99,44 @@ TEST(MakeSignedDistance, RejectsABackendThatCannotTakeTheTerrain) {
   EXPECT_NE(what.find("octree"), std::string::npos) << what;
   EXPECT_NE(what.find("embree"), std::string::npos) << what;  // lists the valid names
   EXPECT_NE(error_of(Terrain{}, backend("embree")), "");
+}
+
+TEST(MakeSignedDistance, AGridFileTerrainIsReadByVdbOnly) {
+  const std::filesystem::path dir = std::filesystem::path(MOTIONOPT_BINARY_DIR) /
+                                    ("test-factory-grid-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  SdfOptions o = backend("vdb");
+  o.cache_dir = dir.string();
+  const auto built = make_signed_distance(stairs_terrain(), o);
+  ASSERT_EQ(std::distance(std::filesystem::directory_iterator(dir),
+                          std::filesystem::directory_iterator()),
+            1);
+  Terrain grid;
+  grid.grid_file = std::filesystem::directory_iterator(dir)->path().string();
+  grid.source = grid.grid_file;
+  SdfOptions other = backend("vdb");
+  other.voxel_size = 0.5;  // ignored: the grid keeps its own
+  const auto opened = make_signed_distance(grid, other);
+  EXPECT_EQ(opened->name(), "vdb");
+  int in_band = 0;
+  for (double z = -0.1; z < 0.5; z += 0.01) {
+    const Eigen::Vector3d p(0.33, 0.52, z);  // crosses a stair
+    double v, vb;
+    Eigen::Vector3d g, gb;
+    opened->query(&p, 1, &v, &g);
+    built->query(&p, 1, &vb, &gb);
+    if (std::abs(vb) > 0.02) continue;  // where the grid answers (bands 0.1 / 0.06, 2 cm)
+    ++in_band;
+    EXPECT_EQ(v, vb) << z;
+    EXPECT_EQ(g, gb) << z;
+  }
+  EXPECT_GE(in_band, 3);
+  for (const std::string name : {"heightfield", "embree", "mesh-exact"}) {
+    const std::string what = error_of(grid, backend(name));
+    EXPECT_NE(what.find(grid.grid_file), std::string::npos) << what;
+    EXPECT_NE(what.find("only backend \"vdb\""), std::string::npos) << what;
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(MakeSignedDistance, RefusesAVdbGridAboveTheMemoryLimit) {

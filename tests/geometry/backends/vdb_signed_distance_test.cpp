@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "geometry/embree/embree_signed_distance.h"
 #include "tests/common/finite_difference.h"
@@ -156,6 +157,68 @@ TEST(VdbSignedDistance, CachesGridsKeyedByMeshAndSettings) {
   const VdbSignedDistance fourth(moved, o, nullptr);
   EXPECT_FALSE(fourth.loaded_from_cache());
   std::filesystem::remove_all(dir);
+}
+
+TEST(VdbSignedDistance, OpensItsCachedGridFileWithoutTheMesh) {
+  const std::filesystem::path dir =
+      std::filesystem::path(MOTIONOPT_BINARY_DIR) / "test-vdb-open" /
+      std::to_string(::testing::UnitTest::GetInstance()->random_seed());
+  std::filesystem::remove_all(dir);
+  // Off the origin, so a file that lost the mesh's placement would read shifted values.
+  const Eigen::Vector3d lo(3.1, -2.2, 0.7), hi(4.0, -1.5, 1.1);
+  const TriangleMesh mesh = testing::box_mesh(lo, hi);
+  SdfOptions o = vdb_options(0.03, 0.15, 0.12);
+  o.cache_dir = dir.string();
+  const VdbSignedDistance built(mesh, o, std::make_shared<EmbreeSignedDistance>(mesh));
+  const VdbSignedDistance clamped(mesh, o, nullptr);  // the cache entry, no far field
+  const std::unique_ptr<VdbSignedDistance> opened =
+      VdbSignedDistance::open_grid_file(built.cache_file());
+  EXPECT_TRUE(opened->loaded_from_cache());
+  EXPECT_EQ(opened->cache_file(), built.cache_file());
+  EXPECT_EQ(opened->exterior_limit(), built.exterior_limit());
+  EXPECT_EQ(opened->interior_limit(), built.interior_limit());
+  EXPECT_EQ(opened->active_voxel_count(), built.active_voxel_count());
+  int in_band = 0;
+  for (const Eigen::Vector3d& p : random_points(lo.array() - 0.4, hi.array() + 0.4, 4000, 24)) {
+    double v, vb, vc;
+    Eigen::Vector3d g, gb, gc;
+    opened->query(&p, 1, &v, &g);
+    built.query(&p, 1, &vb, &gb);
+    clamped.query(&p, 1, &vc, &gc);
+    // Everywhere as the backend without a far field; in the band as the one with it.
+    EXPECT_EQ(v, vc) << p.transpose();
+    EXPECT_EQ(g, gc) << p.transpose();
+    // Trusted band less a stencil diagonal (2 voxels): the grid answers for both.
+    if (v < built.exterior_limit() - 0.06 && v > -built.interior_limit() + 0.06) {
+      ++in_band;
+      EXPECT_EQ(v, vb) << p.transpose();
+      EXPECT_EQ(g, gb) << p.transpose();
+    }
+  }
+  EXPECT_GT(in_band, 200);
+  // Beyond the band: the band value, gradient zero.
+  double far;
+  Eigen::Vector3d far_gradient;
+  const Eigen::Vector3d far_point(20.0, 0.0, 0.0);
+  opened->query(&far_point, 1, &far, &far_gradient);
+  EXPECT_NEAR(far, 0.15, 1e-6);
+  EXPECT_NEAR(far_gradient.norm(), 0.0, 1e-12);
+  testing::expect_nan_at_non_finite_points(*opened, (lo + hi) / 2);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(VdbSignedDistance, OpenGridFileNamesAFileThatIsNoGrid) {
+  const std::filesystem::path file = std::filesystem::path(MOTIONOPT_BINARY_DIR) /
+                                     ("test-vdb-not-a-grid-" + std::to_string(::getpid()) + ".vdb");
+  { std::ofstream(file) << "not an OpenVDB file\n"; }
+  try {
+    VdbSignedDistance::open_grid_file(file.string());
+    ADD_FAILURE() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(VdbSignedDistance::open_grid_file(file.string() + ".missing"), std::runtime_error);
+  std::filesystem::remove(file);
 }
 
 TEST(VdbSignedDistance, RejectsBadSettings) {

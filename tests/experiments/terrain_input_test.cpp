@@ -1,0 +1,110 @@
+// --terrain inputs: a cached .vdb grid stands for the terrain on its own.
+#include "experiments/app/terrain_input.h"
+
+#include <gtest/gtest.h>
+
+#include "cli_runner.h"
+#include "experiments/app/usage_error.h"
+
+namespace motionopt {
+namespace {
+using namespace motionopt::testing;
+namespace fs = std::filesystem;
+
+// A closed box, 1 x 0.8 x 0.5 m, top face at z = 0.2, triangles facing outward.
+void write_box_obj(const fs::path& path) {
+  std::ofstream out(path);
+  for (int i = 0; i < 8; ++i)
+    out << "v " << (i & 1 ? 1.0 : 0.0) << " " << (i & 2 ? 0.8 : 0.0) << " " << (i & 4 ? 0.2 : -0.3)
+        << "\n";
+  out << "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+}
+
+// The vdb backend's grid for the box, cached under dir/cache; returns the grid file.
+fs::path cache_box_grid(const fs::path& dir, std::unique_ptr<SignedDistance>* backend) {
+  write_box_obj(dir / "box.obj");
+  TerrainConfig config;
+  config.backend = "vdb";
+  config.voxel_size = 0.02;
+  config.exterior_band = 0.1;
+  config.interior_band = 0.08;
+  config.cache_dir = (dir / "cache").string();
+  *backend = make_terrain_sdf(load_terrain_file((dir / "box.obj").string()), config).sdf;
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(dir / "cache")) files.push_back(entry.path());
+  EXPECT_EQ(files.size(), 1u);
+  return files.empty() ? fs::path() : files[0];
+}
+
+TEST(TerrainInputTest, AVdbFileIsAGridTerrainWithoutMesh) {
+  const fs::path dir = test_dir();
+  std::unique_ptr<SignedDistance> backend;
+  const fs::path grid = cache_box_grid(dir, &backend);
+  const Terrain terrain = load_terrain_file(grid.string());
+  EXPECT_EQ(terrain.grid_file, grid.string());
+  EXPECT_TRUE(terrain.mesh.triangles.empty());
+  EXPECT_FALSE(terrain.heightfield);
+  EXPECT_EQ(make_terrain_sdf(terrain, TerrainConfig{}).backend, "vdb");
+  EXPECT_THROW(require_terrain_mesh(terrain, "view"), UsageError);
+  EXPECT_NO_THROW(require_terrain_mesh(load_terrain_file((dir / "box.obj").string()), "view"));
+}
+
+TEST(TerrainInputTest, SdfCommandOnACachedGridGivesTheBackendsInBandValues) {
+  const fs::path dir = test_dir();
+  std::unique_ptr<SignedDistance> backend;
+  const fs::path grid = cache_box_grid(dir, &backend);
+  // Vertical lines through the top face and one point far above.
+  std::vector<Eigen::Vector3d> points;
+  for (double x : {0.13, 0.52, 0.871})
+    for (double z = 0.1; z < 0.3; z += 0.0037) points.emplace_back(x, 0.41, z);
+  points.emplace_back(0.5, 0.4, 3.0);
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& p : points) list.push_back({p.x(), p.y(), p.z()});
+  std::ofstream(dir / "q.json") << list.dump();
+  const CliResult r = run_cli({"sdf", "--terrain", grid.string(), "--points",
+                               (dir / "q.json").string(), "--out", (dir / "d.json").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json out = read_json(dir / "d.json");
+  EXPECT_EQ(out["backend"], "vdb");
+  ASSERT_EQ(out["value"].size(), points.size());
+  int in_band = 0;
+  for (size_t i = 0; i < points.size(); ++i) {
+    double v;
+    Eigen::Vector3d g;
+    backend->query(&points[i], 1, &v, &g);
+    if (std::abs(v) > 0.03) continue;  // the grid answers here (bands 0.1 / 0.08, 2 cm voxels)
+    ++in_band;
+    EXPECT_EQ(out["value"][i].get<double>(), v) << points[i].transpose();
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(out["gradient"][i][k].get<double>(), g[k]);
+  }
+  EXPECT_GT(in_band, 20);
+  // Far above: no far field, the band value.
+  EXPECT_NEAR(out["value"].back().get<double>(), 0.1, 1e-6);
+}
+
+TEST(TerrainInputTest, EvalTakesAGridAndCommandsThatNeedAMeshSaySo) {
+  const fs::path dir = test_dir();
+  std::unique_ptr<SignedDistance> backend;
+  const fs::path grid = cache_box_grid(dir, &backend);
+  const std::string character = shared("parc/humanoid.xml");
+  const std::string motion = shared("parc/cases/teaser/input.pkl");
+  const CliResult eval =
+      run_cli({"eval", "--char", character, "--motion", motion, "--terrain", grid.string()});
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  EXPECT_TRUE(std::isfinite(nlohmann::json::parse(eval.out)["TOTAL"].get<double>())) << eval.out;
+
+  const CliResult constraints =
+      run_cli({"constraints", "--char", character, "--motion", motion, "--terrain", grid.string(),
+               "--out", (dir / "bc.json").string()});
+  EXPECT_EQ(constraints.exit_code, 2);
+  EXPECT_NE(constraints.err.find("has no mesh"), std::string::npos) << constraints.err;
+  EXPECT_NE(constraints.err.find(grid.string()), std::string::npos) << constraints.err;
+  const CliResult exported =
+      run_cli({"export", "--char", character, "--motion", motion, "--terrain", grid.string(),
+               "--out", (dir / "x.glb").string()});
+  EXPECT_EQ(exported.exit_code, 2);
+  EXPECT_NE(exported.err.find("has no mesh"), std::string::npos) << exported.err;
+}
+
+}  // namespace
+}  // namespace motionopt
