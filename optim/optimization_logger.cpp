@@ -2,11 +2,29 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
 namespace motionopt {
+
+std::string progress_line(const std::string& name, int iteration, int total, double elapsed,
+                          const LossValues& losses, const std::vector<LossType>& terms) {
+  const double eta = iteration > 0 && total > 0 ? elapsed / iteration * (total - iteration) : 0.0;
+  char buffer[256];
+  std::string line = name;
+  std::snprintf(buffer, sizeof(buffer), ": iter %d/%d  TOTAL %.6g", iteration, total,
+                losses.total());
+  line += buffer;
+  if (std::find(terms.begin(), terms.end(), LossType::kPenetration) != terms.end()) {
+    std::snprintf(buffer, sizeof(buffer), "  %s %.6g", loss_type_name(LossType::kPenetration),
+                  losses[LossType::kPenetration]);
+    line += buffer;
+  }
+  std::snprintf(buffer, sizeof(buffer), "  %.2fs  eta %.1fs", elapsed, eta);
+  return line + buffer;
+}
 
 OptimizationLogger::OptimizationLogger(const LoggerOptions& options) : options_(options) {
   terminal_ = isatty(STDERR_FILENO) != 0;
@@ -42,10 +60,9 @@ void OptimizationLogger::log(int iteration, double elapsed, const LossValues& lo
   if (!options_.print) return;
   const std::string name = options_.exp_name.empty() ? "optimize" : options_.exp_name;
   if (terminal_) {
-    const int total = options_.total_iterations;
-    const double eta = iteration > 0 && total > 0 ? elapsed / iteration * (total - iteration) : 0.0;
-    std::fprintf(stderr, "\r\033[K%s: iter %d/%d  total %.6g  %.2fs  eta %.1fs", name.c_str(),
-                 iteration, total, losses.total(), elapsed, eta);
+    const std::string line =
+        progress_line(name, iteration, options_.total_iterations, elapsed, losses, terms);
+    std::fprintf(stderr, "\r\033[K%s", line.c_str());
     progress_open_ = true;
   } else {
     std::string line = name + ": iter " + std::to_string(iteration) + " time " +

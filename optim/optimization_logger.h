@@ -1,6 +1,6 @@
 // PARC's optimization log: every `every` iterations, iteration, elapsed time, TOTAL and every
-// computed term. To the terminal as a progress line with an ETA when stderr is a terminal,
-// else as plain log lines; to `log_file` (when set) as one JSON object per line, e.g.
+// computed term. To the terminal as a progress line (iteration, TOTAL, PENETRATION_LOSS when
+// computed, elapsed, ETA; see progress_line) when stderr is a terminal, else as plain log lines; to `log_file` (when set) as one JSON object per line, e.g.
 //   {"exp_name": "teaser", "Iteration": 25, "Time (min)": 0.001, "TOTAL WEIGHTED LOSS": 81.2,
 //    "ROOT_POS_LOSS": 0.01, ...}
 // W&B: C++ does not talk to W&B; experiments/scripts/wandb_replay.py replays such a file.
@@ -22,6 +22,13 @@ struct LoggerOptions {
   int every = 25;
   int total_iterations = 0;  // for the ETA
 };
+
+// The terminal's progress line, e.g.
+//   "teaser: iter 25/200  TOTAL 81.2  PENETRATION_LOSS 0.0132  0.50s  eta 3.5s"
+// PENETRATION_LOSS only when it is among `terms`; eta 0 before the first iteration.
+std::string progress_line(const std::string& name, int iteration, int total_iterations,
+                          double elapsed_seconds, const LossValues& losses,
+                          const std::vector<LossType>& terms);
 
 class OptimizationLogger {
  public:
