@@ -1,7 +1,6 @@
 #include "experiments/programs/experiment_motions.h"
 
 #include <algorithm>
-#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -10,6 +9,8 @@
 #include "experiments/programs/sample_points.h"
 #include "kinematics/forward_kinematics.h"
 #include "kinematics/mjcf_loader.h"
+#include "optim/adam.h"
+#include "optim/motion_objective.h"
 
 namespace motionopt::experiments {
 namespace {
@@ -256,46 +257,29 @@ ContactMeasures measure_contacts(const Model& model, const BodyPoints& points,
   return m;
 }
 
-namespace {
-// The three parameter blocks as one flat view, in a fixed order.
-std::vector<RowMatrix*> blocks(MotionParams& p) {
-  return {&p.root_pos, &p.root_exp_map, &p.joint_dof};
-}
-}  // namespace
-
 OptimizationResult optimize(MotionProblem& problem, const MotionFrames& source, int iters,
                             double step_size) {
   const Model& model = problem.model();
   OptimizationResult r;
-  MotionParams params = params_from_motion(model, source);
-  MotionParams grad = params, m = params, v = params;
-  for (auto* b : blocks(m)) b->setZero();
-  for (auto* b : blocks(v)) b->setZero();
-  const double beta1 = 0.9, beta2 = 0.999, eps = 1e-8;
-  Stopwatch clock;
-  for (int it = 0; it < iters; ++it) {
-    const Evaluation e = problem.evaluate(params, &grad);
-    if (!e.ok()) {
-      r.error = e.error;
-      break;
-    }
-    if (it == 0) r.initial = e.losses;
-    const double c1 = 1.0 - std::pow(beta1, it + 1), c2 = 1.0 - std::pow(beta2, it + 1);
-    auto pb = blocks(params), gb = blocks(grad), mb = blocks(m), vb = blocks(v);
-    for (size_t k = 0; k < pb.size(); ++k) {
-      *mb[k] = beta1 * *mb[k] + (1 - beta1) * *gb[k];
-      *vb[k] = beta2 * *vb[k] + (1 - beta2) * gb[k]->cwiseProduct(*gb[k]);
-      const RowMatrix denom = ((*vb[k]) / c2).cwiseSqrt().array() + eps;
-      *pb[k] -= (step_size / c1) * mb[k]->cwiseQuotient(denom);
-    }
-    ++r.iterations;
-  }
-  r.seconds = clock.seconds();
-  const Evaluation last = problem.evaluate(params, nullptr);
+  MotionObjective objective(problem);
+  AdamOptions adam;
+  adam.max_iterations = iters;
+  adam.learning_rate = step_size;
+  adam.callback = [&](const AdamIterationSummary& it) {
+    if (it.iteration == 0) r.initial = objective.last().losses;
+    return true;
+  };
+  std::vector<double> x;
+  pack_params(params_from_motion(model, source), x);
+  const AdamSummary summary = adam_minimize(objective, adam, x);
+  if (summary.termination == AdamTermination::kNumericalFailure) r.error = summary.message;
+  r.iterations = summary.iterations;
+  r.seconds = summary.total_seconds;
+  unpack_params(x.data(), problem.num_frames(), model.num_dofs(), r.params);
+  const Evaluation last = problem.evaluate(r.params, nullptr);
   r.final = last.losses;
   if (iters == 0) r.initial = last.losses;
-  r.params = params;
-  r.motion = motion_from_params(model, params, source);
+  r.motion = motion_from_params(model, r.params, source);
   return r;
 }
 

@@ -66,8 +66,8 @@ struct ContactMeasures {
 ContactMeasures measure_contacts(const Model& model, const BodyPoints& points,
                                  const MotionFrames& motion, const SignedDistance& exact);
 
-// Adam (PyTorch defaults, as SPEC) on the problem's TOTAL for `iters` iterations from the
-// source motion.
+// optim's Adam (adam_minimize: PyTorch defaults, as SPEC) on the problem's TOTAL for `iters`
+// iterations from the source motion.
 struct OptimizationResult {
   MotionFrames motion;
   MotionParams params;
