@@ -57,15 +57,4 @@ foreach(program nonheightfield_terrain scaling)
   endif()
 endforeach()
 
-# Their tests live in tests/experiments/programs/. tests/experiments/CMakeLists.txt may add
-# that folder itself; if it has not by the end of configuration, add it from the top level
-# (deferred, so the test tree and GoogleTest are set up by then; CMake allows no
-# add_subdirectory there, so the file is included).
-function(motionopt_add_program_tests_if_missing)
-  get_property(added GLOBAL PROPERTY MOTIONOPT_PROGRAM_TESTS_ADDED)
-  if(MOTIONOPT_BUILD_TESTS AND NOT added AND
-     EXISTS ${PROJECT_SOURCE_DIR}/tests/experiments/programs/CMakeLists.txt)
-    include(${PROJECT_SOURCE_DIR}/tests/experiments/programs/CMakeLists.txt)
-  endif()
-endfunction()
-cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL motionopt_add_program_tests_if_missing)
+# Their tests live in tests/experiments/programs/ (added by tests/experiments/CMakeLists.txt).

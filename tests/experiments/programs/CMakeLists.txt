@@ -1,17 +1,16 @@
 # Tests of the experiment programs: unit tests of their shared code, and end-to-end runs of
 # each program's --quick mode with assertions on what it writes. A program's test is only
 # compiled when the program itself is (its libraries have landed).
-set_property(GLOBAL PROPERTY MOTIONOPT_PROGRAM_TESTS_ADDED TRUE)
 if(NOT TARGET motionopt_experiment_output)
   return()
 endif()
 
-set(PROGRAM_TEST_SOURCES ${CMAKE_CURRENT_LIST_DIR}/experiment_output_test.cpp)
+set(PROGRAM_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/experiment_output_test.cpp)
 set(PROGRAM_TEST_DEFINITIONS)
 get_property(programs GLOBAL PROPERTY MOTIONOPT_EXPERIMENT_PROGRAMS)
 foreach(program ${programs})
-  if(EXISTS ${CMAKE_CURRENT_LIST_DIR}/${program}_test.cpp)
-    list(APPEND PROGRAM_TEST_SOURCES ${CMAKE_CURRENT_LIST_DIR}/${program}_test.cpp)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${program}_test.cpp)
+    list(APPEND PROGRAM_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/${program}_test.cpp)
     string(TOUPPER ${program} upper)
     list(APPEND PROGRAM_TEST_DEFINITIONS ${upper}_EXE="$<TARGET_FILE:${program}>")
   endif()
@@ -41,7 +40,7 @@ set(suite_nonheightfield_terrain NonheightfieldTerrain)
 set(suite_parc_parity ParcParity)
 set(suite_scaling Scaling)
 foreach(program ${programs})
-  if(EXISTS ${CMAKE_CURRENT_LIST_DIR}/${program}_test.cpp AND DEFINED suite_${program})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${program}_test.cpp AND DEFINED suite_${program})
     add_test(NAME experiments.${program}
       COMMAND motionopt_experiment_programs_tests --gtest_filter=${suite_${program}}.*)
     set_tests_properties(experiments.${program} PROPERTIES LABELS "unit;experiments" TIMEOUT 600)
