@@ -221,9 +221,10 @@ TriangleMesh tunnel_mesh(const StructureOptions& o, double tunnel_width, double 
         "narrower than 0.8 * size_y");
   }
   const double half_len = 0.25 * o.size_x, half_w = 0.4 * o.size_y;
+  // The cut starts at z = 0 so the ground slab stays under it as the tunnel floor.
   return boxes_mesh(
       {ground_slab(o), Box{{-half_len, -half_w, 0.0}, {half_len, half_w, block_height}}},
-      {Box{{-half_len - 1.0, -0.5 * tunnel_width, -1.0},
+      {Box{{-half_len - 1.0, -0.5 * tunnel_width, 0.0},
            {half_len + 1.0, 0.5 * tunnel_width, tunnel_height}}},
       "tunnel_mesh");
 }

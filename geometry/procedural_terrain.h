@@ -41,7 +41,8 @@ struct StructureOptions {
 // height `clearance` (top at clearance + thickness).
 TriangleMesh overhang_ledge_mesh(const StructureOptions& options, double clearance = 1.0,
                                  double thickness = 0.2);
-// A block with a straight tunnel along x (cross-section width x height) cut through it.
+// A block with a straight tunnel along x (cross-section width x height) cut through it; the
+// ground slab is the tunnel's floor (z = 0).
 TriangleMesh tunnel_mesh(const StructureOptions& options, double tunnel_width = 1.2,
                          double tunnel_height = 1.5, double block_height = 2.2);
 // A deck spanning two abutments along x, with open space below at height `clearance`.

@@ -83,6 +83,10 @@ TEST(ProceduralTerrain, TunnelAndBridgeHaveOpenSpaceInside) {
   EXPECT_NEAR(winding_number(tunnel, Vector3d(0.0, 0.0, 0.7)), 0.0, 1e-9);  // in the tunnel
   EXPECT_NEAR(winding_number(tunnel, Vector3d(0.0, 1.0, 0.7)), 1.0, 1e-9);  // beside it
   EXPECT_NEAR(winding_number(tunnel, Vector3d(0.0, 0.0, 1.9)), 1.0, 1e-9);  // its roof
+  // Its floor: the ground slab stays under the tunnel, solid just below z = 0.
+  EXPECT_NEAR(winding_number(tunnel, Vector3d(0.0, 0.0, -0.05)), 1.0, 1e-9);
+  EXPECT_NEAR(winding_number(tunnel, Vector3d(1.0, 0.3, -0.3)), 1.0, 1e-9);
+  EXPECT_NEAR(winding_number(tunnel, Vector3d(0.0, 0.0, 0.05)), 0.0, 1e-9);
   const TriangleMesh bridge = bridge_mesh(o, 1.2, 0.2, 1.5);
   expect_watertight(bridge);
   EXPECT_NEAR(winding_number(bridge, Vector3d(0.0, 0.0, 0.6)), 0.0, 1e-9);   // under the deck
