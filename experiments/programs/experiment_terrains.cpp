@@ -6,7 +6,6 @@
 #include <stdexcept>
 
 #include "experiments/programs/experiment_output.h"
-#include "geometry/mesh_check.h"
 #include "geometry/procedural_terrain.h"
 #include "io/motion_file.h"
 #include "kinematics/mjcf_loader.h"
@@ -84,57 +83,6 @@ NamedTerrain overhang_terrain(const std::string& name) {
   if (name == "bridge") return {name, "mesh", mesh_terrain(bridge_mesh(options), name)};
   throw std::invalid_argument("overhang_terrain: unknown name '" + name +
                               "', expected ledge, tunnel or bridge");
-}
-
-TriangleMesh tunnel_through_hill_mesh(double length, double width, double depth, double height,
-                                      double tunnel_width, double tunnel_height) {
-  if (!(tunnel_width < width) || !(tunnel_height < height) || !(depth > 0) || !(length > 0)) {
-    throw std::invalid_argument(
-        "tunnel_through_hill_mesh: need tunnel_width < width, tunnel_height < height, "
-        "depth > 0, length > 0");
-  }
-  // Extrude the cross-section (a rectangle with a rectangular hole, in y-z) along x.
-  const double W = 0.5 * width, w = 0.5 * tunnel_width, L = 0.5 * length;
-  const Eigen::Vector2d outer[4] = {{-W, -depth}, {W, -depth}, {W, height}, {-W, height}};
-  const Eigen::Vector2d inner[4] = {{-w, 0.0}, {w, 0.0}, {w, tunnel_height}, {-w, tunnel_height}};
-  TriangleMesh m;
-  m.source = "tunnel_through_hill_mesh";
-  auto vertex = [&](const Eigen::Vector2d& yz, int end) {  // end 0: x = -L, 1: x = +L
-    m.vertices.emplace_back(end ? L : -L, yz.x(), yz.y());
-    return static_cast<int>(m.vertices.size()) - 1;
-  };
-  int o[2][4], in[2][4];
-  for (int e = 0; e < 2; ++e) {
-    for (int k = 0; k < 4; ++k) {
-      o[e][k] = vertex(outer[k], e);
-      in[e][k] = vertex(inner[k], e);
-    }
-  }
-  // Two triangles a-b-c, a-c-d, flipped when their normal points against `out`.
-  auto quad = [&](int a, int b, int c, int d, const Eigen::Vector3d& out) {
-    const Eigen::Vector3d& pa = m.vertices[a];
-    const Eigen::Vector3d n = (m.vertices[b] - pa).cross(m.vertices[c] - pa);
-    if (n.dot(out) < 0) std::swap(b, d);
-    m.triangles.emplace_back(a, b, c);
-    m.triangles.emplace_back(a, c, d);
-  };
-  for (int k = 0; k < 4; ++k) {
-    const int k1 = (k + 1) % 4;
-    const Eigen::Vector2d mid_o = 0.5 * (outer[k] + outer[k1]);
-    const Eigen::Vector2d mid_i = 0.5 * (inner[k] + inner[k1]);
-    const Eigen::Vector2d centre_o(0.0, 0.5 * (height - depth));
-    const Eigen::Vector2d centre_i(0.0, 0.5 * tunnel_height);
-    const Eigen::Vector2d out_o = mid_o - centre_o, out_i = centre_i - mid_i;
-    quad(o[0][k], o[0][k1], o[1][k1], o[1][k], {0.0, out_o.x(), out_o.y()});
-    quad(in[0][k], in[0][k1], in[1][k1], in[1][k], {0.0, out_i.x(), out_i.y()});
-    quad(o[0][k], o[0][k1], in[0][k1], in[0][k], -Eigen::Vector3d::UnitX());
-    quad(o[1][k], o[1][k1], in[1][k1], in[1][k], Eigen::Vector3d::UnitX());
-  }
-  const MeshReport report = check_mesh(m);
-  if (!report.watertight()) {
-    throw std::logic_error("tunnel_through_hill_mesh: not watertight: " + report.summary());
-  }
-  return m;
 }
 
 Heightfield upper_envelope(const TriangleMesh& mesh, double dx) {

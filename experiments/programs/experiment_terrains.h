@@ -36,12 +36,6 @@ NamedTerrain heavy_mesh_terrain(int triangles);
 NamedTerrain overhang_terrain(const std::string& name);
 std::vector<std::string> overhang_terrain_names();
 
-// A hill you walk through: the block [-length/2, length/2] x [-width/2, width/2] x
-// [-depth, height] with a tunnel [-tunnel_width/2, tunnel_width/2] x [0, tunnel_height]
-// along x through it (the tunnel floor at z = 0 is solid below). Closed, outward oriented.
-TriangleMesh tunnel_through_hill_mesh(double length, double width, double depth, double height,
-                                      double tunnel_width, double tunnel_height);
-
 // Heightfield of the highest surface of a mesh at `dx` (what a heightfield backend sees).
 Heightfield upper_envelope(const TriangleMesh& mesh, double dx);
 

@@ -70,11 +70,13 @@ std::vector<Scene> scenes(double height) {
   // Ledge slab over x in [-1.8, 1.8], y in [-1.2, 1.2]: walk along +y at x = 0.3 from outside
   // in under it.
   s.push_back({"ledge", overhang_ledge_mesh(o, height + 0.2, 0.2), 0.0, {0.3, -1.6}, 0.0});
-  // Tunnel along x through a hill x in [-3, 3] (floor at z = 0): walk along +x inside it.
-  // (geometry's tunnel_mesh cuts through its ground slab too, leaving no tunnel floor.)
-  s.push_back({"tunnel",
-               tunnel_through_hill_mesh(6.0, 4.0, 0.5, height + 0.8, 1.2, height + 0.25),
-               -M_PI / 2, {-1.0, 0.0}, 0.0});
+  // Tunnel along x through a block x in [-3, 3], |y| < 2 on a 12 m x 5 m slab (the slab is
+  // its floor, z = 0): walk along +x inside it.
+  StructureOptions long_block;
+  long_block.size_x = 12.0;  // the block is half as long as the slab
+  long_block.size_y = 5.0;   // and 0.8 times as wide
+  s.push_back({"tunnel", tunnel_mesh(long_block, 1.2, height + 0.25, height + 0.8), -M_PI / 2,
+               {-1.0, 0.0}, 0.0});
   // Deck over x in [-2.1, 2.1], |y| < 0.75: walk along +y underneath it, across its width.
   const double clearance = height + 0.2, deck = 0.2;
   s.push_back({"bridge-under", bridge_mesh(o, clearance, deck, 1.5), 0.0, {0.0, -1.5}, 0.0});
