@@ -145,6 +145,14 @@ MotionFile motion_file_from_json(const std::string& text, const Model& model, co
   return motion_file_from_parc_sections(value_from_json(j, what, 0), model, what);
 }
 
+std::optional<Heightfield> terrain_data_from_json(const std::string& text, const std::string& what) {
+  const Json j = parse_json(text, what);
+  if (!j.is_object()) throw std::invalid_argument(what + ": terrain_data: expected a JSON object holding it");
+  const auto t = j.find("terrain_data");
+  if (t == j.end()) return std::nullopt;
+  return heightfield_from_terrain_data(value_from_json(*t, what, 1), what);
+}
+
 MotionFile read_json_motion_file(const std::string& path, const Model& model) {
   MotionFile f = motion_file_from_json(read_file_bytes(path), model, path);
   f.source = path;

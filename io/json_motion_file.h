@@ -4,6 +4,7 @@
 // body of {start_frame, end_frame, point}).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,10 @@ void write_json_motion_file(const std::string& path, const MotionFile& file, con
 // The JSON text of a motion file, and back ("what" names the source in messages).
 std::string json_from_motion_file(const MotionFile& file, const Model& model, int indent = -1);
 MotionFile motion_file_from_json(const std::string& text, const Model& model, const std::string& what);
+
+// The terrain_data of a JSON motion file (a terrain-only object {terrain_data: ...} too),
+// as read_json_motion_file reads it; nullopt when it is missing or null.
+std::optional<Heightfield> terrain_data_from_json(const std::string& text, const std::string& what);
 
 using BodyPoints = std::vector<std::vector<Vec3>>;  // one list per body, body-local
 // `model` may be null; then the number of bodies is not checked.

@@ -164,7 +164,7 @@ std::string lower_extension(const std::string& path) {
 }
 
 // A pickle starts with an opcode (0x80 PROTO for protocols 2+), never with these.
-bool looks_like_json(const std::string& data) {
+bool starts_like_json(const std::string& data) {
   return !data.empty() && std::string_view("{[ \t\r\n").find(data[0]) != std::string_view::npos;
 }
 
@@ -177,10 +177,14 @@ MotionFileFormat pickle_format(const PickleValue& root, const std::string& path)
 
 }  // namespace
 
+bool is_json_file(const std::string& path, const std::string& data) {
+  return lower_extension(path) == ".json" || starts_like_json(data);
+}
+
 MotionFileFormat detect_motion_file_format(const std::string& path) {
   if (lower_extension(path) == ".json") return MotionFileFormat::kJson;
   const std::string data = read_file_bytes(path);
-  if (looks_like_json(data)) return MotionFileFormat::kJson;
+  if (starts_like_json(data)) return MotionFileFormat::kJson;
   return pickle_format(read_pickle(data, path), path);
 }
 
@@ -196,7 +200,7 @@ MotionFile read_motion_file(const std::string& path, const Model& model, MotionF
   }
   // Detection needs the bytes and the outer pickle; read and parse them once for both.
   const std::string data = read_file_bytes(path);
-  if (looks_like_json(data)) {
+  if (starts_like_json(data)) {
     MotionFile f = motion_file_from_json(data, model, path);
     f.source = path;
     return f;

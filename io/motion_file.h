@@ -52,6 +52,10 @@ struct WriteOptions {
   int json_indent = -1;              // -1: compact JSON
 };
 
+// True when the file at `path` with bytes `data` is JSON: a .json extension, or bytes that
+// start like JSON ('{', '[' or whitespace; a pickle never does).
+bool is_json_file(const std::string& path, const std::string& data);
+
 // Detects the format from the extension and, for pickles, the top-level keys.
 MotionFileFormat detect_motion_file_format(const std::string& path);
 

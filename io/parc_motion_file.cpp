@@ -109,9 +109,10 @@ void parse_motion(const PickleValue& m, const Model& model, const std::string& w
   }
 }
 
-void parse_terrain(const PickleValue& t, const std::string& what, MotionFile& out) {
-  out.terrain.reset();
-  if (t.is_none()) return;
+}  // namespace
+
+std::optional<Heightfield> heightfield_from_terrain_data(const PickleValue& t, const std::string& what) {
+  if (t.is_none()) return std::nullopt;
   if (!t.is(PickleKind::kDict)) fail(what, "terrain_data", std::string("expected a dict, got a ") + pickle_kind_name(t.kind()));
   Heightfield hf;
   NdArray h = ndarray_from_value(require_key(t, "hf", what, "terrain_data"), DType::kFloat32, what + ": terrain_data.hf");
@@ -131,8 +132,10 @@ void parse_terrain(const PickleValue& t, const std::string& what, MotionFile& ou
   hf.min_point = Eigen::Vector2d(mpv[0], mpv[1]);
   hf.dx = number(require_key(t, "dx", what, "terrain_data"), what, "terrain_data.dx");
   hf.validate((what + ": terrain_data").c_str());
-  out.terrain = std::move(hf);
+  return hf;
 }
+
+namespace {
 
 const PickleValue* find_either(const PickleValue& d, const char* a, const char* b) {
   const PickleValue* v = d.find(a);
@@ -285,7 +288,7 @@ MotionFile motion_file_from_parc_sections(const PickleValue& sections, const Mod
   if (!motion || motion->is_none()) fail(what, "motion_data", "missing");
   parse_motion(*motion, model, what, out);
   const PickleValue* terrain = sections.find("terrain_data");
-  parse_terrain(terrain ? *terrain : PickleValue(), what, out);
+  out.terrain = heightfield_from_terrain_data(terrain ? *terrain : PickleValue(), what);
   const PickleValue* misc = sections.find("misc_data");
   parse_misc(misc ? *misc : PickleValue(), model, what, out);
   validate_loaded_motion(model, out.motion, what);

@@ -2,6 +2,7 @@
 // misc_data}, each value the bytes of a nested pickle of a dict (or None).
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "io/motion_file.h"
@@ -26,6 +27,12 @@ PickleValue parc_sections_from_ms_bytes(const std::string& data, const std::stri
 // Same from the outer pickle already parsed (read_motion_file parses it once to detect the
 // format).
 PickleValue parc_sections_from_ms_root(const PickleValue& root, const std::string& what);
+
+// The heightfield of a terrain_data section (hf, min_point, dx, optional hf_maxmin; arrays
+// or nested lists, read as float32 like the rest of the file); nullopt for None. Throws
+// std::invalid_argument naming `what` and the field.
+std::optional<Heightfield> heightfield_from_terrain_data(const PickleValue& terrain_data,
+                                                         const std::string& what);
 
 // True when a top-level pickle dict has the ms keys.
 bool is_parc_ms_root(const PickleValue& root);

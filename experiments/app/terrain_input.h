@@ -19,7 +19,9 @@ inline constexpr double kHeightfieldMeshFloorDepth = 1.0;
 Terrain terrain_from_heightfield(const Heightfield& heightfield, const std::string& source);
 
 // Throws UsageError for a missing file or an unknown extension, std::runtime_error for a
-// file that cannot be parsed or holds no terrain. A .vdb file (a grid the vdb backend cached)
+// file that holds no terrain, std::invalid_argument (io's, naming the field) or
+// std::runtime_error for one that cannot be parsed. ms and JSON files are read by io's
+// read_terrain_data, so --terrain X gives the heightfield X gives as a motion file. A .vdb file (a grid the vdb backend cached)
 // gives a terrain with only grid_file set: no mesh, no heightfield, its SDF the grid's (band
 // value beyond the band); the grid is read by make_terrain_sdf.
 Terrain load_terrain_file(const std::string& path);
