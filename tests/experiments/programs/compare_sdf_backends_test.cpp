@@ -8,24 +8,11 @@
 namespace motionopt::experiments {
 namespace {
 
-class CompareSdfBackends : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    out_ = new std::string(testing::output_dir("compare_sdf_backends"));
-    exit_code_ = testing::run_program(COMPARE_SDF_BACKENDS_EXE, "--quick", *out_);
-    results_ = new nlohmann::json(testing::load_results(*out_));
-  }
-  static void TearDownTestSuite() {
-    delete out_;
-    delete results_;
-  }
-  static std::string* out_;
-  static int exit_code_;
-  static nlohmann::json* results_;
+class CompareSdfBackends : public testing::QuickRun<CompareSdfBackends> {
+ public:
+  static constexpr const char* kProgram = "compare_sdf_backends";
+  static constexpr const char* kExe = COMPARE_SDF_BACKENDS_EXE;
 };
-std::string* CompareSdfBackends::out_ = nullptr;
-int CompareSdfBackends::exit_code_ = -1;
-nlohmann::json* CompareSdfBackends::results_ = nullptr;
 
 TEST_F(CompareSdfBackends, RunsAndWritesEveryFile) {
   ASSERT_EQ(exit_code_, 0) << testing::log_of(*out_);

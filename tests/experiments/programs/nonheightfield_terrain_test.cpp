@@ -9,17 +9,12 @@
 namespace motionopt::experiments {
 namespace {
 
-class NonheightfieldTerrain : public ::testing::Test {
+class NonheightfieldTerrain : public testing::QuickRun<NonheightfieldTerrain> {
+ public:
+  static constexpr const char* kProgram = "nonheightfield_terrain";
+  static constexpr const char* kExe = NONHEIGHTFIELD_TERRAIN_EXE;
+
  protected:
-  static void SetUpTestSuite() {
-    out_ = new std::string(testing::output_dir("nonheightfield_terrain"));
-    exit_code_ = testing::run_program(NONHEIGHTFIELD_TERRAIN_EXE, "--quick", *out_);
-    results_ = new nlohmann::json(testing::load_results(*out_));
-  }
-  static void TearDownTestSuite() {
-    delete out_;
-    delete results_;
-  }
   // summary rows by (terrain, backend)
   static std::map<std::pair<std::string, std::string>, std::map<std::string, nlohmann::json>>
   by_scene() {
@@ -29,13 +24,7 @@ class NonheightfieldTerrain : public ::testing::Test {
     }
     return m;
   }
-  static std::string* out_;
-  static int exit_code_;
-  static nlohmann::json* results_;
 };
-std::string* NonheightfieldTerrain::out_ = nullptr;
-int NonheightfieldTerrain::exit_code_ = -1;
-nlohmann::json* NonheightfieldTerrain::results_ = nullptr;
 
 const std::vector<std::string> kOverhangs = {"ledge", "tunnel", "bridge-under"};
 const std::vector<std::string> kMeshBackends = {"vdb", "embree"};

@@ -9,24 +9,11 @@
 namespace motionopt::experiments {
 namespace {
 
-class ParcParity : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    out_ = new std::string(testing::output_dir("parc_parity"));
-    exit_code_ = testing::run_program(PARC_PARITY_EXE, "--quick", *out_);
-    results_ = new nlohmann::json(testing::load_results(*out_));
-  }
-  static void TearDownTestSuite() {
-    delete out_;
-    delete results_;
-  }
-  static std::string* out_;
-  static int exit_code_;
-  static nlohmann::json* results_;
+class ParcParity : public testing::QuickRun<ParcParity> {
+ public:
+  static constexpr const char* kProgram = "parc_parity";
+  static constexpr const char* kExe = PARC_PARITY_EXE;
 };
-std::string* ParcParity::out_ = nullptr;
-int ParcParity::exit_code_ = -1;
-nlohmann::json* ParcParity::results_ = nullptr;
 
 TEST_F(ParcParity, RunsEverySharedCase) {
   ASSERT_EQ(exit_code_, 0) << testing::log_of(*out_);

@@ -80,4 +80,26 @@ inline void expect_files(const std::string& out, const std::vector<std::string>&
   }
 }
 
+// A test suite over one `--quick` run of a program, made once in SetUpTestSuite. `Suite`
+// derives from QuickRun<Suite> and names the program: static constexpr const char* kProgram
+// (its output folder) and kExe (the binary).
+template <typename Suite>
+class QuickRun : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    out_ = new std::string(output_dir(Suite::kProgram));
+    exit_code_ = run_program(Suite::kExe, "--quick", *out_);
+    results_ = new nlohmann::json(load_results(*out_));
+  }
+  static void TearDownTestSuite() {
+    delete out_;
+    delete results_;
+    out_ = nullptr;
+    results_ = nullptr;
+  }
+  static inline std::string* out_ = nullptr;
+  static inline int exit_code_ = -1;
+  static inline nlohmann::json* results_ = nullptr;
+};
+
 }  // namespace motionopt::experiments::testing

@@ -9,24 +9,11 @@
 namespace motionopt::experiments {
 namespace {
 
-class Scaling : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    out_ = new std::string(testing::output_dir("scaling"));
-    exit_code_ = testing::run_program(SCALING_EXE, "--quick", *out_);
-    results_ = new nlohmann::json(testing::load_results(*out_));
-  }
-  static void TearDownTestSuite() {
-    delete out_;
-    delete results_;
-  }
-  static std::string* out_;
-  static int exit_code_;
-  static nlohmann::json* results_;
+class Scaling : public testing::QuickRun<Scaling> {
+ public:
+  static constexpr const char* kProgram = "scaling";
+  static constexpr const char* kExe = SCALING_EXE;
 };
-std::string* Scaling::out_ = nullptr;
-int Scaling::exit_code_ = -1;
-nlohmann::json* Scaling::results_ = nullptr;
 
 TEST_F(Scaling, RunsAndWritesEveryFile) {
   ASSERT_EQ(exit_code_, 0) << testing::log_of(*out_);
