@@ -544,7 +544,7 @@ LossValues MotionProblem::evaluate_terms(const MotionParams& params,
     }
     if (profiling_) profile_.point_adjoints += (now() - tic);
     if (profiling_) tic = now();
-    forward_kinematics_vjp(model_, params, states_, body_adjoints_, *gradient);
+    forward_kinematics_vjp(model_, params, states_, body_adjoints_, *gradient, fk_workspace_);
     gradient->root_pos += direct_.root_pos;
     gradient->root_exp_map += direct_.root_exp_map;
     gradient->joint_dof += direct_.joint_dof;

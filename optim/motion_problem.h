@@ -13,6 +13,7 @@
 #include "geometry/heightfield.h"
 #include "geometry/signed_distance.h"
 #include "kinematics/body_constraint.h"
+#include "kinematics/forward_kinematics.h"
 #include "kinematics/motion.h"
 #include "optim/loss_type.h"
 #include "optim/loss_weights.h"
@@ -90,6 +91,8 @@ class MotionProblem {
     cpu_clock_ = thread_cpu_clock;
   }
   const EvaluationProfile& profile() const { return profile_; }
+  // The FK VJP's scratch, kept across evaluations (one slot per thread that ran a frame).
+  const KinematicsWorkspace& fk_workspace() const { return fk_workspace_; }
   void reset_profile() { profile_ = EvaluationProfile(); }
 
  private:
@@ -132,6 +135,7 @@ class MotionProblem {
   std::vector<double> anchor_phi_;  // T * P argmin cells of the last evaluation
   MotionParams direct_;
   TermScratch scratch_;
+  KinematicsWorkspace fk_workspace_;  // per-thread VJP scratch, allocated by the first call
 
   bool profiling_ = false;
   bool cpu_clock_ = false;

@@ -236,6 +236,35 @@ TEST(MotionProblem, BitIdenticalForOneAndTwoThreadsOnTeaser) {
               g1.joint_dof == g2.joint_dof);
 }
 
+TEST(MotionProblem, KeepsTheFkWorkspaceAcrossEvaluations) {
+  const Model model = testing::make_test_model();
+  testing::BallSdf sdf(Vec3(0.3, 0.2, -2.6), 3.0);
+  const MotionFrames source = testing::random_motion(model, 12, 5);
+  MotionProblem problem(model, source, testing::make_test_body_points(model), &sdf,
+                        testing::make_test_constraints(model, 12), LossWeights{});
+  const MotionParams target = testing::perturbed(problem.source().params, 0.05, 6);
+  problem.evaluate(target, nullptr);
+  EXPECT_EQ(problem.fk_workspace().frame_adjoints.size(), 0u);  // no VJP without a gradient
+  MotionParams g1, g2, g3;
+  problem.evaluate(target, &g1);
+  const size_t slots = problem.fk_workspace().frame_adjoints.size();
+  EXPECT_GE(slots, 1u);
+  const std::vector<Vec3>* slot = &*problem.fk_workspace().frame_adjoints.begin();
+  const size_t capacity = slot->capacity();
+  EXPECT_GT(capacity, 0u);
+  problem.evaluate(target, &g2);
+  {
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    problem.evaluate(target, &g3);
+  }
+  // The scratch served again without growing, and reuse changes no bit.
+  EXPECT_EQ(&*problem.fk_workspace().frame_adjoints.begin(), slot);
+  EXPECT_EQ(slot->capacity(), capacity);
+  for (const MotionParams* g : {&g2, &g3})
+    EXPECT_TRUE(g1.root_pos == g->root_pos && g1.root_exp_map == g->root_exp_map &&
+                g1.joint_dof == g->joint_dof);
+}
+
 TEST(MotionProblem, NaNParamsReachTheLoss) {
   const Model model = testing::make_test_model();
   const Heightfield hf = testing::make_test_heightfield();
