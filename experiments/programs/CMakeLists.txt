@@ -43,7 +43,8 @@ motionopt_experiment(compare_sdf_backends
   LIBS motionopt_sdf motionopt_geometry motionopt_io
   HEADERS ${TERRAIN_HEADERS})
 
-set(MOTION_LIBS motionopt_optim motionopt_geometry motionopt_kinematics)
+# experiment_motions reads PARC cases through io and the app's config loader.
+set(MOTION_LIBS motionopt_app motionopt_io motionopt_optim motionopt_geometry motionopt_kinematics)
 motionopt_experiment(parc_parity
   SOURCES parc_parity.cpp experiment_motions.cpp sample_points.cpp
   LIBS ${MOTION_LIBS})

@@ -5,50 +5,16 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "experiments/app/config.h"
 #include "experiments/programs/experiment_output.h"
 #include "experiments/programs/sample_points.h"
+#include "io/json_motion_file.h"
 #include "kinematics/forward_kinematics.h"
 #include "kinematics/mjcf_loader.h"
 #include "optim/adam.h"
 #include "optim/motion_objective.h"
 
 namespace motionopt::experiments {
-namespace {
-
-Vec3 vec3(const nlohmann::json& j) {
-  return Vec3(j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>());
-}
-Quat quat_xyzw(const nlohmann::json& j) {
-  return Quat(j.at(3).get<double>(), j.at(0).get<double>(), j.at(1).get<double>(),
-              j.at(2).get<double>());
-}
-
-// weights.yaml is flat "key: number" lines.
-std::map<std::string, double> read_flat_yaml(const std::string& path) {
-  std::ifstream file(path);
-  if (!file) throw std::runtime_error(path + ": cannot open");
-  std::map<std::string, double> out;
-  std::string line;
-  while (std::getline(file, line)) {
-    const auto colon = line.find(':');
-    if (colon == std::string::npos || line[0] == '#') continue;
-    try {
-      out[line.substr(0, colon)] = std::stod(line.substr(colon + 1));
-    } catch (const std::exception&) {
-      throw std::runtime_error(path + ": key '" + line.substr(0, colon) + "': expected a number");
-    }
-  }
-  return out;
-}
-
-double need(const std::map<std::string, double>& y, const std::string& key,
-            const std::string& path) {
-  const auto it = y.find(key);
-  if (it == y.end()) throw std::runtime_error(path + ": missing key '" + key + "'");
-  return it->second;
-}
-
-}  // namespace
 
 nlohmann::json read_json_file(const std::string& path) {
   std::ifstream in(path);
@@ -60,78 +26,23 @@ nlohmann::json read_json_file(const std::string& path) {
   }
 }
 
-MotionFrames motion_from_json(const nlohmann::json& md) {
-  MotionFrames m;
-  m.fps = md.at("fps").get<double>();
-  if (md.contains("loop_mode") && md["loop_mode"].is_string() && md["loop_mode"] == "WRAP") {
-    m.loop_mode = LoopMode::kWrap;
-  }
-  for (const auto& p : md.at("root_pos")) m.root_pos.push_back(vec3(p));
-  for (const auto& q : md.at("root_rot")) m.root_rot.push_back(quat_xyzw(q));
-  for (const auto& frame : md.at("joint_rot")) {
-    std::vector<Quat> rots;
-    for (const auto& q : frame) rots.push_back(quat_xyzw(q));
-    m.joint_rot.push_back(rots);
-  }
-  if (md.contains("body_contacts") && !md["body_contacts"].is_null()) {
-    for (const auto& frame : md["body_contacts"]) {
-      m.contacts.push_back(frame.get<std::vector<double>>());
-    }
-  }
-  return m;
-}
-
-BodyPoints body_points_from_json(const nlohmann::json& j) {
-  BodyPoints points;
-  for (const auto& body : j) {
-    points.emplace_back();
-    for (const auto& p : body) points.back().push_back(vec3(p));
-  }
-  return points;
-}
-
-ParcCase load_parc_case(const std::string& dir) {
+ParcCase load_parc_case(const std::string& dir, const Model& model) {
   ParcCase c;
   c.dir = dir;
   c.name = std::filesystem::path(dir).filename().string();
   if (c.name.empty()) c.name = std::filesystem::path(dir).parent_path().filename().string();
-  const nlohmann::json input = read_json_file(dir + "/input.json");
-  c.input = motion_from_json(input.at("motion_data"));
-  c.parc_opt = motion_from_json(read_json_file(dir + "/parc_opt.json").at("motion_data"));
-  const auto& td = input.at("terrain_data");
-  const auto& rows = td.at("hf");
-  c.heightfield.nx = static_cast<int>(rows.size());
-  c.heightfield.ny = static_cast<int>(rows.at(0).size());
-  for (const auto& row : rows) {
-    for (const auto& h : row) c.heightfield.heights.push_back(h.get<double>());
-  }
-  c.heightfield.min_point =
-      Eigen::Vector2d(td.at("min_point")[0].get<double>(), td.at("min_point")[1].get<double>());
-  c.heightfield.dx = td.at("dx").get<double>();
-  c.heightfield.validate((dir + "/input.json terrain_data").c_str());
-  c.body_points = body_points_from_json(read_json_file(dir + "/body_points.json"));
-  for (const auto& body : read_json_file(dir + "/constraints.json")) {
-    c.constraints.emplace_back();
-    for (const auto& e : body) {
-      c.constraints.back().push_back(
-          {e.at("start_frame").get<int>(), e.at("end_frame").get<int>(), vec3(e.at("point"))});
-    }
-  }
-  const std::string yaml_path = dir + "/weights.yaml";
-  const auto y = read_flat_yaml(yaml_path);
-  LossWeights& w = c.weights;
-  w.w_root_pos = need(y, "w_root_pos", yaml_path);
-  w.w_root_rot = need(y, "w_root_rot", yaml_path);
-  w.w_joint_rot = need(y, "w_joint_rot", yaml_path);
-  w.w_smoothness = need(y, "w_smoothness", yaml_path);
-  w.w_penetration = need(y, "w_penetration", yaml_path);
-  w.w_contact = need(y, "w_contact", yaml_path);
-  w.w_sliding = need(y, "w_sliding", yaml_path);
-  w.w_body_constraints = need(y, "w_body_constraints", yaml_path);
-  w.w_jerk = need(y, "w_jerk", yaml_path);
-  w.max_jerk = need(y, "max_jerk", yaml_path);
-  c.num_iters = static_cast<int>(need(y, "num_iters", yaml_path));
-  c.step_size = need(y, "step_size", yaml_path);
+  const MotionFile input = read_json_motion_file(dir + "/input.json", model);
+  if (!input.terrain) throw std::runtime_error(dir + "/input.json: no terrain_data");
+  c.input = input.motion;
+  c.heightfield = *input.terrain;
+  c.parc_opt = read_json_motion_file(dir + "/parc_opt.json", model).motion;
+  c.body_points = read_body_points_json(dir + "/body_points.json", &model);
+  c.constraints =
+      read_body_constraints_json(dir + "/constraints.json", model, c.input.num_frames());
+  const Config yaml = load_config(dir + "/weights.yaml");  // PARC's keys
+  c.weights = yaml.weights;
+  c.num_iters = yaml.num_iters;
+  c.step_size = yaml.step_size;
   c.reference = read_json_file(dir + "/reference.json");
   return c;
 }
@@ -150,8 +61,7 @@ std::vector<std::string> shared_case_dirs() {
 Model load_humanoid() { return load_mjcf(shared_dir() + "/parc/humanoid.xml"); }
 
 BodyPoints humanoid_body_points() {
-  return body_points_from_json(
-      read_json_file(shared_dir() + "/parc/cases/sfu/body_points.json"));
+  return read_body_points_json(shared_dir() + "/parc/cases/sfu/body_points.json");
 }
 
 MotionFrames ping_pong(const MotionFrames& motion, int frames) {

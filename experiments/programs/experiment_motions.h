@@ -29,13 +29,13 @@ struct ParcCase {
   double step_size = 0.0;
   nlohmann::json reference;  // reference.json
 };
-ParcCase load_parc_case(const std::string& dir);
+// Read with io's JSON motion, body point and constraint readers (for `model`) and the
+// config loader of experiments/app (weights.yaml).
+ParcCase load_parc_case(const std::string& dir, const Model& model);
 // Case folders under <shared>/parc/cases, sorted.
 std::vector<std::string> shared_case_dirs();
 
 nlohmann::json read_json_file(const std::string& path);
-MotionFrames motion_from_json(const nlohmann::json& motion_data);
-BodyPoints body_points_from_json(const nlohmann::json& j);
 
 // PARC's humanoid and its default body points (those of the shared PARC cases).
 Model load_humanoid();

@@ -89,7 +89,7 @@ std::vector<Scene> scenes(double height) {
 int run(const Options& o) {
   ThreadLimit limit(o.threads);
   const Model model = load_humanoid();
-  const ParcCase sfu = load_parc_case(shared_dir() + "/parc/cases/sfu");
+  const ParcCase sfu = load_parc_case(shared_dir() + "/parc/cases/sfu", model);
   const BodyPoints& points = sfu.body_points;
   const int iters = o.iters > 0 ? o.iters : (o.quick ? 100 : 300);
   std::vector<std::string> backends = o.backends;

@@ -97,7 +97,7 @@ int run(const Options& o) {
   nlohmann::json config = {{"quick", o.quick}, {"threads", o.threads},
                            {"cases", nlohmann::json::array()}};
   for (const auto& dir : dirs) {
-    const ParcCase c = load_parc_case(dir);
+    const ParcCase c = load_parc_case(dir, model);
     config["cases"].push_back({{"name", c.name}, {"num_iters", c.num_iters},
                                {"step_size", c.step_size}});
     std::cerr << "[parc_parity] " << c.name << ": " << c.input.num_frames() << " frames\n";

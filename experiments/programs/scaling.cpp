@@ -108,7 +108,7 @@ int run(const Options& o) {
   const double voxel = o.vdb_voxel > 0 ? o.vdb_voxel : (o.quick ? 0.1 : 0.05);
   const Model model = load_humanoid();
   const BodyPoints points = humanoid_body_points();
-  const ParcCase sfu = load_parc_case(shared_dir() + "/parc/cases/sfu");
+  const ParcCase sfu = load_parc_case(shared_dir() + "/parc/cases/sfu", model);
   const LossWeights weights = sfu.weights;
   const BodyConstraints no_constraints;
 
