@@ -43,17 +43,8 @@ nlohmann::json run_eval(const EvalRequest& request) {
   if (!request.body_points_path.empty()) config.body_points_file = request.body_points_path;
   const BodyPoints body_points = character_body_points(model, config);
 
-  std::string terrain_path = request.terrain_path;
-  if (terrain_path.empty() && !config.terrain.file.empty())
-    terrain_path = resolve_input_path(config.terrain.file, config);
-  Terrain terrain;
-  if (!terrain_path.empty()) {
-    terrain = load_terrain_file(terrain_path);
-  } else if (source.terrain) {
-    terrain = terrain_from_heightfield(*source.terrain, source_path + " (terrain_data)");
-  } else {
-    throw UsageError("terrain: " + source_path + " holds no terrain_data; give --terrain");
-  }
+  const Terrain terrain = require_clip_terrain(terrain_path_of(request.terrain_path, config),
+                                               source.terrain, source_path);
   const TerrainSdf sdf = make_terrain_sdf(terrain, config.terrain);
 
   ConstraintSource constraint_source;

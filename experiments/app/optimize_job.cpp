@@ -84,20 +84,11 @@ OptimizeReport run_optimize(const OptimizeRequest& request) {
   const BodyPoints body_points = character_body_points(model, config);
 
   // Terrain: --terrain, then terrain.file, then the motion file's own heightfield.
-  std::string terrain_path = request.terrain_path;
-  if (terrain_path.empty() && !config.terrain.file.empty())
-    terrain_path = resolve_input_path(config.terrain.file, config);
+  const std::string terrain_path = terrain_path_of(request.terrain_path, config);
   Terrain terrain;
   TerrainSdf sdf;
   if (!request.simplified) {
-    if (!terrain_path.empty()) {
-      terrain = load_terrain_file(terrain_path);
-    } else if (input.terrain) {
-      terrain = terrain_from_heightfield(*input.terrain, report.motion_path + " (terrain_data)");
-    } else {
-      throw UsageError("terrain: " + report.motion_path +
-                       " holds no terrain_data; give --terrain or terrain.file");
-    }
+    terrain = require_clip_terrain(terrain_path, input.terrain, report.motion_path);
     sdf = make_terrain_sdf(terrain, config.terrain);
     report.terrain_source = terrain.source;
     report.backend = sdf.backend;

@@ -62,6 +62,30 @@ Terrain load_terrain_file(const std::string& path) {
                    ": unknown extension (expected .pkl, .json, .obj, .ply, .stl, .off or .vdb)");
 }
 
+std::optional<Terrain> clip_terrain(const std::string& terrain_path,
+                                    const std::optional<Heightfield>& motion_terrain,
+                                    const std::string& motion_path) {
+  if (!terrain_path.empty()) return load_terrain_file(terrain_path);
+  if (motion_terrain)
+    return terrain_from_heightfield(*motion_terrain, motion_path + " (terrain_data)");
+  return std::nullopt;
+}
+
+Terrain require_clip_terrain(const std::string& terrain_path,
+                             const std::optional<Heightfield>& motion_terrain,
+                             const std::string& motion_path) {
+  std::optional<Terrain> terrain = clip_terrain(terrain_path, motion_terrain, motion_path);
+  if (!terrain)
+    throw UsageError("terrain: " + motion_path +
+                     " holds no terrain_data; give --terrain (or terrain.file in a config)");
+  return std::move(*terrain);
+}
+
+std::string terrain_path_of(const std::string& flag_path, const Config& config) {
+  if (!flag_path.empty() || config.terrain.file.empty()) return flag_path;
+  return resolve_input_path(config.terrain.file, config);
+}
+
 void require_terrain_mesh(const Terrain& terrain, const std::string& what) {
   if (terrain.grid_file.empty()) return;
   throw UsageError("terrain: " + terrain.grid_file + ": a .vdb grid has no mesh, and " + what +

@@ -26,6 +26,18 @@ Terrain terrain_from_heightfield(const Heightfield& heightfield, const std::stri
 // value beyond the band); the grid is read by make_terrain_sdf.
 Terrain load_terrain_file(const std::string& path);
 
+// The terrain of a clip: the file `terrain_path` when not empty, else the motion file's own
+// terrain_data (source "<motion_path> (terrain_data)"); nullopt when there is neither.
+std::optional<Terrain> clip_terrain(const std::string& terrain_path,
+                                    const std::optional<Heightfield>& motion_terrain,
+                                    const std::string& motion_path);
+// Same, but throws UsageError naming the motion file when there is neither.
+Terrain require_clip_terrain(const std::string& terrain_path,
+                             const std::optional<Heightfield>& motion_terrain,
+                             const std::string& motion_path);
+// --terrain when given, else the config's terrain.file (resolved), else empty.
+std::string terrain_path_of(const std::string& flag_path, const Config& config);
+
 // Throws UsageError for a .vdb grid terrain, saying that `what` (e.g. "view") needs a mesh.
 void require_terrain_mesh(const Terrain& terrain, const std::string& what);
 

@@ -29,14 +29,8 @@ void add_constraints_command(CLI::App& app) {
   command->callback([flags]() {
     const Model model = load_character_model(flags->char_path);
     const MotionFile motion = load_motion(flags->motion_path, model);
-    Terrain terrain;
-    if (!flags->terrain_path.empty()) {
-      terrain = load_terrain_file(flags->terrain_path);
-    } else if (motion.terrain) {
-      terrain = terrain_from_heightfield(*motion.terrain, flags->motion_path);
-    } else {
-      throw UsageError("terrain: " + flags->motion_path + " holds no terrain_data; give --terrain");
-    }
+    const Terrain terrain =
+        require_clip_terrain(flags->terrain_path, motion.terrain, flags->motion_path);
     require_terrain_mesh(terrain, "constraints (projecting contacts onto it)");
     if (motion.motion.contacts.empty())
       throw UsageError("motion: " + flags->motion_path + " has no contact labels");

@@ -20,12 +20,8 @@ ViewerCommandInputs load_viewer_inputs(const std::string& char_path, const std::
     in.compare_label = std::filesystem::path(compare_path).stem().string();
     if (in.compare_label == in.motion_label) in.compare_label += " (compare)";
   }
-  if (!terrain_path.empty()) {
-    in.terrain = load_terrain_file(terrain_path);
-    require_terrain_mesh(*in.terrain, "drawing the terrain (view, export)");
-  } else if (file.terrain) {
-    in.terrain = terrain_from_heightfield(*file.terrain, motion_path);
-  }
+  in.terrain = clip_terrain(terrain_path, file.terrain, motion_path);
+  if (in.terrain) require_terrain_mesh(*in.terrain, "drawing the terrain (view, export)");
   return in;
 }
 

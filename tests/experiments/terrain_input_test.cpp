@@ -49,6 +49,38 @@ TEST(TerrainInputTest, AVdbFileIsAGridTerrainWithoutMesh) {
   EXPECT_NO_THROW(require_terrain_mesh(load_terrain_file((dir / "box.obj").string()), "view"));
 }
 
+TEST(TerrainInputTest, AClipsTerrainIsTheGivenFileElseTheMotionsOwn) {
+  const fs::path dir = test_dir();
+  write_box_obj(dir / "box.obj");
+  Heightfield own;
+  own.nx = 2;
+  own.ny = 3;
+  own.dx = 0.5;
+  own.heights = {0, 0.1, 0.2, 0.3, 0.4, 0.5};
+  const std::optional<Terrain> given = clip_terrain((dir / "box.obj").string(), own, "m.pkl");
+  ASSERT_TRUE(given.has_value());
+  EXPECT_FALSE(given->heightfield);
+  EXPECT_EQ(given->source, (dir / "box.obj").string());
+  const Terrain fallback = require_clip_terrain("", own, "m.pkl");
+  ASSERT_TRUE(fallback.heightfield.has_value());
+  EXPECT_EQ(fallback.heightfield->heights, own.heights);
+  EXPECT_EQ(fallback.source, "m.pkl (terrain_data)");
+  EXPECT_FALSE(clip_terrain("", std::nullopt, "m.pkl").has_value());
+  try {
+    require_clip_terrain("", std::nullopt, "m.pkl");
+    ADD_FAILURE() << "expected UsageError";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("m.pkl holds no terrain_data"), std::string::npos)
+        << e.what();
+  }
+  Config config;
+  EXPECT_EQ(terrain_path_of("", config), "");
+  EXPECT_EQ(terrain_path_of("t.obj", config), "t.obj");
+  config.terrain.file = (dir / "box.obj").string();
+  EXPECT_EQ(terrain_path_of("", config), (dir / "box.obj").string());
+  EXPECT_EQ(terrain_path_of("t.obj", config), "t.obj");
+}
+
 TEST(TerrainInputTest, SdfCommandOnACachedGridGivesTheBackendsInBandValues) {
   const fs::path dir = test_dir();
   std::unique_ptr<SignedDistance> backend;
