@@ -299,10 +299,6 @@ int main(int argc, char** argv) {
   app.add_option("--terrains", o.only_terrains, "only these terrains (names)");
   app.add_option("--max-voxels", o.max_voxels, "skip vdb grids estimated above this many voxels");
   CLI11_PARSE(app, argc, argv);
-  try {
-    return motionopt::experiments::run(o);
-  } catch (const std::exception& e) {
-    std::cerr << "compare_sdf_backends: " << e.what() << "\n";
-    return 1;
-  }
+  return motionopt::experiments::run_reporting_errors(
+      "compare_sdf_backends", [&] { return motionopt::experiments::run(o); });
 }

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <utility>
@@ -49,6 +50,10 @@ void write_results(const std::string& out_dir, const std::string& program,
 
 // Shared data folder: $MOTIONOPT_SHARED_DIR if set, else the compile-time default.
 std::string shared_dir();
+
+// What a program's main returns: run(), or 1 after "<program>: <what>" on stderr when it
+// throws.
+int run_reporting_errors(const std::string& program, const std::function<int()>& run);
 
 // Peak and current resident set size of this process, MiB (Linux /proc/self/status).
 double peak_rss_mib();

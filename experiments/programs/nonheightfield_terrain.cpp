@@ -189,10 +189,6 @@ int main(int argc, char** argv) {
   app.add_option("--backends", o.backends,
                  "backends: heightfield-envelope, vdb, embree, mesh-exact");
   CLI11_PARSE(app, argc, argv);
-  try {
-    return motionopt::experiments::run(o);
-  } catch (const std::exception& e) {
-    std::cerr << "nonheightfield_terrain: " << e.what() << "\n";
-    return 1;
-  }
+  return motionopt::experiments::run_reporting_errors(
+      "nonheightfield_terrain", [&] { return motionopt::experiments::run(o); });
 }

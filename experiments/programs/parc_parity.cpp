@@ -154,10 +154,6 @@ int main(int argc, char** argv) {
   app.add_flag("--no-shared-cases", o.no_shared, "only the case folders given");
   app.add_option("cases", o.case_dirs, "more case folders in the PARC case layout");
   CLI11_PARSE(app, argc, argv);
-  try {
-    return motionopt::experiments::run(o);
-  } catch (const std::exception& e) {
-    std::cerr << "parc_parity: " << e.what() << "\n";
-    return 1;
-  }
+  return motionopt::experiments::run_reporting_errors(
+      "parc_parity", [&] { return motionopt::experiments::run(o); });
 }

@@ -290,10 +290,6 @@ int main(int argc, char** argv) {
   app.add_option("--vdb-voxel", o.vdb_voxel, "vdb voxel size in metres");
   app.add_option("--threads", o.threads, "thread counts to run");
   CLI11_PARSE(app, argc, argv);
-  try {
-    return motionopt::experiments::run(o);
-  } catch (const std::exception& e) {
-    std::cerr << "scaling: " << e.what() << "\n";
-    return 1;
-  }
+  return motionopt::experiments::run_reporting_errors(
+      "scaling", [&] { return motionopt::experiments::run(o); });
 }

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
@@ -54,6 +55,16 @@ TEST(ExperimentOutput, WriteResultsWritesEveryFile) {
   EXPECT_EQ(j["program"], "demo_program");
   EXPECT_EQ(j["config"]["quick"], true);
   EXPECT_EQ(testing::table_rows(j, "demo").size(), 2u);
+}
+
+TEST(ExperimentOutput, RunReportingErrorsPassesTheExitCodeOrReportsTheThrow) {
+  EXPECT_EQ(run_reporting_errors("prog", [] { return 3; }), 3);
+  ::testing::internal::CaptureStderr();
+  const int code =
+      run_reporting_errors("prog", []() -> int { throw std::runtime_error("bad field"); });
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(code, 1);
+  EXPECT_EQ(err, "prog: bad field\n");
 }
 
 TEST(PowerFit, RecoversExponentAndCoefficient) {
