@@ -27,6 +27,22 @@ std::string read_file_bytes(const std::string& path) {
 
 namespace {
 
+// For error messages: control bytes shown as \xNN so the message stays one readable line.
+std::string printable(const std::string& s) {
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  for (unsigned char c : s) {
+    if (c < ' ' || c == 0x7f) {
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return out;
+}
+
 // Globals we know how to rebuild without running any code.
 enum class Global {
   kReconstruct,   // numpy.core.multiarray._reconstruct
@@ -157,6 +173,17 @@ class Reader {
   // ---- globals ----
   Node* resolve_global(const std::string& module, const std::string& name, size_t at) {
     const std::string full = module + "." + name;
+    // Python resolves globals by import: a control character or space can never name one.
+    auto plausible = [](const std::string& s) {
+      if (s.empty()) return false;
+      for (unsigned char c : s) {
+        if (c <= ' ' || c == 0x7f) return false;
+      }
+      return true;
+    };
+    if (!plausible(module) || !plausible(name)) {
+      fail(at, "global name '" + printable(full) + "' is empty or holds a control character or space");
+    }
     Node* g = make(NodeKind::kGlobal);
     g->text = module;
     g->name = name;

@@ -57,7 +57,7 @@ class Writer {
     }
     out_ += s;
   }
-  void global(const char* module, const char* name) {
+  void global(const std::string& module, const std::string& name) {
     text(module, false);
     text(name, false);
     op(0x93);  // STACK_GLOBAL
@@ -155,7 +155,7 @@ class Writer {
       case PickleKind::kDict: dict(v, depth); break;
       case PickleKind::kArray: array(v.as_array()); break;
       case PickleKind::kObject:
-        global(v.object_module().c_str(), v.object_name().c_str());
+        global(v.object_module(), v.object_name());
         op(')');
         op(0x81);  // NEWOBJ
         dict(v.object_state(), depth + 1);

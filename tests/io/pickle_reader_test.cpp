@@ -196,6 +196,20 @@ TEST(PickleReader, ClassesOutsideTheAllowListAreRefusedByName) {
   }
 }
 
+// Found by the fuzzer: a module name with a NUL byte must not pass as a class name.
+TEST(PickleReader, GlobalNamesWithControlCharactersOrSpacesAreRefused) {
+  for (const std::string& module : {std::string("__m\x05\x00_", 6), std::string("__main__ "), std::string()}) {
+    std::string p = "\x80\x04" + short_str(module) + short_str("BodyConstraint") + "\x93)\x81}b.";
+    try {
+      read_pickle(p, "obj");
+      FAIL() << "expected an error for module of " << module.size() << " bytes";
+    } catch (const PickleError& e) {
+      EXPECT_NE(std::string(e.what()).find("control character or space"), std::string::npos) << e.what();
+      EXPECT_EQ(std::string(e.what()).find('\0'), std::string::npos);
+    }
+  }
+}
+
 struct Hostile {
   const char* name;
   std::string data;

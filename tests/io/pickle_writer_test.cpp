@@ -59,6 +59,14 @@ TEST(PickleWriter, RoundTripsThroughOurReader) {
   EXPECT_TRUE(read_pickle(bytes, "written") == v);
 }
 
+// Found by the fuzzer: class names were once cut at their first NUL byte.
+TEST(PickleWriter, ObjectClassNamesAreWrittenWhole) {
+  const std::string module("pkg\x00tail", 8);
+  const std::string bytes = write_pickle(PickleValue::object(module, "BodyConstraint", PickleValue::dict()));
+  EXPECT_NE(bytes.find(module), std::string::npos);
+  EXPECT_THROW(read_pickle(bytes, "written"), PickleError);
+}
+
 TEST(PickleWriter, NestedPicklesInBytesRoundTrip) {
   PickleValue inner = PickleValue::dict();
   inner.set("x", PickleValue::array(NdArray::from_doubles(DType::kFloat32, {1}, {3.0})));
