@@ -2,7 +2,9 @@
 # Builds the io libFuzzer targets with clang under ASan + UBSan and runs them from the seed
 # corpus in io/fuzz/corpus: the pickle reader for FUZZ_SECONDS (default 60), then the motion
 # file parsers for FUZZ_MOTION_SECONDS (default 30; 0 skips). New inputs go to a scratch
-# folder, never into the repository; crash inputs are written to FUZZ_ARTIFACTS.
+# folder, never into the repository; crash inputs are written to FUZZ_ARTIFACTS. The mutation
+# seed is fixed (FUZZ_SEED, default 1) so a CI run is repeatable; long local campaigns should
+# vary it (FUZZ_SEED=0 lets libFuzzer pick one).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
@@ -10,6 +12,7 @@ build=${FUZZ_BUILD_DIR:-$root/build-fuzz}
 seconds=${FUZZ_SECONDS:-60}
 motion_seconds=${FUZZ_MOTION_SECONDS:-30}
 artifacts=${FUZZ_ARTIFACTS:-$build/fuzz-artifacts}
+seed=${FUZZ_SEED:-1}
 
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DMOTIONOPT_BUILD_FUZZERS=ON -DMOTIONOPT_BUILD_TESTS=OFF -DMOTIONOPT_BUILD_BENCHMARKS=OFF
@@ -24,7 +27,7 @@ export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 run() {  # run <fuzzer> <seconds>
   mkdir -p "$work/$1"
   # The first folder receives new inputs; the committed seeds are only read.
-  "$build/io/fuzz/$1" -max_total_time="$2" -max_len=65536 -timeout=10 -rss_limit_mb=2048 \
+  "$build/io/fuzz/$1" -max_total_time="$2" -seed="$seed" -max_len=65536 -timeout=10 -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$artifacts/$1-" "$work/$1" "$root/io/fuzz/corpus"
   echo "fuzz: $1 ran $2 s without a finding"
 }
