@@ -1,6 +1,8 @@
 #include "geometry/sdf_factory.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "geometry/cgal/cgal_signed_distance.h"
@@ -43,6 +45,43 @@ TriangleMesh terrain_mesh(const Terrain& terrain, const SdfOptions& options) {
   return mesh;
 }
 
+bool coarse_far_field(const SdfOptions& o) { return o.vdb_far_field == "coarse"; }
+
+// The coarse grid's settings: the same mesh, its own voxel and bands, no cache of its own
+// (it shares cache_dir; its file name hashes its own settings).
+SdfOptions coarse_options(const SdfOptions& o) {
+  SdfOptions c = o;
+  c.voxel_size = o.vdb_far_voxel_size;
+  c.exterior_band = o.vdb_far_exterior_band;
+  c.interior_band = 3.0 * o.vdb_far_voxel_size;  // the least a grid takes
+  return c;
+}
+
+void check_vdb_far_field(const Terrain& terrain, const SdfOptions& o) {
+  auto fail = [&](const std::string& what) {
+    return std::invalid_argument(where(terrain, o) + ": SdfOptions." + what);
+  };
+  if (o.vdb_far_field != "exact" && !coarse_far_field(o))
+    throw fail("vdb_far_field: expected \"exact\" or \"coarse\", got \"" + o.vdb_far_field +
+               "\"");
+  if (!coarse_far_field(o)) return;
+  if (!(o.vdb_far_voxel_size >= o.voxel_size) || !std::isfinite(o.vdb_far_voxel_size))
+    throw fail("vdb_far_voxel_size: expected a finite size >= voxel_size (" +
+               std::to_string(o.voxel_size) + " m), got " +
+               std::to_string(o.vdb_far_voxel_size));
+  const double least = std::max(o.exterior_band, 3.0 * o.vdb_far_voxel_size);
+  if (!(o.vdb_far_exterior_band >= least * (1.0 - 1e-9)) ||
+      !std::isfinite(o.vdb_far_exterior_band))
+    throw fail("vdb_far_exterior_band: expected a finite band >= exterior_band and >= 3 "
+               "vdb_far_voxel_size (" +
+               std::to_string(least) + " m), got " + std::to_string(o.vdb_far_exterior_band));
+}
+
+double band_voxels(double area, const SdfOptions& o) {
+  return area * (o.exterior_band + o.interior_band) /
+         (o.voxel_size * o.voxel_size * o.voxel_size);
+}
+
 void check_vdb_size(const Terrain& terrain, const TriangleMesh& mesh, const SdfOptions& o) {
   // A voxel size of 0 would estimate "inf GB"; VdbSignedDistance names the bad setting.
   if (!(o.voxel_size > 0.0)) return;
@@ -51,15 +90,17 @@ void check_vdb_size(const Terrain& terrain, const TriangleMesh& mesh, const SdfO
     area += 0.5 * (mesh.vertices[t[1]] - mesh.vertices[t[0]])
                       .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]])
                       .norm();
-  const double voxels =
-      area * (o.exterior_band + o.interior_band) / (o.voxel_size * o.voxel_size * o.voxel_size);
+  double voxels = band_voxels(area, o);
+  if (coarse_far_field(o)) voxels += band_voxels(area, coarse_options(o));
   const double gigabytes = 8.0 * voxels / 1e9;
   if (gigabytes > o.vdb_max_gigabytes)
     throw std::invalid_argument(
         where(terrain, o) + ": the grid would take about " + std::to_string(gigabytes) +
         " GB (surface " + std::to_string(area) + " m^2, voxel_size " +
         std::to_string(o.voxel_size) + " m, bands " + std::to_string(o.exterior_band) + " + " +
-        std::to_string(o.interior_band) + " m), above vdb_max_gigabytes " +
+        std::to_string(o.interior_band) + " m" +
+        (coarse_far_field(o) ? ", plus the coarse far-field grid" : "") +
+        "), above vdb_max_gigabytes " +
         std::to_string(o.vdb_max_gigabytes) +
         "; use a coarser voxel_size or thinner bands (beyond the band an exact far field "
         "answers anyway)");
@@ -91,12 +132,16 @@ std::unique_ptr<SignedDistance> make_signed_distance(const Terrain& terrain,
   const TriangleMesh mesh = terrain_mesh(terrain, options);
   if (name == "embree") return std::make_unique<EmbreeSignedDistance>(mesh);
   if (name == "mesh-exact") return std::make_unique<CgalSignedDistance>(mesh);
+  check_vdb_far_field(terrain, options);
   check_vdb_size(terrain, mesh, options);
   std::shared_ptr<const SignedDistance> far_field;
   if (terrain.heightfield)  // exact for the terrain as defined (unbounded columns)
     far_field = std::make_shared<HeightfieldSignedDistance>(*terrain.heightfield);
   else
     far_field = std::make_shared<EmbreeSignedDistance>(mesh);
+  if (coarse_far_field(options))
+    far_field = std::make_shared<VdbSignedDistance>(mesh, coarse_options(options),
+                                                    std::move(far_field));
   return std::make_unique<VdbSignedDistance>(mesh, options, std::move(far_field));
 }
 

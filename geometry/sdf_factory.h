@@ -19,6 +19,20 @@ struct SdfOptions {
   double exterior_band = 0.2;
   double interior_band = 0.15;
   std::string cache_dir;                // vdb: where .vdb grids are cached; empty: no cache
+  // vdb: what answers beyond the band. "exact": the exact far field straight away (its cost
+  // grows with the mesh: Embree's tree gets deeper). "coarse": first a second level set of the
+  // same mesh at vdb_far_voxel_size, vdb_far_exterior_band above the surface and 3 coarse
+  // voxels below, answered like the band (trilinear value and its gradient, error about one
+  // coarse voxel), cached beside the band grid; only beyond it the exact far field. Per-point
+  // cost then hardly depends on the mesh size.
+  std::string vdb_far_field = "exact";
+  // 4x the band's voxel: with a 1.5 m band the coarse grid has ~1/10 of the band grid's
+  // voxels, and its trilinear error (largest at convex edges, ~1 voxel) stays small against
+  // the distances of 0.2 m and more that it answers. Must be >= voxel_size.
+  double vdb_far_voxel_size = 0.2;
+  // Whole-body points reach ~1.5 m above the ground (the contact term's reach). Must be at
+  // least exterior_band and 3 coarse voxels; the grid trusts it less one coarse voxel.
+  double vdb_far_exterior_band = 1.5;
   // Mesh backends on a heightfield terrain without a mesh: floor of heightfield_to_mesh,
   // this far below the lowest cell (the heightfield's columns are unbounded below).
   double mesh_floor_depth = 2.0;
@@ -30,7 +44,9 @@ struct SdfOptions {
 // Throws std::invalid_argument when the backend is unknown or cannot take this terrain
 // (e.g. "heightfield" for a mesh terrain, a mesh backend for an open mesh), naming both.
 // "vdb" answers beyond its band with an exact far field: the heightfield SDF for heightfield
-// terrains, Embree for meshes (geometry/vdb/vdb_signed_distance.h).
+// terrains, Embree for meshes (geometry/vdb/vdb_signed_distance.h); with vdb_far_field
+// "coarse" a coarse VdbSignedDistance of the same mesh comes in between (its own far field is
+// the exact one). Invalid vdb_far_* options throw std::invalid_argument naming the option.
 // A terrain.grid_file takes "vdb" only and keeps the grid's own voxel size and bands (the
 // options' are ignored); it has no far field, so beyond its band points get the band value.
 // An unreadable grid file throws std::runtime_error naming it.

@@ -7,8 +7,10 @@
 // Reach: a point is answered by the grid when all 8 voxel values lie inside the trusted
 // band, |v| < band - 1 voxel (exterior_band above, interior_band below the surface);
 // otherwise (far above, deep inside, outside the grid) the far-field backend answers
-// (exact: Embree or the heightfield SDF, chosen by make_signed_distance). Without a far
-// field such points get the clamped grid value (+-band) and a gradient that fades to zero.
+// (exact: Embree or the heightfield SDF, chosen by make_signed_distance; with SdfOptions
+// vdb_far_field "coarse" a coarser VdbSignedDistance of the same mesh, itself backed by the
+// exact one). Without a far field such points get the clamped grid value (+-band) and a
+// gradient that fades to zero.
 // Values switch from grid to far field with a jump below the grid's error (~1 voxel).
 //
 // Cache: with options.cache_dir set, grids are stored as <cache_dir>/sdf-<hash>.vdb, the

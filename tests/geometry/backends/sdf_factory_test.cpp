@@ -6,8 +6,10 @@
 #include <filesystem>
 #include <thread>
 
+#include "geometry/embree/embree_signed_distance.h"
 #include "geometry/heightfield_sdf.h"
 #include "geometry/procedural_terrain.h"
+#include "tests/common/finite_difference.h"
 #include "tests/geometry/backends/backend_test_meshes.h"
 
 namespace motionopt {
@@ -166,8 +168,10 @@ TEST(MakeSignedDistance, EveryBackendIsDeterministicAcrossBatchesAndThreads) {
   const Terrain stairs = stairs_terrain();
   const auto points = testing::random_points(Eigen::Vector3d(-0.2, -0.2, -0.3),
                                              Eigen::Vector3d(1.3, 1.1, 1.5), 3000, 17);
-  for (const std::string name : {"heightfield", "vdb", "mesh-exact", "embree"}) {
-    const auto sdf = make_signed_distance(stairs, backend(name));
+  for (const std::string name : {"heightfield", "vdb", "vdb-coarse", "mesh-exact", "embree"}) {
+    SdfOptions o = backend(name == "vdb-coarse" ? "vdb" : name);
+    if (name == "vdb-coarse") o.vdb_far_field = "coarse";
+    const auto sdf = make_signed_distance(stairs, o);
     std::vector<double> whole(points.size()), split(points.size());
     std::vector<Eigen::Vector3d> gw(points.size()), gs(points.size());
     sdf->query(points.data(), points.size(), whole.data(), gw.data());
@@ -185,6 +189,223 @@ TEST(MakeSignedDistance, EveryBackendIsDeterministicAcrossBatchesAndThreads) {
       ASSERT_EQ(gw[i], gs[i]) << name << " point " << i;
     }
   }
+}
+
+}  // namespace
+}  // namespace motionopt
+
+// vdb_far_field "coarse": a second, coarse level set between the band and the exact field.
+namespace motionopt {
+namespace {
+
+Terrain structure_terrain(const std::string& name) {
+  Terrain t;
+  const StructureOptions o;
+  t.mesh = name == "ledge"    ? overhang_ledge_mesh(o)
+           : name == "tunnel" ? tunnel_mesh(o)
+                              : bridge_mesh(o);
+  t.mesh.source = name;
+  t.source = name;
+  return t;
+}
+
+// The library's vdb defaults (5 cm band grid, 0.2 m coarse grid) with the far field named.
+SdfOptions default_vdb(const std::string& far_field) {
+  SdfOptions o;
+  o.backend = "vdb";
+  o.vdb_far_field = far_field;
+  return o;
+}
+
+Eigen::Vector3d lowest_vertex(const TriangleMesh& mesh) {
+  Eigen::Vector3d lo = mesh.vertices[0];
+  for (const Eigen::Vector3d& v : mesh.vertices) lo = lo.cwiseMin(v);
+  return lo;
+}
+
+struct Box3 {
+  Eigen::Vector3d lo, hi;
+};
+Box3 bounds(const TriangleMesh& mesh, double margin) {
+  Box3 b{mesh.vertices[0], mesh.vertices[0]};
+  for (const Eigen::Vector3d& v : mesh.vertices) {
+    b.lo = b.lo.cwiseMin(v);
+    b.hi = b.hi.cwiseMax(v);
+  }
+  b.lo.array() -= margin;
+  b.hi.array() += margin;
+  return b;
+}
+
+TEST(MakeSignedDistance, VdbFarFieldDefaultsToExact) {
+  EXPECT_EQ(SdfOptions{}.vdb_far_field, "exact");
+  // Beyond the band the default vdb is the exact field, bit for bit.
+  const Terrain ledge = structure_terrain("ledge");
+  const auto vdb = make_signed_distance(ledge, default_vdb("exact"));
+  const EmbreeSignedDistance exact(ledge.mesh);
+  const Eigen::Vector3d p(0.3, 0.2, 2.0);  // 0.8 m above the ledge's top
+  double v, ve;
+  Eigen::Vector3d g, ge;
+  vdb->query(&p, 1, &v, &g);
+  exact.query(&p, 1, &ve, &ge);
+  EXPECT_EQ(v, ve);
+  EXPECT_EQ(g, ge);
+}
+
+// Points 0.2-1.5 m from the surface (what whole-body points see) on the three overhanging
+// structures: the coarse grid's error against the exact distance.
+TEST(MakeSignedDistance, CoarseVdbFarFieldStaysWithinACoarseVoxelOfTheExactDistance) {
+  for (const std::string name : {"ledge", "tunnel", "bridge"}) {
+    const Terrain terrain = structure_terrain(name);
+    const auto coarse = make_signed_distance(terrain, default_vdb("coarse"));
+    const EmbreeSignedDistance exact(terrain.mesh);
+    const Box3 box = bounds(terrain.mesh, 1.6);
+    std::vector<double> errors;
+    for (const Eigen::Vector3d& p : testing::random_points(box.lo, box.hi, 6000, 31)) {
+      const double e = exact.value(p);
+      if (e < 0.2 || e > 1.5) continue;
+      errors.push_back(std::abs(coarse->value(p) - e));
+    }
+    ASSERT_GT(errors.size(), 1500u) << name;
+    std::sort(errors.begin(), errors.end());
+    const double p95 = errors[errors.size() * 95 / 100], max = errors.back();
+    std::printf(
+        "coarse vdb far field, %s: %zu points 0.2-1.5 m out, error p95 %.4f m, max %.4f m\n",
+        name.c_str(), errors.size(), p95, max);
+    // Measured (0.2 m voxels): p95 ~0.01 m, max 0.06-0.10 m, the max where a stencil
+    // straddles a ridge of the distance (a medial surface, e.g. under the deck). Bounds with
+    // ~2x and ~1.5x room: a tenth of a coarse voxel for the p95, three quarters for the max.
+    EXPECT_LE(p95, 0.1 * SdfOptions{}.vdb_far_voxel_size) << name;
+    EXPECT_LE(max, 0.75 * SdfOptions{}.vdb_far_voxel_size) << name;
+  }
+}
+
+TEST(MakeSignedDistance, CoarseVdbFarFieldGradientIsTheGradientOfItsInterpolant) {
+  const Terrain terrain = structure_terrain("bridge");
+  const auto coarse = make_signed_distance(terrain, default_vdb("coarse"));
+  const EmbreeSignedDistance exact(terrain.mesh);
+  const Eigen::Vector3d origin = lowest_vertex(terrain.mesh);
+  const double h = SdfOptions{}.vdb_far_voxel_size, step = 1e-6;
+  const Box3 box = bounds(terrain.mesh, 1.0);
+  std::vector<double> angles;
+  for (const Eigen::Vector3d& p : testing::random_points(box.lo, box.hi, 4000, 32)) {
+    // The coarse grid's own reach: past the band grid's (0.15 m plus a stencil), inside its
+    // own trusted 1.3 m less a stencil diagonal; and off its voxel faces (the gradient jumps).
+    const double e = exact.value(p);
+    if (e < 0.35 || e > 0.9) continue;
+    const Eigen::Vector3d t = (p - origin) / h;
+    const Eigen::Vector3d frac = t - t.array().floor().matrix();
+    if ((frac.array() < 1e-3).any() || (frac.array() > 1 - 1e-3).any()) continue;
+    double v;
+    Eigen::Vector3d g;
+    coarse->query(&p, 1, &v, &g);
+    const Eigen::Vector3d fd = testing::central_difference_3d(
+        [&](const Eigen::Vector3d& x) { return coarse->value(x); }, p, step);
+    EXPECT_NEAR((g - fd).norm(), 0.0, 1e-6) << p.transpose();
+    double ve;
+    Eigen::Vector3d ge;
+    exact.query(&p, 1, &ve, &ge);
+    angles.push_back(std::acos(std::clamp(g.normalized().dot(ge), -1.0, 1.0)) * 180 / M_PI);
+  }
+  ASSERT_GT(angles.size(), 500u);
+  std::sort(angles.begin(), angles.end());
+  const double p50 = angles[angles.size() / 2], p90 = angles[angles.size() * 9 / 10];
+  std::printf("coarse vdb far field gradient vs exact on the bridge: angle p50 %.2f, p90 %.2f, "
+              "max %.2f deg\n",
+              p50, p90, angles.back());
+  // Measured p50 1.3, p90 7 deg; the max (~120 deg) sits on medial surfaces, where the
+  // exact gradient flips and an interpolant cannot follow.
+  EXPECT_LT(p50, 3.0);
+}
+
+TEST(MakeSignedDistance, BeyondTheCoarseBandTheExactFarFieldAnswers) {
+  const Terrain terrain = structure_terrain("tunnel");
+  const auto coarse = make_signed_distance(terrain, default_vdb("coarse"));
+  const EmbreeSignedDistance exact(terrain.mesh);
+  const Box3 box = bounds(terrain.mesh, 3.0);
+  int beyond = 0;
+  for (const Eigen::Vector3d& p : testing::random_points(box.lo, box.hi, 3000, 33)) {
+    double v, ve;
+    Eigen::Vector3d g, ge;
+    exact.query(&p, 1, &ve, &ge);
+    // Past the coarse band (1.5 m) plus a stencil diagonal: no grid corner is trusted.
+    if (ve < 1.5 + 0.35) continue;
+    coarse->query(&p, 1, &v, &g);
+    EXPECT_EQ(v, ve) << p.transpose();
+    EXPECT_EQ(g, ge) << p.transpose();
+    ++beyond;
+  }
+  EXPECT_GT(beyond, 300);
+}
+
+TEST(MakeSignedDistance, CoarseVdbFarFieldCountsItsGridAndCachesItBesideTheBand) {
+  const std::filesystem::path dir = std::filesystem::path(MOTIONOPT_BINARY_DIR) /
+                                    ("test-factory-coarse-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  const Terrain terrain = structure_terrain("ledge");
+  SdfOptions o = default_vdb("coarse");
+  o.cache_dir = dir.string();
+  const auto built = make_signed_distance(terrain, o);
+  const auto exact_far = make_signed_distance(terrain, default_vdb("exact"));
+  EXPECT_GT(built->memory_bytes(), exact_far->memory_bytes());
+  const auto files = std::distance(std::filesystem::directory_iterator(dir),
+                                   std::filesystem::directory_iterator());
+  EXPECT_EQ(files, 2);  // band grid and coarse grid, each keyed by its own settings
+  const auto cached = make_signed_distance(terrain, o);
+  SdfOptions wider = o;
+  wider.vdb_far_exterior_band = 1.8;
+  make_signed_distance(terrain, wider);  // only the coarse grid changes: one more file
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir),
+                          std::filesystem::directory_iterator()),
+            3);
+  const Box3 box = bounds(terrain.mesh, 1.6);
+  for (const Eigen::Vector3d& p : testing::random_points(box.lo, box.hi, 500, 34)) {
+    double v1, v2;
+    Eigen::Vector3d g1, g2;
+    built->query(&p, 1, &v1, &g1);
+    cached->query(&p, 1, &v2, &g2);
+    EXPECT_EQ(v1, v2);
+    EXPECT_EQ(g1, g2);
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(MakeSignedDistance, ValidatesTheVdbFarFieldOptions) {
+  const Terrain terrain = box_terrain();
+  SdfOptions o = backend("vdb");
+  o.vdb_far_field = "rough";
+  std::string what = error_of(terrain, o);
+  EXPECT_NE(what.find("vdb_far_field"), std::string::npos) << what;
+  EXPECT_NE(what.find("\"exact\" or \"coarse\""), std::string::npos) << what;
+  EXPECT_NE(what.find("rough"), std::string::npos) << what;
+
+  o = backend("vdb");
+  o.vdb_far_field = "coarse";
+  o.vdb_far_voxel_size = 0.5 * o.voxel_size;
+  what = error_of(terrain, o);
+  EXPECT_NE(what.find("vdb_far_voxel_size"), std::string::npos) << what;
+  EXPECT_NE(what.find(">= voxel_size"), std::string::npos) << what;
+
+  o = backend("vdb");
+  o.vdb_far_field = "coarse";
+  o.vdb_far_exterior_band = 0.5 * o.exterior_band;
+  what = error_of(terrain, o);
+  EXPECT_NE(what.find("vdb_far_exterior_band"), std::string::npos) << what;
+  EXPECT_NE(what.find(">= exterior_band"), std::string::npos) << what;
+
+  o = backend("vdb");
+  o.vdb_far_field = "coarse";
+  o.vdb_far_exterior_band = 2.0 * o.vdb_far_voxel_size;  // under 3 coarse voxels
+  what = error_of(terrain, o);
+  EXPECT_NE(what.find("vdb_far_exterior_band"), std::string::npos) << what;
+
+  // The far-field options of other backends are not read; "exact" ignores the coarse ones.
+  o = backend("embree");
+  o.vdb_far_field = "rough";
+  EXPECT_EQ(error_of(terrain, o), "");
+  o = backend("vdb");
+  o.vdb_far_voxel_size = -1.0;
+  EXPECT_EQ(error_of(terrain, o), "");
 }
 
 }  // namespace
