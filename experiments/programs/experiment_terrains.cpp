@@ -24,9 +24,15 @@ Terrain mesh_terrain(TriangleMesh mesh, const std::string& source) {
 SdfOptions backend_options(const std::string& backend, double voxel_size) {
   SdfOptions o;
   o.backend = backend;
+  if (backend == "vdb-coarse") {
+    o.backend = "vdb";
+    o.vdb_far_field = "coarse";
+  }
   if (voxel_size > 0) o.voxel_size = voxel_size;
   o.exterior_band = std::max(o.exterior_band, 3.5 * o.voxel_size);
   o.interior_band = std::max(o.interior_band, 3.5 * o.voxel_size);
+  o.vdb_far_voxel_size = std::max(o.vdb_far_voxel_size, o.voxel_size);
+  o.vdb_far_exterior_band = std::max(o.vdb_far_exterior_band, 3.5 * o.vdb_far_voxel_size);
   return o;
 }
 

@@ -23,7 +23,8 @@ Terrain heightfield_terrain(const Heightfield& heightfield, const std::string& s
 Terrain mesh_terrain(TriangleMesh mesh, const std::string& source);
 
 // Options for `backend` with the library's defaults, vdb at `voxel_size` metres with its
-// bands widened where needed to the 3 voxels (plus half a voxel) it requires.
+// bands widened where needed to the 3 voxels (plus half a voxel) it requires. "vdb-coarse" is
+// vdb with vdb_far_field "coarse" (its coarse voxel no finer than `voxel_size`).
 SdfOptions backend_options(const std::string& backend, double voxel_size);
 
 // The heightfields of PARC's motion files in <shared>/parc/motions/ (empty when absent).

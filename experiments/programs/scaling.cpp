@@ -6,7 +6,8 @@
 // iteration does not depend on what the motion does, only on where its points are).
 // Terrains: the sfu case's heightfield for the frame and point sweeps; flat ground with
 // boxes (heightfields) and bumpy closed meshes for the terrain-size sweep, the motion
-// walking in their middle.
+// walking in their middle. On the meshes vdb runs twice: with its exact far field (Embree)
+// and as "vdb-coarse", a coarse second level set in between (SdfOptions::vdb_far_field).
 #include <algorithm>
 #include <cmath>
 #include <iostream>
@@ -34,6 +35,8 @@ struct Options {
   double min_seconds = 0.0;
   double vdb_voxel = 0.0;
   std::vector<int> threads = {1, 2};
+  std::vector<std::string> sweeps = {"frames", "points", "terrain_size"};
+  std::vector<int> mesh_triangles;  // empty: the sweep's default sizes
 };
 
 struct Measurement {
@@ -117,8 +120,13 @@ int run(const Options& o) {
   const std::vector<int> densities = o.quick ? std::vector<int>{1, 2} : std::vector<int>{1, 2, 4, 8};
   const std::vector<int> hf_sizes =
       o.quick ? std::vector<int>{50, 200} : std::vector<int>{50, 100, 200, 500, 1000, 2000};
-  const std::vector<int> mesh_sizes = o.quick ? std::vector<int>{10000, 100000}
-                                              : std::vector<int>{10000, 100000, 1000000, 2000000};
+  const std::vector<int> mesh_sizes =
+      !o.mesh_triangles.empty() ? o.mesh_triangles
+      : o.quick                 ? std::vector<int>{10000, 100000}
+                                : std::vector<int>{10000, 100000, 1000000, 2000000};
+  auto runs = [&](const std::string& sweep) {
+    return std::find(o.sweeps.begin(), o.sweeps.end(), sweep) != o.sweeps.end();
+  };
   const int fixed_frames = o.quick ? 100 : 300;
   // mesh-exact (CGAL) costs microseconds per point: only the shorter motions.
   const int mesh_exact_max_frames = o.quick ? 100 : 1000;
@@ -127,7 +135,8 @@ int run(const Options& o) {
                            {"vdb_voxel_size", voxel},     {"threads", o.threads},
                            {"frames", frame_counts},      {"point_factors", densities},
                            {"heightfield_sizes", hf_sizes}, {"mesh_triangles", mesh_sizes},
-                           {"fixed_frames", fixed_frames}, {"motion", "parc/cases/sfu ping-pong"},
+                           {"fixed_frames", fixed_frames}, {"sweeps", o.sweeps},
+                           {"motion", "parc/cases/sfu ping-pong"},
                            {"weights", "parc/cases/sfu/weights.yaml, no body constraints"}};
 
   Table frames_table{"frames", "Seconds per iteration versus frames (sfu heightfield terrain)",
@@ -152,12 +161,13 @@ int run(const Options& o) {
       {"heightfield", 0.0}, {"vdb", voxel}, {"embree", 0.0}, {"mesh-exact", 0.0}};
   std::map<std::string, std::unique_ptr<SignedDistance>> sfu_sdfs;
   for (const auto& [backend, v] : backends) {
+    if (!runs("frames") && !runs("points")) break;
     double build_s = 0;
     sfu_sdfs[backend] = make_backend(sfu_terrain, backend, v > 0 ? v : voxel, &build_s);
     std::cerr << "[scaling] sfu " << backend << " built in " << build_s << " s\n";
   }
   std::map<std::pair<std::string, int>, std::pair<std::vector<double>, std::vector<double>>> frame_fit;
-  for (int frames : frame_counts) {
+  for (int frames : runs("frames") ? frame_counts : std::vector<int>{}) {
     const MotionFrames motion = ping_pong(sfu.input, frames);
     for (const auto& [backend, v] : backends) {
       if (backend == "mesh-exact" && frames > mesh_exact_max_frames) continue;
@@ -185,7 +195,7 @@ int run(const Options& o) {
   }
 
   // Points per body (one thread).
-  {
+  if (runs("points")) {
     const MotionFrames motion = ping_pong(sfu.input, fixed_frames);
     for (const auto& [backend, v] : backends) {
       if (backend == "mesh-exact") continue;
@@ -231,7 +241,7 @@ int run(const Options& o) {
     std::cerr << "  " << name << " " << backend << ": build " << build_s << " s, "
               << m.sec_per_iter << " s/iter\n";
   };
-  {
+  if (runs("terrain_size")) {
     std::vector<double> xs, ys;
     for (int n : hf_sizes) {
       HeightfieldGrid grid;
@@ -252,7 +262,8 @@ int run(const Options& o) {
     fits.add_row({std::string("terrain_size"), std::string("heightfield"), std::int64_t{1},
                   f.exponent, std::int64_t{f.points}});
   }
-  for (const std::string backend : {"embree", "vdb"}) {
+  for (const std::string backend : {"embree", "vdb", "vdb-coarse"}) {
+    if (!runs("terrain_size")) break;
     std::vector<double> xs, ys;
     for (int n : mesh_sizes) {
       const std::string name = "bumpy-" + std::to_string(n / 1000) + "k";
@@ -271,7 +282,9 @@ int run(const Options& o) {
       "iterations to fill min_seconds, after one warm-up evaluation. ns_per_point = "
       "sec_per_iter / (frames x points per frame). Fits: least squares on log-log axes; "
       "expected ~1 for frames and points (linear in frames x points), ~0 for terrain size "
-      "with the local backends.";
+      "with the local backends. vdb-coarse: vdb with vdb_far_field \"coarse\" (a second level "
+      "set, 0.2 m voxels, 1.5 m above the surface, between the band and Embree); memory_mib "
+      "counts both grids and Embree.";
   write_results(o.out, "scaling", config, {frames_table, points_table, terrain_table, fits}, notes);
   std::cout << frames_table.to_markdown() << "\n" << terrain_table.to_markdown() << "\n"
             << fits.to_markdown() << "\npeak RSS: " << peak_rss_mib() << " MiB\n";
@@ -289,6 +302,10 @@ int main(int argc, char** argv) {
   app.add_option("--min-seconds", o.min_seconds, "timing loop length per measurement");
   app.add_option("--vdb-voxel", o.vdb_voxel, "vdb voxel size in metres");
   app.add_option("--threads", o.threads, "thread counts to run");
+  app.add_option("--sweeps", o.sweeps, "sweeps to run: frames, points, terrain_size")
+      ->check(CLI::IsMember({"frames", "points", "terrain_size"}));
+  app.add_option("--mesh-triangles", o.mesh_triangles,
+                 "mesh sizes of the terrain-size sweep (triangles)");
   CLI11_PARSE(app, argc, argv);
   return motionopt::experiments::run_reporting_errors(
       "scaling", [&] { return motionopt::experiments::run(o); });

@@ -1,5 +1,6 @@
 // End-to-end: scaling --quick, then checks on what it wrote (no timing thresholds: the
 // machine is shared; only that timings exist, are positive and the fits were made).
+#include <map>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -51,6 +52,28 @@ TEST_F(Scaling, CoversEveryBackendAndSweep) {
   for (const auto& r : testing::table_rows(*results_, "fits")) sweeps.insert(r.at("sweep"));
   EXPECT_EQ(backends, (std::set<std::string>{"heightfield", "vdb", "embree", "mesh-exact"}));
   EXPECT_EQ(sweeps, (std::set<std::string>{"frames", "points", "terrain_size"}));
+}
+
+// The mesh sweep runs vdb with both far fields on the same meshes; the coarse grid is counted.
+TEST_F(Scaling, MeshSweepHasVdbWithTheExactAndTheCoarseFarField) {
+  std::map<std::string, std::set<double>> sizes;                 // backend -> triangles
+  std::map<std::pair<std::string, std::string>, double> memory;  // (terrain, backend) -> MiB
+  for (const auto& r : testing::table_rows(*results_, "terrain_size")) {
+    if (r.at("size_unit") != "triangles") continue;
+    sizes[r.at("backend")].insert(r.at("terrain_size").get<double>());
+    memory[{r.at("terrain"), r.at("backend")}] = r.at("memory_mib").get<double>();
+  }
+  ASSERT_EQ(sizes.size(), 3u);
+  EXPECT_EQ(sizes["vdb-coarse"], sizes["vdb"]);
+  EXPECT_EQ(sizes["vdb-coarse"], sizes["embree"]);
+  for (const auto& [key, mib] : memory) {
+    if (key.second != "vdb-coarse") continue;
+    EXPECT_GT(mib, memory.at({key.first, "vdb"})) << key.first;
+  }
+  bool fitted = false;
+  for (const auto& r : testing::table_rows(*results_, "fits"))
+    fitted |= r.at("sweep") == "terrain_size" && r.at("backend") == "vdb-coarse";
+  EXPECT_TRUE(fitted);
 }
 
 }  // namespace
