@@ -156,6 +156,17 @@ const std::vector<Field>& fields() {
       MOTIONOPT_FIELD_MIN(double, "terrain.voxel_size", terrain.voxel_size, 1e-6),
       MOTIONOPT_FIELD_MIN(double, "terrain.exterior_band", terrain.exterior_band, 0),
       MOTIONOPT_FIELD_MIN(double, "terrain.interior_band", terrain.interior_band, 0),
+      field<std::string>(
+          "terrain.far_field", [](Config& c) -> std::string& { return c.terrain.far_field; },
+          [](const Config& c) -> std::string {
+            if (c.terrain.far_field == "exact" || c.terrain.far_field == "coarse") return "";
+            std::string hint = nearest_key(c.terrain.far_field, {"exact", "coarse"});
+            return "terrain.far_field: unknown far field '" + c.terrain.far_field +
+                   "' (expected exact or coarse" +
+                   (hint.empty() ? "" : "; did you mean '" + hint + "'?") + ")";
+          }),
+      MOTIONOPT_FIELD_MIN(double, "terrain.far_voxel_size", terrain.far_voxel_size, 1e-6),
+      MOTIONOPT_FIELD_MIN(double, "terrain.far_exterior_band", terrain.far_exterior_band, 0),
       MOTIONOPT_FIELD(std::string, "terrain.cache_dir", terrain.cache_dir),
       MOTIONOPT_FIELD(std::string, "body_points_file", body_points_file),
       MOTIONOPT_FIELD(std::string, "body_constraints_file", body_constraints_file),

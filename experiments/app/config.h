@@ -21,6 +21,11 @@ struct TerrainConfig {
   double voxel_size = 0.02;         // metres (vdb)
   double exterior_band = 1.0;       // metres (vdb)
   double interior_band = 0.3;       // metres (vdb)
+  // vdb beyond its band: "exact" (Embree / heightfield SDF) or "coarse" (a second, coarse
+  // level set first; per-point cost nearly flat in mesh size, error ~1 coarse voxel).
+  std::string far_field = "exact";
+  double far_voxel_size = 0.2;      // metres (vdb, far_field coarse)
+  double far_exterior_band = 1.5;   // metres (vdb, far_field coarse)
   std::string cache_dir;            // where .vdb grids are cached; empty: no cache
 };
 

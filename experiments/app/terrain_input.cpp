@@ -100,6 +100,9 @@ TerrainSdf make_terrain_sdf(const Terrain& terrain, const TerrainConfig& config)
   options.voxel_size = config.voxel_size;
   options.exterior_band = config.exterior_band;
   options.interior_band = config.interior_band;
+  options.vdb_far_field = config.far_field;
+  options.vdb_far_voxel_size = config.far_voxel_size;
+  options.vdb_far_exterior_band = config.far_exterior_band;
   options.cache_dir = config.cache_dir;
   TerrainSdf out;
   try {

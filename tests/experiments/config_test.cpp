@@ -116,6 +116,25 @@ TEST(ConfigTest, KnownKeysCoverParcSamplingKeys) {
     EXPECT_NE(std::find(keys.begin(), keys.end(), k), keys.end()) << k;
 }
 
+TEST(ConfigTest, TerrainFarFieldKeysAreReadAndChecked) {
+  EXPECT_EQ(Config{}.terrain.far_field, "exact");
+  const Config c = load_config_from_string(
+      "terrain:\n  far_field: coarse\n  far_voxel_size: 0.25\n  far_exterior_band: 1.2\n",
+      "cfg.yaml");
+  EXPECT_EQ(c.terrain.far_field, "coarse");
+  EXPECT_DOUBLE_EQ(c.terrain.far_voxel_size, 0.25);
+  EXPECT_DOUBLE_EQ(c.terrain.far_exterior_band, 1.2);
+  std::string e = error_of("terrain:\n  far_field: corse\n");
+  EXPECT_NE(e.find("terrain.far_field"), std::string::npos) << e;
+  EXPECT_NE(e.find("expected exact or coarse"), std::string::npos) << e;
+  EXPECT_NE(e.find("did you mean 'coarse'"), std::string::npos) << e;
+  e = error_of("terrain:\n  far_voxel_size: 0\n");
+  EXPECT_NE(e.find("terrain.far_voxel_size"), std::string::npos) << e;
+  const auto keys = known_config_keys();
+  for (const char* k : {"terrain.far_field", "terrain.far_voxel_size", "terrain.far_exterior_band"})
+    EXPECT_NE(std::find(keys.begin(), keys.end(), k), keys.end()) << k;
+}
+
 TEST(ConfigTest, MissingFileIsUsageError) {
   EXPECT_THROW(load_config("/nonexistent/cfg.yaml"), UsageError);
 }

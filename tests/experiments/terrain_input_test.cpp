@@ -49,6 +49,33 @@ TEST(TerrainInputTest, AVdbFileIsAGridTerrainWithoutMesh) {
   EXPECT_NO_THROW(require_terrain_mesh(load_terrain_file((dir / "box.obj").string()), "view"));
 }
 
+// terrain.far_field / far_voxel_size / far_exterior_band reach the vdb backend.
+TEST(TerrainInputTest, TheFarFieldKeysReachTheVdbBackend) {
+  const fs::path dir = test_dir();
+  write_box_obj(dir / "box.obj");
+  const Terrain box = load_terrain_file((dir / "box.obj").string());
+  TerrainConfig config;
+  config.backend = "vdb";
+  config.voxel_size = 0.04;
+  config.exterior_band = 0.2;
+  config.interior_band = 0.12;
+  config.cache_dir = (dir / "far-cache").string();
+  config.far_field = "coarse";
+  config.far_voxel_size = 0.1;
+  config.far_exterior_band = 0.6;
+  EXPECT_EQ(make_terrain_sdf(box, config).backend, "vdb");
+  // The band grid and the coarse grid, each cached.
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir / "far-cache"), fs::directory_iterator()),
+            2);
+  config.far_voxel_size = 0.02;  // finer than voxel_size: the factory names the option
+  try {
+    make_terrain_sdf(box, config);
+    ADD_FAILURE() << "expected UsageError";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("vdb_far_voxel_size"), std::string::npos) << e.what();
+  }
+}
+
 TEST(TerrainInputTest, AClipsTerrainIsTheGivenFileElseTheMotionsOwn) {
   const fs::path dir = test_dir();
   write_box_obj(dir / "box.obj");
