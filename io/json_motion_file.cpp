@@ -10,6 +10,7 @@
 #include "io/numpy_array.h"
 #include "io/parc_motion_file.h"
 #include "io/pickle_reader.h"
+#include "io/printable_text.h"
 
 namespace motionopt {
 
@@ -90,7 +91,7 @@ Json json_from_value(const PickleValue& v, const std::string& where, int depth) 
           throw std::invalid_argument(where + ": dict key of type " + std::string(pickle_kind_name(key.kind())) +
                                       " cannot be written to JSON");
         }
-        o[name] = json_from_value(v.dict_value(i), where + "." + name, depth + 1);
+        o[name] = json_from_value(v.dict_value(i), where + "." + printable_text(name), depth + 1);
       }
       return o;
     }

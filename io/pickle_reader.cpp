@@ -8,6 +8,8 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "io/printable_text.h"
+
 namespace motionopt {
 
 PickleError::PickleError(const std::string& source, size_t offset, const std::string& problem)
@@ -26,22 +28,6 @@ std::string read_file_bytes(const std::string& path) {
 }
 
 namespace {
-
-// For error messages: control bytes shown as \xNN so the message stays one readable line.
-std::string printable(const std::string& s) {
-  static const char* hex = "0123456789abcdef";
-  std::string out;
-  for (unsigned char c : s) {
-    if (c < ' ' || c == 0x7f) {
-      out += "\\x";
-      out += hex[c >> 4];
-      out += hex[c & 15];
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
-  return out;
-}
 
 // Globals we know how to rebuild without running any code.
 enum class Global {
@@ -182,7 +168,7 @@ class Reader {
       return true;
     };
     if (!plausible(module) || !plausible(name)) {
-      fail(at, "global name '" + printable(full) + "' is empty or holds a control character or space");
+      fail(at, "global name '" + printable_text(full) + "' is empty or holds a control character or space");
     }
     Node* g = make(NodeKind::kGlobal);
     g->text = module;

@@ -14,7 +14,8 @@ add_executable(motionopt_pickle_fuzzer
   pickle_reader_fuzzer.cpp
   ${PROJECT_SOURCE_DIR}/io/pickle_value.cpp
   ${PROJECT_SOURCE_DIR}/io/pickle_reader.cpp
-  ${PROJECT_SOURCE_DIR}/io/pickle_writer.cpp)
+  ${PROJECT_SOURCE_DIR}/io/pickle_writer.cpp
+  ${PROJECT_SOURCE_DIR}/io/printable_text.cpp)
 target_include_directories(motionopt_pickle_fuzzer PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_options(motionopt_pickle_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
 target_link_options(motionopt_pickle_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})

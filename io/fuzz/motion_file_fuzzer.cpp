@@ -3,6 +3,7 @@
 // loads into a motion that passes validation or throws one of our errors; a loaded file must
 // write and load again.
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
@@ -70,6 +71,7 @@ void check(Load load, motionopt::MotionFileFormat) {
     const std::string what = e.what();
     if (what.find("JSON") == std::string::npos && what.find("deeper") == std::string::npos &&
         what.find("does not fit in float32") == std::string::npos) {
+      std::fprintf(stderr, "unexpected JSON rewrite error: %.*s\n", static_cast<int>(what.size()), what.data());
       std::abort();
     }
   }

@@ -81,6 +81,18 @@ TEST(JsonMotionFile, OpaqueMiscThatJsonCannotHoldIsAnError) {
   }
 }
 
+// Found by the fuzzer: a key holding a NUL once cut the error message short.
+TEST(JsonMotionFile, ErrorsNameKeysWithControlCharactersReadably) {
+  MotionFile f = read_parc_motion_file(test::parc_dir() + "/cases/sfu/input.pkl", test::humanoid());
+  f.misc_extra.set(std::string("path_\0x", 7), PickleValue::bytes("\x01\x02"));
+  try {
+    json_from_motion_file(f, test::humanoid());
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("path_\\x00x: bytes cannot be written to JSON"), std::string::npos) << e.what();
+  }
+}
+
 // Our JSON of each case pickle is PARC's own JSON dump of it, value for value.
 TEST(JsonMotionFile, OurJsonEqualsPARCsJsonOfTheSamePickle) {
   for (const char* name : {"sfu", "teaser"}) {
