@@ -26,13 +26,16 @@ struct SdfOptions {
   // coarse voxel), cached beside the band grid; only beyond it the exact far field. Per-point
   // cost then hardly depends on the mesh size.
   std::string vdb_far_field = "exact";
-  // 4x the band's voxel: with a 1.5 m band the coarse grid has ~1/10 of the band grid's
-  // voxels, and its trilinear error (largest at convex edges, ~1 voxel) stays small against
-  // the distances of 0.2 m and more that it answers. Must be >= voxel_size.
+  // 4x the band's default voxel: with a 2 m band the coarse grid has ~1/9 of the band grid's
+  // voxels (~0.3x its memory, leaves being 8^3), and its trilinear error (p95 ~1 cm, max
+  // ~half a voxel at medial surfaces) stays small against the distances of 0.2 m and more
+  // that it answers. Must be >= voxel_size.
   double vdb_far_voxel_size = 0.2;
-  // Whole-body points reach ~1.5 m above the ground (the contact term's reach). Must be at
-  // least exterior_band and 3 coarse voxels; the grid trusts it less one coarse voxel.
-  double vdb_far_exterior_band = 1.5;
+  // The grid trusts its band less one coarse voxel: 2 m covers a standing humanoid's points
+  // (head ~1.8 m above the ground). At 1.5 m the points above 1.3 m (head, shoulders)
+  // still went to Embree and the cost kept growing with the mesh (scaling: exponent 0.27
+  // against 0.00 at 2 m, for 0.3 MiB more). Must be >= exterior_band and >= 3 coarse voxels.
+  double vdb_far_exterior_band = 2.0;
   // Mesh backends on a heightfield terrain without a mesh: floor of heightfield_to_mesh,
   // this far below the lowest cell (the heightfield's columns are unbounded below).
   double mesh_floor_depth = 2.0;

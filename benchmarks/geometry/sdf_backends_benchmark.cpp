@@ -3,7 +3,8 @@
 // as counters. Points come in the order the optimizer asks for them: frame by frame, the
 // ~300 points of one character together, walking across the terrain.
 //   near: contact-like points, 0-5 cm above the ground (the vdb grid answers them);
-//   body: points up to 1.8 m above the ground (vdb: mostly its exact far field).
+//   body: points up to 1.8 m above the ground (vdb: mostly its exact far field; vdb-coarse:
+//         mostly its coarse second grid, SdfOptions::vdb_far_field "coarse").
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Geometry>
@@ -151,6 +152,10 @@ const Built& backend(const Scenario& s, const std::string& name) {
   if (it != cache.end()) return it->second;
   SdfOptions o = s.vdb;
   o.backend = name;
+  if (name == "vdb-coarse") {
+    o.backend = "vdb";
+    o.vdb_far_field = "coarse";
+  }
   const auto start = std::chrono::steady_clock::now();
   Built b;
   b.sdf = make_signed_distance(s.terrain, o);
@@ -208,7 +213,7 @@ void run_projection(benchmark::State& state, const Scenario* s, bool drop, doubl
 int main(int argc, char** argv) {
   using namespace motionopt;
   for (const Scenario& s : scenarios())
-    for (const std::string name : {"heightfield", "vdb", "embree", "mesh-exact"}) {
+    for (const std::string name : {"heightfield", "vdb", "vdb-coarse", "embree", "mesh-exact"}) {
       if (name == "heightfield" && !s.terrain.heightfield) continue;
       for (const auto& [pattern, spread] :
            {std::pair<const char*, double>{"near", 0.05}, {"body", 1.8}}) {

@@ -25,7 +25,7 @@ struct TerrainConfig {
   // level set first; per-point cost nearly flat in mesh size, error ~1 coarse voxel).
   std::string far_field = "exact";
   double far_voxel_size = 0.2;      // metres (vdb, far_field coarse)
-  double far_exterior_band = 1.5;   // metres (vdb, far_field coarse)
+  double far_exterior_band = 2.0;   // metres (vdb, far_field coarse)
   std::string cache_dir;            // where .vdb grids are cached; empty: no cache
 };
 

@@ -34,6 +34,7 @@ struct Options {
   bool quick = false;
   double min_seconds = 0.0;
   double vdb_voxel = 0.0;
+  double vdb_far_band = 0.0;  // vdb-coarse: vdb_far_exterior_band; 0: the library's default
   std::vector<int> threads = {1, 2};
   std::vector<std::string> sweeps = {"frames", "points", "terrain_size"};
   std::vector<int> mesh_triangles;  // empty: the sweep's default sizes
@@ -73,8 +74,9 @@ Measurement time_iterations(MotionProblem& problem, const MotionFrames& motion,
 }
 
 std::unique_ptr<SignedDistance> make_backend(const Terrain& terrain, const std::string& backend,
-                                             double voxel, double* build_s) {
-  const SdfOptions options = backend_options(backend, voxel);
+                                             double voxel, double far_band, double* build_s) {
+  SdfOptions options = backend_options(backend, voxel);
+  if (far_band > 0) options.vdb_far_exterior_band = far_band;
   Stopwatch clock;
   auto sdf = make_signed_distance(terrain, options);
   *build_s = clock.seconds();
@@ -109,6 +111,9 @@ double lowest_point(const Model& model, const BodyPoints& points, const MotionFr
 int run(const Options& o) {
   const double min_seconds = o.min_seconds > 0 ? o.min_seconds : (o.quick ? 0.02 : 0.5);
   const double voxel = o.vdb_voxel > 0 ? o.vdb_voxel : (o.quick ? 0.1 : 0.05);
+  const double far_band = o.vdb_far_band > 0
+                              ? o.vdb_far_band
+                              : backend_options("vdb-coarse", voxel).vdb_far_exterior_band;
   const Model model = load_humanoid();
   const BodyPoints points = humanoid_body_points();
   const ParcCase sfu = load_parc_case(shared_dir() + "/parc/cases/sfu", model);
@@ -132,7 +137,8 @@ int run(const Options& o) {
   const int mesh_exact_max_frames = o.quick ? 100 : 1000;
 
   nlohmann::json config = {{"quick", o.quick},           {"min_seconds", min_seconds},
-                           {"vdb_voxel_size", voxel},     {"threads", o.threads},
+                           {"vdb_voxel_size", voxel},     {"vdb_far_exterior_band", far_band},
+                           {"threads", o.threads},
                            {"frames", frame_counts},      {"point_factors", densities},
                            {"heightfield_sizes", hf_sizes}, {"mesh_triangles", mesh_sizes},
                            {"fixed_frames", fixed_frames}, {"sweeps", o.sweeps},
@@ -163,7 +169,7 @@ int run(const Options& o) {
   for (const auto& [backend, v] : backends) {
     if (!runs("frames") && !runs("points")) break;
     double build_s = 0;
-    sfu_sdfs[backend] = make_backend(sfu_terrain, backend, v > 0 ? v : voxel, &build_s);
+    sfu_sdfs[backend] = make_backend(sfu_terrain, backend, v > 0 ? v : voxel, 0.0, &build_s);
     std::cerr << "[scaling] sfu " << backend << " built in " << build_s << " s\n";
   }
   std::map<std::pair<std::string, int>, std::pair<std::vector<double>, std::vector<double>>> frame_fit;
@@ -229,7 +235,7 @@ int run(const Options& o) {
     const MotionFrames motion =
         place_motion(base, 0.0, Eigen::Vector2d(0.0, -0.9), ground - foot + 0.01);
     double build_s = 0;
-    const auto sdf = make_backend(terrain, backend, voxel, &build_s);
+    const auto sdf = make_backend(terrain, backend, voxel, far_band, &build_s);
     MotionProblem problem(model, motion, points, sdf.get(), no_constraints, weights);
     const Measurement m = time_iterations(problem, motion, min_seconds, 1);
     const double work = static_cast<double>(fixed_frames) * problem.num_points_per_frame();
@@ -283,7 +289,7 @@ int run(const Options& o) {
       "sec_per_iter / (frames x points per frame). Fits: least squares on log-log axes; "
       "expected ~1 for frames and points (linear in frames x points), ~0 for terrain size "
       "with the local backends. vdb-coarse: vdb with vdb_far_field \"coarse\" (a second level "
-      "set, 0.2 m voxels, 1.5 m above the surface, between the band and Embree); memory_mib "
+      "set, 0.2 m voxels, vdb_far_exterior_band above the surface, between the band and Embree); memory_mib "
       "counts both grids and Embree.";
   write_results(o.out, "scaling", config, {frames_table, points_table, terrain_table, fits}, notes);
   std::cout << frames_table.to_markdown() << "\n" << terrain_table.to_markdown() << "\n"
@@ -301,6 +307,8 @@ int main(int argc, char** argv) {
   app.add_flag("--quick", o.quick, "small sweeps (CI)");
   app.add_option("--min-seconds", o.min_seconds, "timing loop length per measurement");
   app.add_option("--vdb-voxel", o.vdb_voxel, "vdb voxel size in metres");
+  app.add_option("--vdb-far-band", o.vdb_far_band,
+                 "vdb-coarse: the coarse grid's exterior band in metres");
   app.add_option("--threads", o.threads, "thread counts to run");
   app.add_option("--sweeps", o.sweeps, "sweeps to run: frames, points, terrain_size")
       ->check(CLI::IsMember({"frames", "points", "terrain_size"}));

@@ -252,25 +252,25 @@ TEST(MakeSignedDistance, VdbFarFieldDefaultsToExact) {
   EXPECT_EQ(g, ge);
 }
 
-// Points 0.2-1.5 m from the surface (what whole-body points see) on the three overhanging
+// Points 0.2-1.8 m from the surface (what whole-body points see) on the three overhanging
 // structures: the coarse grid's error against the exact distance.
 TEST(MakeSignedDistance, CoarseVdbFarFieldStaysWithinACoarseVoxelOfTheExactDistance) {
   for (const std::string name : {"ledge", "tunnel", "bridge"}) {
     const Terrain terrain = structure_terrain(name);
     const auto coarse = make_signed_distance(terrain, default_vdb("coarse"));
     const EmbreeSignedDistance exact(terrain.mesh);
-    const Box3 box = bounds(terrain.mesh, 1.6);
+    const Box3 box = bounds(terrain.mesh, 1.9);
     std::vector<double> errors;
     for (const Eigen::Vector3d& p : testing::random_points(box.lo, box.hi, 6000, 31)) {
       const double e = exact.value(p);
-      if (e < 0.2 || e > 1.5) continue;
+      if (e < 0.2 || e > 1.8) continue;
       errors.push_back(std::abs(coarse->value(p) - e));
     }
     ASSERT_GT(errors.size(), 1500u) << name;
     std::sort(errors.begin(), errors.end());
     const double p95 = errors[errors.size() * 95 / 100], max = errors.back();
     std::printf(
-        "coarse vdb far field, %s: %zu points 0.2-1.5 m out, error p95 %.4f m, max %.4f m\n",
+        "coarse vdb far field, %s: %zu points 0.2-1.8 m out, error p95 %.4f m, max %.4f m\n",
         name.c_str(), errors.size(), p95, max);
     // Measured (0.2 m voxels): p95 ~0.01 m, max 0.06-0.10 m, the max where a stencil
     // straddles a ridge of the distance (a medial surface, e.g. under the deck). Bounds with
@@ -322,14 +322,14 @@ TEST(MakeSignedDistance, BeyondTheCoarseBandTheExactFarFieldAnswers) {
   const Terrain terrain = structure_terrain("tunnel");
   const auto coarse = make_signed_distance(terrain, default_vdb("coarse"));
   const EmbreeSignedDistance exact(terrain.mesh);
-  const Box3 box = bounds(terrain.mesh, 3.0);
+  const Box3 box = bounds(terrain.mesh, 3.5);
   int beyond = 0;
   for (const Eigen::Vector3d& p : testing::random_points(box.lo, box.hi, 3000, 33)) {
     double v, ve;
     Eigen::Vector3d g, ge;
     exact.query(&p, 1, &ve, &ge);
-    // Past the coarse band (1.5 m) plus a stencil diagonal: no grid corner is trusted.
-    if (ve < 1.5 + 0.35) continue;
+    // Past the coarse band plus a stencil diagonal: no grid corner is trusted.
+    if (ve < SdfOptions{}.vdb_far_exterior_band + 0.35) continue;
     coarse->query(&p, 1, &v, &g);
     EXPECT_EQ(v, ve) << p.transpose();
     EXPECT_EQ(g, ge) << p.transpose();
@@ -353,7 +353,7 @@ TEST(MakeSignedDistance, CoarseVdbFarFieldCountsItsGridAndCachesItBesideTheBand)
   EXPECT_EQ(files, 2);  // band grid and coarse grid, each keyed by its own settings
   const auto cached = make_signed_distance(terrain, o);
   SdfOptions wider = o;
-  wider.vdb_far_exterior_band = 1.8;
+  wider.vdb_far_exterior_band = 2.4;
   make_signed_distance(terrain, wider);  // only the coarse grid changes: one more file
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir),
                           std::filesystem::directory_iterator()),
