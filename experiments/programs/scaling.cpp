@@ -289,8 +289,8 @@ int run(const Options& o) {
       "sec_per_iter / (frames x points per frame). Fits: least squares on log-log axes; "
       "expected ~1 for frames and points (linear in frames x points), ~0 for terrain size "
       "with the local backends. vdb-coarse: vdb with vdb_far_field \"coarse\" (a second level "
-      "set, 0.2 m voxels, vdb_far_exterior_band above the surface, between the band and Embree); memory_mib "
-      "counts both grids and Embree.";
+      "set, 0.2 m voxels, vdb_far_exterior_band above the surface, between the band and "
+      "Embree); memory_mib counts both grids and Embree.";
   write_results(o.out, "scaling", config, {frames_table, points_table, terrain_table, fits}, notes);
   std::cout << frames_table.to_markdown() << "\n" << terrain_table.to_markdown() << "\n"
             << fits.to_markdown() << "\npeak RSS: " << peak_rss_mib() << " MiB\n";
