@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
+#include <utility>
 
 #include "experiments/app/text_file.h"
 #include "experiments/app/usage_error.h"
@@ -14,6 +15,18 @@
 
 namespace motionopt {
 namespace {
+
+// The factory's messages name its own options; a user knows them by their config keys.
+std::string config_key_of(const std::string& factory_message) {
+  static const std::pair<const char*, const char*> keys[] = {
+      {"SdfOptions.vdb_far_field", "terrain.far_field"},
+      {"SdfOptions.vdb_far_voxel_size", "terrain.far_voxel_size"},
+      {"SdfOptions.vdb_far_exterior_band", "terrain.far_exterior_band"}};
+  for (const auto& [option, key] : keys) {
+    if (factory_message.find(option) != std::string::npos) return key;
+  }
+  return "terrain.backend";
+}
 
 std::string lower_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -108,7 +121,7 @@ TerrainSdf make_terrain_sdf(const Terrain& terrain, const TerrainConfig& config)
   try {
     out.sdf = make_signed_distance(terrain, options);
   } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string("terrain.backend: ") + e.what());
+    throw UsageError(config_key_of(e.what()) + ": " + e.what());
   }
   out.backend = out.sdf->name();
   return out;

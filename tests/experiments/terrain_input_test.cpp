@@ -72,6 +72,7 @@ TEST(TerrainInputTest, TheFarFieldKeysReachTheVdbBackend) {
     make_terrain_sdf(box, config);
     ADD_FAILURE() << "expected UsageError";
   } catch (const UsageError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("terrain.far_voxel_size: ", 0), 0u) << e.what();
     EXPECT_NE(std::string(e.what()).find("vdb_far_voxel_size"), std::string::npos) << e.what();
   }
 }
