@@ -26,10 +26,10 @@ struct SdfOptions {
   // coarse voxel), cached beside the band grid; only beyond it the exact far field. Per-point
   // cost then hardly depends on the mesh size.
   std::string vdb_far_field = "exact";
-  // 4x the band's default voxel: with a 2 m band the coarse grid has ~1/9 of the band grid's
-  // voxels (~0.3x its memory, leaves being 8^3), and its trilinear error (p95 ~1 cm, max
-  // ~half a voxel at medial surfaces) stays small against the distances of 0.2 m and more
-  // that it answers. Must be >= voxel_size.
+  // 4x the band's default voxel: the coarse grid stays small beside the band grid (measured:
+  // +15 MB on a 182 MB teaser-sized band grid, +5 MB on a 230k-triangle mesh at 2 cm), and
+  // its trilinear error (p95 ~1 cm, max ~half a voxel at medial surfaces) stays small against
+  // the distances of 0.2 m and more that it answers. Must be >= voxel_size.
   double vdb_far_voxel_size = 0.2;
   // The grid trusts its band less one coarse voxel: 2 m covers a standing humanoid's points
   // (head ~1.8 m above the ground). At 1.5 m the points above 1.3 m (head, shoulders)
