@@ -6,11 +6,18 @@
 // inside it, drawn around area-weighted surface samples with a fixed seed. Throughput is
 // value + gradient per second over the same points sorted in Morton order (queries in a
 // motion come spatially coherent), at 1 and 2 threads.
+//
+// "vdb-coarse" is vdb with its coarse far field (SdfOptions::vdb_far_field "coarse"): the
+// same band grid, then a coarse level set out to vdb_far_exterior_band. It runs at one band
+// voxel only (the library default; --coarse-voxel-sizes): inside its band it answers exactly
+// like the vdb row at that voxel, so a sweep would repeat those numbers and rebuild the
+// costliest fine grids (0.025 m) a second time; what differs is the 0.2-1m band.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -32,6 +39,7 @@ struct Options {
   bool quick = false;
   int points = 0;  // 0: 20000 (quick 3000)
   std::vector<double> voxel_sizes;
+  std::vector<double> coarse_voxel_sizes;  // band voxels of vdb-coarse; empty: default
   double min_seconds = 0.0;
   std::uint64_t seed = 7;
   std::vector<std::string> only_terrains;
@@ -101,7 +109,12 @@ struct Band {
 
 const std::vector<Band>& bands(double interior_depth) {
   static std::vector<Band> b;
-  b = {{"inside", -interior_depth, 0.0}, {"0-0.1m", 0.0, 0.1}, {"0.1-1m", 0.1, 1.0 + 1e-9}};
+  // 0.2 m: the default vdb band ends there, so beyond it vdb answers from its far field
+  // (exact, or the coarse grid for vdb-coarse).
+  b = {{"inside", -interior_depth, 0.0},
+       {"0-0.1m", 0.0, 0.1},
+       {"0.1-0.2m", 0.1, 0.2},
+       {"0.2-1m", 0.2, 1.0 + 1e-9}};
   return b;
 }
 
@@ -167,6 +180,12 @@ int run(const Options& o) {
       !o.voxel_sizes.empty() ? o.voxel_sizes
                              : (o.quick ? std::vector<double>{0.1}
                                         : std::vector<double>{0.1, 0.05, 0.025});
+  // Quick: at the quick vdb voxel, so the coarse row's band matches the vdb row's.
+  const std::vector<double> coarse_voxels =
+      !o.coarse_voxel_sizes.empty()
+          ? o.coarse_voxel_sizes
+          : std::vector<double>{o.quick ? voxels.front() : SdfOptions{}.voxel_size};
+  const SdfOptions coarse_defaults = backend_options("vdb-coarse", coarse_voxels.front());
   const double min_seconds = o.min_seconds > 0 ? o.min_seconds : (o.quick ? 0.05 : 0.5);
   // Inside points are drawn down to this depth (contacts rarely go deeper).
   const double interior_depth = 0.3;
@@ -186,6 +205,9 @@ int run(const Options& o) {
 
   nlohmann::json config = {{"quick", o.quick},           {"points", num_points},
                            {"voxel_sizes", voxels},      {"seed", o.seed},
+                           {"vdb_coarse_voxel_sizes", coarse_voxels},
+                           {"vdb_far_voxel_size", coarse_defaults.vdb_far_voxel_size},
+                           {"vdb_far_exterior_band", coarse_defaults.vdb_far_exterior_band},
                            {"exterior_reach", exterior_reach}, {"interior_depth", interior_depth},
                            {"vdb_bands", "library defaults, at least 3.5 voxels"},
                            {"threads", {1, 2}},          {"min_seconds", min_seconds},
@@ -215,17 +237,24 @@ int run(const Options& o) {
     if (is_hf) runs.push_back({"heightfield", 0.0});
     // Active voxels ~ surface area x band thickness / voxel^3: skip grids too big to build here.
     const double area = surface_area(terrain.mesh);
-    for (double v : voxels) {
-      const SdfOptions vo = backend_options("vdb", v);
-      const double estimate = area * (vo.exterior_band + vo.interior_band + 2 * v) / (v * v * v);
-      if (estimate > o.max_voxels) {
-        std::cerr << "  vdb " << v << ": skipped (about " << estimate << " voxels > --max-voxels)\n";
-        config["skipped"].push_back({{"terrain", named.name}, {"voxel_size", v},
-                                     {"estimated_voxels", estimate}});
-        continue;
+    auto add_vdb = [&](const std::string& backend, double v) {
+      const SdfOptions vo = backend_options(backend, v);
+      double estimate = area * (vo.exterior_band + vo.interior_band + 2 * v) / (v * v * v);
+      if (vo.vdb_far_field == "coarse") {
+        const double c = vo.vdb_far_voxel_size;
+        estimate += area * (vo.vdb_far_exterior_band + 5 * c) / (c * c * c);
       }
-      runs.push_back({"vdb", v});
-    }
+      if (estimate > o.max_voxels) {
+        std::cerr << "  " << backend << " " << v << ": skipped (about " << estimate
+                  << " voxels > --max-voxels)\n";
+        config["skipped"].push_back({{"terrain", named.name}, {"backend", backend},
+                                     {"voxel_size", v}, {"estimated_voxels", estimate}});
+        return;
+      }
+      runs.push_back({backend, v});
+    };
+    for (double v : voxels) add_vdb("vdb", v);
+    for (double v : coarse_voxels) add_vdb("vdb-coarse", v);
     runs.push_back({"mesh-exact", 0.0});
     runs.push_back({"embree", 0.0});
 
@@ -236,7 +265,7 @@ int run(const Options& o) {
         sdf = std::move(reference);
         build_s = ref_build;
       } else {
-        // The library's vdb defaults: thin bands, exact far field beyond them.
+        // The library's vdb defaults: thin bands, exact (vdb-coarse: coarse) far field beyond.
         const SdfOptions options = backend_options(r.backend, r.voxel_size);
         const double rss_before = current_rss_mib();
         Stopwatch clock;
@@ -273,12 +302,19 @@ int run(const Options& o) {
       if (r.backend == reference_backend) reference = std::move(sdf);
     }
   }
+  auto fmt = [](double x) {
+    std::ostringstream text;
+    text << x;
+    return text.str();
+  };
   const std::string notes =
       "Errors are |phi - phi_ref| in metres against the exact reference (heightfield "
       "terrains: the analytic heightfield SDF; meshes: mesh-exact) on points whose reference "
       "distance lies in [-" + std::to_string(interior_depth) + ", 1] m. Gradient angle: degrees "
       "between gradients (90 where a backend returns a zero gradient). qps: value + gradient "
-      "queries per second over the points in Morton order.";
+      "queries per second over the points in Morton order. vdb-coarse: vdb with the coarse "
+      "far field (a " + fmt(coarse_defaults.vdb_far_voxel_size) + " m level set out to " +
+      fmt(coarse_defaults.vdb_far_exterior_band) + " m) beyond its band.";
   write_results(o.out, "compare_sdf_backends", config, {summary, by_band}, notes);
   std::cout << summary.to_markdown();
   return 0;
@@ -294,6 +330,9 @@ int main(int argc, char** argv) {
   app.add_flag("--quick", o.quick, "small terrains and sample counts (CI)");
   app.add_option("--points", o.points, "sample points per terrain");
   app.add_option("--voxel-sizes", o.voxel_sizes, "vdb voxel sizes in metres");
+  app.add_option("--coarse-voxel-sizes", o.coarse_voxel_sizes,
+                 "band voxel sizes of vdb-coarse (vdb with the coarse far field), metres; "
+                 "default 0.05 (quick: the quick vdb voxel)");
   app.add_option("--min-seconds", o.min_seconds, "timing loop length per measurement");
   app.add_option("--seed", o.seed, "sampling seed");
   app.add_option("--terrains", o.only_terrains, "only these terrains (names)");

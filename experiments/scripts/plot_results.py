@@ -43,8 +43,8 @@ def number(v):
 
 def backend_label(r):
     voxel = number(r.get("voxel_size"))
-    if r["backend"] == "vdb" and voxel > 0:
-        return f"vdb {voxel:g} m"
+    if r["backend"] in ("vdb", "vdb-coarse") and voxel > 0:
+        return f"{r['backend']} {voxel:g} m"
     return r["backend"]
 
 
@@ -55,16 +55,19 @@ def plot_sdf(plt, results_dir, out_dir):
     fig, axes = plt.subplots(1, 2, figsize=(12, 5), squeeze=False)
     kinds = [("heightfield", "heightfield terrains"), ("mesh", "mesh terrains")]
     markers = "osd^v<>ph*"
+    # One colour per backend across both panels.
+    colours = {label: f"C{i % 10}" for i, label in enumerate(sorted({backend_label(r)
+                                                                      for r in data}))}
     for ax, (kind, title) in zip(axes[0], kinds):
         subset = [r for r in data if r.get("kind") == kind]
         labels = sorted({backend_label(r) for r in subset})
         terrains = sorted({r["terrain"] for r in subset})
-        for i, label in enumerate(labels):
+        for label in labels:
             pts = [r for r in subset if backend_label(r) == label]
             for r in pts:
                 m = markers[terrains.index(r["terrain"]) % len(markers)]
                 err = max(number(r["value_err_p95"]), 1e-12)
-                ax.scatter(number(r["qps_1t"]), err, marker=m, color=f"C{i}",
+                ax.scatter(number(r["qps_1t"]), err, marker=m, color=colours[label],
                            label=label if r is pts[0] else None)
         ax.set_xscale("log")
         ax.set_yscale("log")

@@ -28,7 +28,7 @@ TEST_F(CompareSdfBackends, CoversHeightfieldAndMeshTerrainsWithEveryBackend) {
     backends.insert(r.at("backend").get<std::string>());
   }
   EXPECT_EQ(kinds, (std::set<std::string>{"heightfield", "mesh"}));
-  EXPECT_EQ(backends, (std::set<std::string>{"heightfield", "vdb", "mesh-exact", "embree"}));
+  EXPECT_EQ(backends, (std::set<std::string>{"heightfield", "vdb", "vdb-coarse", "mesh-exact", "embree"}));
 }
 
 TEST_F(CompareSdfBackends, NumbersAreFinite) {
@@ -46,7 +46,7 @@ TEST_F(CompareSdfBackends, NumbersAreFinite) {
 TEST_F(CompareSdfBackends, ExactBackendsAgree) {
   for (const auto& r : testing::table_rows(*results_, "backends")) {
     const std::string b = r.at("backend");
-    if (b == "vdb") continue;
+    if (b.rfind("vdb", 0) == 0) continue;  // vdb, vdb-coarse
     EXPECT_LT(r.at("value_err_max").get<double>(), 1e-6) << r.at("terrain") << " " << b;
     EXPECT_LT(r.at("grad_angle_p50_deg").get<double>(), 1e-3) << r.at("terrain") << " " << b;
   }
@@ -64,6 +64,28 @@ TEST_F(CompareSdfBackends, VdbErrorWithinOneVoxel) {
     EXPECT_LT(r.at("value_err_p95").get<double>(), 0.5 * voxel) << r.at("terrain");
   }
   EXPECT_GT(vdb_rows, 0);
+}
+
+// Beyond 0.2 m (past the vdb band) vdb-coarse answers from its coarse level set: sdf_factory.h
+// states p95 ~1 cm and a max of about half a coarse voxel (at medial surfaces). Measured on
+// the quick terrains with the 0.2 m coarse voxel: max 0.024-0.059 m (0.12-0.30 voxel), p95
+// 0.008-0.023 m (0.04-0.12 voxel). The bounds, half and a quarter of a coarse voxel, leave
+// ~1.7x and ~2x margin; a coarse grid at the wrong scale, off by a voxel or answering with
+// its clamped background instead would break them.
+TEST_F(CompareSdfBackends, VdbCoarseFarErrorWithinHalfACoarseVoxel) {
+  ASSERT_TRUE(results_->contains("config"));
+  const double coarse_voxel = (*results_)["config"].at("vdb_far_voxel_size").get<double>();
+  ASSERT_GT(coarse_voxel, 0.0);
+  int far_rows = 0;
+  for (const auto& r : testing::table_rows(*results_, "errors_by_band")) {
+    if (r.at("backend") != "vdb-coarse" || r.at("band") != "0.2-1m") continue;
+    ++far_rows;
+    EXPECT_GT(r.at("points").get<int>(), 100) << r.at("terrain");
+    EXPECT_LT(r.at("value_err_max").get<double>(), 0.5 * coarse_voxel) << r.at("terrain");
+    EXPECT_LT(r.at("value_err_p95").get<double>(), 0.25 * coarse_voxel) << r.at("terrain");
+  }
+  // One per quick terrain: heightfield and mesh ones alike.
+  EXPECT_EQ(far_rows, static_cast<int>((*results_)["config"].at("terrains").size()));
 }
 
 }  // namespace
