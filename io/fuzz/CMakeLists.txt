@@ -34,3 +34,11 @@ target_include_directories(motionopt_motion_file_fuzzer PRIVATE ${PROJECT_SOURCE
 target_compile_options(motionopt_motion_file_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
 target_link_options(motionopt_motion_file_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
 target_link_libraries(motionopt_motion_file_fuzzer PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json motionopt_warnings)
+
+# The MJCF loader with the kinematics it feeds (forward kinematics runs on what loads).
+file(GLOB MOTIONOPT_FUZZ_KINEMATICS_SOURCES ${PROJECT_SOURCE_DIR}/kinematics/*.cpp)
+add_executable(motionopt_mjcf_fuzzer mjcf_loader_fuzzer.cpp ${MOTIONOPT_FUZZ_KINEMATICS_SOURCES})
+target_include_directories(motionopt_mjcf_fuzzer PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_options(motionopt_mjcf_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
+target_link_options(motionopt_mjcf_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
+target_link_libraries(motionopt_mjcf_fuzzer PRIVATE Eigen3::Eigen TBB::tbb pugixml::pugixml motionopt_warnings)
