@@ -9,6 +9,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "geometry/mesh_file_precheck.h"
+
 // MeshIO has to be included before the mesh kernels.
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
@@ -41,10 +43,21 @@ TriangleMesh load_mesh(const std::string& path) {
                              "' (expected .obj, .ply, .stl or .off)");
   }
   if (!std::ifstream(path).good()) throw std::runtime_error(path + ": cannot open mesh file");
+  const MeshFileDeclared declared = precheck_mesh_file(path, ext);
   PolyMesh poly;
   OpenMesh::IO::Options options;
-  if (!OpenMesh::IO::read_mesh(poly, path, options)) {
-    throw std::runtime_error(path + ": could not parse the mesh file");
+  try {
+    if (!OpenMesh::IO::read_mesh(poly, path, options)) {
+      throw std::runtime_error(path + ": could not parse the mesh file");
+    }
+  } catch (const std::bad_alloc&) {
+    throw std::runtime_error(path + ": out of memory while reading the mesh file");
+  }
+  // The reader may add vertices (to split non-manifold edges) but never drops one we count.
+  if (declared.vertices >= 0 && static_cast<int64_t>(poly.n_vertices()) < declared.vertices) {
+    throw std::runtime_error(path + ": the file declares " + std::to_string(declared.vertices) +
+                             " vertices but only " + std::to_string(poly.n_vertices()) +
+                             " could be read (a coordinate that is not a number, or a truncated file)");
   }
   TriangleMesh mesh;
   mesh.source = path;

@@ -12,7 +12,8 @@ namespace motionopt {
 // OpenMesh keeps only edge-manifold connectivity: a face that would make an edge
 // non-manifold is added with duplicated vertices (check_mesh then reports boundary edges).
 // Throws std::runtime_error naming the file when it cannot be read, holds no faces or has
-// a vertex that is not finite.
+// a vertex that is not finite, and (geometry/mesh_file_precheck.h) naming the line when an
+// OBJ vertex or face is malformed or a PLY/OFF header declares more than the file holds.
 TriangleMesh load_mesh(const std::string& path);
 
 // Writes OBJ or PLY (ASCII, 17 significant digits, any connectivity), chosen by extension.
