@@ -67,8 +67,7 @@ def plot_sdf(plt, results_dir, out_dir):
             for r in pts:
                 m = markers[terrains.index(r["terrain"]) % len(markers)]
                 err = max(number(r["value_err_p95"]), 1e-12)
-                ax.scatter(number(r["qps_1t"]), err, marker=m, color=colours[label],
-                           label=label if r is pts[0] else None)
+                ax.scatter(number(r["qps_1t"]), err, marker=m, color=colours[label])
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel("queries per second, 1 thread (value + gradient)")
@@ -76,8 +75,9 @@ def plot_sdf(plt, results_dir, out_dir):
         ax.set_title(f"{title}\nmarkers: " + ", ".join(
             f"{markers[j % len(markers)]}={t}" for j, t in enumerate(terrains)), fontsize=8)
         ax.grid(True, which="both", alpha=0.3)
-        if labels:
-            ax.legend(fontsize=8)
+        if labels:  # colour = backend (the marker is the terrain, so the key uses a plain dot)
+            ax.legend(handles=[ax.scatter([], [], marker="o", color=colours[label], label=label)
+                               for label in labels], fontsize=8)
     fig.suptitle("SDF backends: error versus speed (points 0-1 m from the surface and inside; "
                  "exact backends have error ~0, drawn at 1e-12)", fontsize=10)
     fig.tight_layout()
