@@ -71,7 +71,8 @@ MeshFileDeclared precheck_obj(const std::string& path) {
           throw error_at(path, line_number, "vertex coordinate '" + word + "' is not a number");
         }
         if (!std::isfinite(x)) {
-          throw error_at(path, line_number, "vertex coordinate '" + word + "' is not a finite number");
+          throw error_at(path, line_number,
+                         "vertex coordinate '" + word + "' is not a finite number");
         }
       }
       ++declared.vertices;
@@ -109,10 +110,21 @@ void check_fits(const std::string& path, int64_t line, uint64_t count, const std
                 uint64_t file_bytes) {
   // Every element takes at least one byte, in ASCII and in binary files.
   if (count > file_bytes) {
-    throw error_at(path, line, what + " declares " + std::to_string(count) +
-                                   " entries but the whole file holds " +
-                                   std::to_string(file_bytes) + " bytes");
+    throw error_at(path, line,
+                   what + " declares " + std::to_string(count) +
+                       " entries but the whole file holds " + std::to_string(file_bytes) +
+                       " bytes");
   }
+}
+
+bool is_ply_type(const std::string& t) {
+  static const char* types[] = {"char",  "uchar",  "short",   "ushort", "int",   "uint",
+                                "float", "double", "int8",    "uint8",  "int16", "uint16",
+                                "int32", "uint32", "float32", "float64"};
+  for (const char* type : types) {
+    if (t == type) return true;
+  }
+  return false;
 }
 
 MeshFileDeclared precheck_ply(const std::string& path, uint64_t file_bytes) {
@@ -125,50 +137,140 @@ MeshFileDeclared precheck_ply(const std::string& path, uint64_t file_bytes) {
     ++line_number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line_number == 1 && line != "ply") throw error_at(path, 1, "a PLY file starts with 'ply'");
+    if (line_number == 1) continue;
     if (line == "end_header") return declared;
+    // Only the header lines PLY defines: OpenMesh loops forever on some it does not expect
+    // (found by fuzzing: "element vertex/3").
     const std::vector<std::string> t = tokens_of(line);
-    if (t.size() >= 3 && t[0] == "element") {
+    const std::string keyword = t.empty() ? "" : t[0];
+    if (keyword == "comment" || keyword == "obj_info") continue;
+    if (keyword == "format") {
+      // Version 1.0 is the only one; OpenMesh loops forever on others ("ascii u\x1e0").
+      if (t.size() != 3 || t[2] != "1.0" ||
+          (t[1] != "ascii" && t[1] != "binary_little_endian" && t[1] != "binary_big_endian"))
+        throw error_at(path, line_number,
+                       "expected 'format ascii|binary_little_endian|binary_big_endian 1.0'");
+    } else if (keyword == "element") {
+      if (t.size() != 3) throw error_at(path, line_number, "expected 'element <name> <count>'");
       const uint64_t n = parse_count(path, line_number, t[2], "element '" + t[1] + "' count");
       total += n;
       check_fits(path, line_number, total, "the header (up to element '" + t[1] + "')", file_bytes);
       if (t[1] == "vertex") declared.vertices = static_cast<int64_t>(n);
+    } else if (keyword == "property") {
+      const bool list = t.size() == 5 && t[1] == "list" && is_ply_type(t[2]) && is_ply_type(t[3]);
+      const bool scalar = t.size() == 3 && is_ply_type(t[1]);
+      if (!list && !scalar)
+        throw error_at(path, line_number,
+                       "expected 'property <type> <name>' or 'property list <type> <type> <name>'");
+    } else {
+      throw error_at(path, line_number, "'" + line.substr(0, 40) + "' is not a PLY header line");
     }
     if (line_number > 10000) break;
   }
   throw std::runtime_error(path + ": PLY header has no 'end_header' line");
 }
 
-MeshFileDeclared precheck_off(const std::string& path, uint64_t file_bytes) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open mesh file");
-  std::vector<std::string> header;  // the words after the OFF keyword, then the counts
-  int64_t line_number = 0;
-  bool seen_keyword = false;
-  for (std::string line; std::getline(in, line) && header.size() < 3;) {
+// Split on spaces and tabs only: OpenMesh does not read other whitespace as a separator.
+std::vector<std::string> words_of(const std::string& line) {
+  std::vector<std::string> words;
+  size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+    size_t j = i;
+    while (j < line.size() && line[j] != ' ' && line[j] != '\t') ++j;
+    if (j > i) words.push_back(line.substr(i, j - i));
+    i = j;
+  }
+  return words;
+}
+
+bool is_off_keyword(const std::string& key) {
+  // [ST][C][N][4][n]OFF, the prefixes in this order.
+  static const char* prefixes[] = {"ST", "C", "N", "4", "n"};
+  size_t at = 0;
+  for (const char* prefix : prefixes) {
+    const std::string p(prefix);
+    if (key.compare(at, p.size(), p) == 0) at += p.size();
+  }
+  return key.substr(at) == "OFF";
+}
+
+// The layout OpenMesh reads: the keyword alone on its line (or with BINARY), then
+// "<vertices> <faces> <edges>" on the next line that is not a comment.
+// One vertex or face per line. OpenMesh reads a face's corner count and then that many
+// indices even past the end of the file (fuzzing: "66666666621" spun for minutes).
+void check_off_body(const std::string& path, std::istream& in, int64_t line_number, uint64_t nv,
+                    uint64_t nf) {
+  uint64_t vertices = 0, faces = 0;
+  for (std::string line; faces < nf && std::getline(in, line);) {
     ++line_number;
     const size_t hash = line.find('#');
     if (hash != std::string::npos) line.erase(hash);
-    std::vector<std::string> t = tokens_of(line);
-    if (t.empty()) continue;
-    if (!seen_keyword) {
-      const std::string& key = t[0];
-      if (key.size() < 3 || key.compare(key.size() - 3, 3, "OFF") != 0) {
-        throw error_at(path, line_number, "an OFF file starts with 'OFF'");
-      }
-      if (key.find("nOFF") != std::string::npos) return MeshFileDeclared{};  // dimension first
-      seen_keyword = true;
-      t.erase(t.begin());
-      if (!t.empty() && t[0] == "BINARY") return MeshFileDeclared{};  // counts are binary
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const std::vector<std::string> words = words_of(line);
+    if (words.empty()) continue;
+    if (vertices < nv) {
+      if (words.size() < 3) throw error_at(path, line_number, "a vertex needs three coordinates");
+      ++vertices;
+      continue;
     }
-    for (const std::string& word : t) header.push_back(word);
+    const uint64_t corners = parse_count(path, line_number, words[0], "face corner count");
+    if (corners < 3 || corners > words.size() - 1) {
+      throw error_at(
+          path, line_number,
+          "a face lists its corner count (at least 3) and then that many vertex indices");
+    }
+    for (uint64_t k = 1; k <= corners; ++k) {
+      if (parse_count(path, line_number, words[k], "vertex index") >= nv) {
+        throw error_at(
+            path, line_number,
+            "vertex index '" + words[k] + "' is not below the vertex count " + std::to_string(nv));
+      }
+    }
+    ++faces;
   }
-  if (header.size() < 2) throw std::runtime_error(path + ": OFF header has no vertex and face counts");
-  MeshFileDeclared declared;
-  const uint64_t nv = parse_count(path, line_number, header[0], "vertex count");
-  const uint64_t nf = parse_count(path, line_number, header[1], "face count");
-  check_fits(path, line_number, nv + nf, "the header", file_bytes);
-  declared.vertices = static_cast<int64_t>(nv);
-  return declared;
+  if (vertices < nv || faces < nf) {
+    throw std::runtime_error(path + ": OFF header declares " + std::to_string(nv) +
+                             " vertices and " + std::to_string(nf) + " faces but the file holds " +
+                             std::to_string(vertices) + " and " + std::to_string(faces));
+  }
+}
+
+MeshFileDeclared precheck_off(const std::string& path, uint64_t file_bytes) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open mesh file");
+  int64_t line_number = 0;
+  bool seen_keyword = false;
+  for (std::string line; std::getline(in, line);) {
+    ++line_number;
+    const size_t hash = line.find('#');
+    if (hash != std::string::npos) line.erase(hash);
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const std::vector<std::string> words = words_of(line);
+    if (words.empty()) continue;
+    if (!seen_keyword) {
+      const bool binary = words.size() == 2 && words[1] == "BINARY";
+      if (!is_off_keyword(words[0]) || (words.size() != 1 && !binary)) {
+        throw error_at(path, line_number,
+                       "expected the OFF keyword (e.g. 'OFF') alone on the first line");
+      }
+      // Binary counts, or a dimension line first: left to the reader.
+      if (binary || words[0].find("nOFF") != std::string::npos) return MeshFileDeclared{};
+      seen_keyword = true;
+      continue;
+    }
+    if (words.size() != 3)
+      throw error_at(path, line_number, "expected '<vertices> <faces> <edges>'");
+    const uint64_t nv = parse_count(path, line_number, words[0], "vertex count");
+    const uint64_t nf = parse_count(path, line_number, words[1], "face count");
+    parse_count(path, line_number, words[2], "edge count");
+    check_fits(path, line_number, nv + nf, "the header", file_bytes);
+    check_off_body(path, in, line_number, nv, nf);
+    MeshFileDeclared declared;
+    declared.vertices = static_cast<int64_t>(nv);
+    return declared;
+  }
+  throw std::runtime_error(path + ": OFF header has no vertex and face counts");
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 // GCC 12 reports a false -Wmaybe-uninitialized inside OpenMesh's property vectors
 // (OpenMesh::PropertyT<Vec2f>::push_back); nothing of ours is affected.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 
 #include "geometry/mesh_io.h"
 

@@ -42,3 +42,12 @@ target_include_directories(motionopt_mjcf_fuzzer PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_options(motionopt_mjcf_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
 target_link_options(motionopt_mjcf_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
 target_link_libraries(motionopt_mjcf_fuzzer PRIVATE Eigen3::Eigen TBB::tbb pugixml::pugixml motionopt_warnings)
+
+# Mesh files through our precheck and OpenMesh's readers. Not run by .ci/fuzz.sh: a finding
+# may sit inside OpenMesh (uninstrumented); run it by hand for campaigns.
+add_executable(motionopt_mesh_file_fuzzer mesh_file_fuzzer.cpp
+  ${PROJECT_SOURCE_DIR}/geometry/mesh_io.cpp ${PROJECT_SOURCE_DIR}/geometry/mesh_file_precheck.cpp)
+target_include_directories(motionopt_mesh_file_fuzzer PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_options(motionopt_mesh_file_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
+target_link_options(motionopt_mesh_file_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
+target_link_libraries(motionopt_mesh_file_fuzzer PRIVATE Eigen3::Eigen OpenMeshCore motionopt_warnings)

@@ -61,17 +61,46 @@ TEST(MeshFilePrecheck, ObjFaceIndicesMustNameEarlierVertices) {
 
 // A header declaring a billion vertices made OpenMesh allocate them (std::bad_alloc).
 TEST(MeshFilePrecheck, PlyAndOffHeadersMayNotDeclareMoreThanTheFileHolds) {
-  expect_load_error(write_file("huge.ply", "ply\nformat ascii 1.0\nelement vertex 999999999\n"
-                                           "property float x\nend_header\n1\n"),
+  expect_load_error(write_file("huge.ply",
+                               "ply\nformat ascii 1.0\nelement vertex 999999999\n"
+                               "property float x\nend_header\n1\n"),
                     "line 3: the header (up to element 'vertex') declares 999999999 entries");
   expect_load_error(write_file("nohead.ply", "ply\nformat ascii 1.0\nelement vertex 3\n"),
                     "no 'end_header'");
   expect_load_error(write_file("neg.ply", "ply\nformat ascii 1.0\nelement vertex -3\nend_header\n"),
                     "element 'vertex' count '-3' is not a count");
+  expect_load_error(
+      write_file("slash.ply", "ply\nformat ascii 1.0\nelement vertex/3\nend_header\n"),
+      "line 3: expected 'element <name> <count>'");
+  expect_load_error(write_file("junk.ply", "ply\nformat ascii 1.0\nelemnt vertex 3\nend_header\n"),
+                    "is not a PLY header line");
+  expect_load_error(write_file("version.ply",
+                               "ply\nformat ascii u\x1e"
+                               "0\nelement vertex 3\nend_header\n"),
+                    "line 2: expected 'format ascii|binary_little_endian|binary_big_endian 1.0'");
+  expect_load_error(
+      write_file("prop.ply",
+                 "ply\nformat ascii 1.0\nelement vertex 3\nproperty flot x\nend_header\n"),
+      "line 4: expected 'property <type> <name>'");
   expect_load_error(write_file("huge.off", "OFF\n# big\n999999999 1 0\n0 0 0\n"),
                     "declares 1000000000 entries");
-  expect_load_error(write_file("bad.off", "OFX\n3 1 0\n"), "starts with 'OFF'");
-  const std::string ok = "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  expect_load_error(write_file("bad.off", "OFX\n3 1 0\n"), "expected the OFF keyword");
+  expect_load_error(write_file("vt.off", "OFF\v4 4 \xd0\n"), "line 1: expected the OFF keyword");
+  expect_load_error(write_file("two.off", "OFF\n4 4\n"),
+                    "line 2: expected '<vertices> <faces> <edges>'");
+  const std::string head = "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n";
+  expect_load_error(write_file("corners.off", head + "3 0 1 2\n66666666621\n"),
+                    "line 8: a face lists its corner count");
+  expect_load_error(write_file("short.off", head + "3 0 1 2\n4 0 1 2\n"),
+                    "line 8: a face lists its corner count");
+  expect_load_error(write_file("index.off", head + "3 0 1 2\n3 0 1 4\n"),
+                    "line 8: vertex index '4' is not below the vertex count 4");
+  expect_load_error(write_file("few.off", head + "3 0 1 2\n"),
+                    "declares 4 vertices and 2 faces but the file holds 4 and 1");
+  expect_load_error(write_file("flat.off", "OFF\n4 1 0\n0 0\n"),
+                    "line 3: a vertex needs three coordinates");
+  const std::string ok =
+      "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
   EXPECT_EQ(precheck_mesh_file(write_file("ok.off", ok), "off").vertices, 4);
   EXPECT_EQ(load_mesh(write_file("ok2.off", ok)).triangles.size(), 4u);
 }
