@@ -28,8 +28,11 @@ struct SdfOptions {
   std::string vdb_far_field = "exact";
   // 4x the band's default voxel: the coarse grid stays small beside the band grid (measured:
   // +15 MB on a 182 MB teaser-sized band grid, +5 MB on a 230k-triangle mesh at 2 cm), and
-  // its trilinear error (p95 ~1 cm, max ~half a voxel at medial surfaces) stays small against
-  // the distances of 0.2 m and more that it answers. Must be >= voxel_size.
+  // its trilinear error stays small against the distances of 0.2 m and more that it answers:
+  // p95 ~1 cm; max 0.05-0.1 m on meshes, at medial surfaces where the distance has a kink, and
+  // up to 0.27 m between thin columns of blocky heightfields (boxes, pits) just outside the
+  // band, where "coarse" buys nothing anyway (the exact far field is analytic there).
+  // Must be >= voxel_size.
   double vdb_far_voxel_size = 0.2;
   // The grid trusts its band less one coarse voxel: 2 m covers a standing humanoid's points
   // (head ~1.8 m above the ground). At 1.5 m the points above 1.3 m (head, shoulders)

@@ -2,7 +2,8 @@
 # Builds the viewer bundle that `motionopt view` inlines into its HTML page:
 # installs the pinned npm packages (package-lock.json) and bundles src/ with three.js into
 # one JavaScript file. Usage: experiments/viewer/build.sh [OUTPUT_JS]
-# (default: experiments/viewer/dist/viewer.bundle.js). Needs node >= 18 and npm.
+# (default: experiments/viewer/dist/viewer.bundle.js). Needs npm and node >= 18; the browser
+# tests' playwright-core needs node >= 20.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 out="${1:-$here/dist/viewer.bundle.js}"
