@@ -13,6 +13,7 @@
 // like the vdb row at that voxel, so a sweep would repeat those numbers and rebuild the
 // costliest fine grids (0.025 m) a second time; what differs is the 0.2-1m band.
 #include <algorithm>
+#include <numeric>
 #include <cmath>
 #include <cstdint>
 #include <iostream>
@@ -122,6 +123,7 @@ struct ErrorStats {
   int count = 0;
   double err_max = 0.0, err_p95 = std::nan(""), err_mean = 0.0;
   double angle_p50 = std::nan(""), angle_p95 = std::nan("");
+  double angle_mean = std::nan(""), angle_max = std::nan("");
 };
 
 ErrorStats error_stats(const Evaluation& test, const Evaluation& ref, double lo, double hi) {
@@ -141,6 +143,8 @@ ErrorStats error_stats(const Evaluation& test, const Evaluation& ref, double lo,
   s.err_mean = sum / errors.size();
   s.angle_p50 = percentile(angles, 50);
   s.angle_p95 = percentile(angles, 95);
+  s.angle_max = *std::max_element(angles.begin(), angles.end());
+  s.angle_mean = std::accumulate(angles.begin(), angles.end(), 0.0) / angles.size();
   return s;
 }
 
@@ -175,7 +179,8 @@ std::vector<NamedTerrain> terrains_for(const Options& o) {
 }
 
 int run(const Options& o) {
-  const int num_points = o.points > 0 ? o.points : (o.quick ? 3000 : 20000);
+  // The full run samples 100k points per terrain, as issue 4's accuracy check asks.
+  const int num_points = o.points > 0 ? o.points : (o.quick ? 3000 : 100000);
   const std::vector<double> voxels =
       !o.voxel_sizes.empty() ? o.voxel_sizes
                              : (o.quick ? std::vector<double>{0.1}
@@ -196,12 +201,14 @@ int run(const Options& o) {
                      "backend",       "voxel_size",    "reference",     "points",
                      "build_s",       "memory_mib",    "rss_delta_mib", "qps_1t",
                      "qps_2t",        "value_err_max", "value_err_p95", "value_err_mean",
-                     "grad_angle_p50_deg", "grad_angle_p95_deg"};
+                     "grad_angle_p50_deg", "grad_angle_p95_deg", "grad_angle_mean_deg",
+                     "grad_angle_max_deg"};
   summary.timing_columns = {"build_s", "rss_delta_mib", "qps_1t", "qps_2t"};
   Table by_band{"errors_by_band", "Errors per distance band (reference phi)", {}};
   by_band.columns = {"terrain",       "backend",       "voxel_size",     "band",
                      "points",        "value_err_max", "value_err_p95",  "value_err_mean",
-                     "grad_angle_p50_deg", "grad_angle_p95_deg"};
+                     "grad_angle_p50_deg", "grad_angle_p95_deg", "grad_angle_mean_deg",
+                     "grad_angle_max_deg"};
 
   nlohmann::json config = {{"quick", o.quick},           {"points", num_points},
                            {"voxel_sizes", voxels},      {"seed", o.seed},
@@ -289,12 +296,13 @@ int run(const Options& o) {
                        r.backend, r.voxel_size, reference_backend,
                        static_cast<std::int64_t>(all.count), build_s,
                        sdf->memory_bytes() / 1048576.0, rss_delta, qps1, qps2, all.err_max,
-                       all.err_p95, all.err_mean, all.angle_p50, all.angle_p95});
+                       all.err_p95, all.err_mean, all.angle_p50, all.angle_p95,
+                       all.angle_mean, all.angle_max});
       for (const auto& band : bands(interior_depth)) {
         const ErrorStats s = error_stats(eval, ref_eval, band.lo, band.hi);
         by_band.add_row({named.name, r.backend, r.voxel_size, band.name,
                          static_cast<std::int64_t>(s.count), s.err_max, s.err_p95, s.err_mean,
-                         s.angle_p50, s.angle_p95});
+                         s.angle_p50, s.angle_p95, s.angle_mean, s.angle_max});
       }
       std::cerr << "  " << r.backend << (r.voxel_size > 0 ? " " + std::to_string(r.voxel_size) : "")
                 << ": build " << build_s << " s, " << qps1 << " q/s, err max " << all.err_max

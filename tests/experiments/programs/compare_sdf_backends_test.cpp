@@ -35,7 +35,8 @@ TEST_F(CompareSdfBackends, NumbersAreFinite) {
   testing::expect_all_finite(*results_, "backends",
                              {"points", "build_s", "memory_mib", "qps_1t", "qps_2t",
                               "value_err_max", "value_err_p95", "value_err_mean",
-                              "grad_angle_p50_deg", "grad_angle_p95_deg"});
+                              "grad_angle_p50_deg", "grad_angle_p95_deg", "grad_angle_mean_deg",
+                              "grad_angle_max_deg"});
   for (const auto& r : testing::table_rows(*results_, "backends")) {
     EXPECT_GT(r.at("points").get<int>(), 100) << r.at("terrain");
     EXPECT_GT(r.at("qps_1t").get<double>(), 0.0);
