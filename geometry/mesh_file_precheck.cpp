@@ -67,7 +67,7 @@ MeshFileDeclared precheck_obj(const std::string& path) {
         if (word.empty()) throw error_at(path, line_number, "a vertex needs three coordinates");
         char* end = nullptr;
         const double x = std::strtod(word.c_str(), &end);
-        if (*end != '\0') {
+        if (end != word.c_str() + word.size()) {
           throw error_at(path, line_number, "vertex coordinate '" + word + "' is not a number");
         }
         if (!std::isfinite(x)) {
@@ -100,7 +100,8 @@ uint64_t parse_count(const std::string& path, int64_t line, const std::string& t
   char* end = nullptr;
   errno = 0;
   const unsigned long long n = std::strtoull(text.c_str(), &end, 10);
-  if (text.empty() || text[0] == '-' || errno != 0 || *end != '\0') {
+  // The whole word: a NUL inside it must not end the number early (fuzzing: "\0D..." read as 0).
+  if (text.empty() || text[0] == '-' || errno != 0 || end != text.c_str() + text.size()) {
     throw error_at(path, line, what + " '" + text + "' is not a count");
   }
   return n;
