@@ -8,6 +8,8 @@
 #include <memory>
 
 #include "geometry/heightfield_sdf.h"
+#include "geometry/sdf_factory.h"
+#include "geometry/terrain.h"
 #include "optim/adam.h"
 #include "optim/motion_objective.h"
 #include "optim_test_support.h"
@@ -94,20 +96,42 @@ LossWeights only(LossType type) {
   return w;
 }
 
-enum class TerrainKind { kPlane, kBall, kHeightfield };
+// kVdb / kVdbCoarse: the heightfield's OpenVDB level set (trilinear inside its band, then the
+// exact far field, or first the coarse grid), the interpolants the optimizer differentiates.
+enum class TerrainKind { kPlane, kBall, kHeightfield, kVdb, kVdbCoarse };
 std::unique_ptr<SignedDistance> make_terrain(TerrainKind kind, const Heightfield& hf) {
   switch (kind) {
     case TerrainKind::kPlane:
       return std::make_unique<testing::PlaneSdf>(Vec3(0.1, -0.2, 1.0), 0.4);
     case TerrainKind::kBall:
       return std::make_unique<testing::BallSdf>(Vec3(0.3, 0.2, -2.6), 3.0);
+    case TerrainKind::kVdb:
+    case TerrainKind::kVdbCoarse: {
+      SdfOptions options;
+      options.backend = "vdb";
+      options.voxel_size = 0.02;
+      options.vdb_far_field = kind == TerrainKind::kVdb ? "exact" : "coarse";
+      return make_signed_distance(terrain_from_heightfield(hf), options);
+    }
     default:
       return std::make_unique<HeightfieldSignedDistance>(hf);
   }
 }
 const char* terrain_name(TerrainKind k) {
-  return k == TerrainKind::kPlane ? "plane" : k == TerrainKind::kBall ? "ball" : "heightfield";
+  switch (k) {
+    case TerrainKind::kPlane:
+      return "plane";
+    case TerrainKind::kBall:
+      return "ball";
+    case TerrainKind::kVdb:
+      return "vdb";
+    case TerrainKind::kVdbCoarse:
+      return "vdbcoarse";
+    default:
+      return "heightfield";
+  }
 }
+bool piecewise(TerrainKind k) { return k != TerrainKind::kPlane && k != TerrainKind::kBall; }
 
 class TermGradient : public ::testing::TestWithParam<std::tuple<LossType, TerrainKind>> {};
 
@@ -128,8 +152,9 @@ TEST_P(TermGradient, MatchesCentralDifferences) {
     const double value = problem.evaluate(target, nullptr).losses[type];
     ASSERT_GT(value, 0.0) << loss_type_name(type)
                           << " is 0 on this motion; the check means nothing";
-    // Smaller steps on the blocky heightfield so fewer differences straddle a kink.
-    const double h = terrain_kind == TerrainKind::kHeightfield ? 1e-7 : 1e-6;
+    // Smaller steps on the blocky heightfield and the voxel grids so fewer differences
+    // straddle a kink (a column edge, a voxel face).
+    const double h = piecewise(terrain_kind) ? 1e-7 : 1e-6;
     const FdResult r = finite_difference(problem, target, h);
     SCOPED_TRACE(std::string(loss_type_name(type)) + " on " + terrain_name(terrain_kind) +
                  ", seed " + std::to_string(seed));
@@ -138,8 +163,8 @@ TEST_P(TermGradient, MatchesCentralDifferences) {
     EXPECT_LE(r.error_norm, 1e-5 * std::max(1.0, r.numeric_norm))
         << "analytic |g| = " << r.analytic_norm << ", numeric |g| = " << r.numeric_norm;
     // Coordinate by coordinate with the project's shared checker, where the terrain is smooth
-    // (on the blocky heightfield a coordinate may straddle a kink).
-    if (terrain_kind != TerrainKind::kHeightfield) {
+    // (on the blocky heightfield and the grids a coordinate may straddle a kink).
+    if (!piecewise(terrain_kind)) {
       MotionObjective objective(problem);
       std::vector<double> x;
       pack_params(target, x);
@@ -179,6 +204,13 @@ INSTANTIATE_TEST_SUITE_P(
                           LossType::kSliding, LossType::kBodyConstraint, LossType::kJerk,
                           LossType::kJerkSimple),
         ::testing::Values(TerrainKind::kPlane, TerrainKind::kBall, TerrainKind::kHeightfield)),
+    term_test_name);
+
+// The terms that read the terrain, on both vdb interpolants.
+INSTANTIATE_TEST_SUITE_P(
+    TerrainTermsOnVdb, TermGradient,
+    ::testing::Combine(::testing::Values(LossType::kPenetration, LossType::kContact),
+                       ::testing::Values(TerrainKind::kVdb, TerrainKind::kVdbCoarse)),
     term_test_name);
 
 TEST(MotionProblem, TotalIsTheWeightedSumOfTerms) {
