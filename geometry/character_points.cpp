@@ -63,7 +63,7 @@ std::vector<std::vector<Eigen::Vector3d>> sample_body_points(const Model& model,
             for (auto& v : mesh.vertices) v = v.cwiseProduct(geom.mesh_scale);
             const std::uint64_t seed =
                 o.seed ^ (0x9E3779B97F4A7C15ull * (static_cast<std::uint64_t>(b) * 1024 + g + 1));
-            local = sample_mesh_surface(mesh, o.mesh_num_points, seed);
+            local = sample_mesh_surface(mesh, mesh_sample_count(mesh, o), seed);
             break;
           }
         }

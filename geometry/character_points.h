@@ -17,7 +17,8 @@ namespace motionopt {
 // pi/2 angle for oblique axes too (those points then lie off the true capsule).
 // Cylinders and mesh geoms (PARC puts a single zero point there) are sampled for real; a
 // mesh geom's file is loaded (mesh_io.h), scaled by mesh_scale and sampled with
-// o.mesh_num_points points from a seed derived from o.seed and the geom's position.
+// o.mesh_num_points points (or o.mesh_points_per_m2 per square metre) from a seed derived
+// from o.seed and the geom's position.
 // Throws std::runtime_error / std::invalid_argument naming the body and geom on bad geoms.
 std::vector<std::vector<Eigen::Vector3d>> sample_body_points(const Model& model,
                                                              const PointSamplingOptions& o);

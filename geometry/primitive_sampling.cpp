@@ -151,6 +151,21 @@ std::vector<Eigen::Vector3d> sample_cylinder(double radius, double half_length,
   return points;
 }
 
+int mesh_sample_count(const TriangleMesh& mesh, const PointSamplingOptions& o) {
+  if (!(o.mesh_points_per_m2 > 0.0)) return o.mesh_num_points;
+  double area = 0.0;
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    if (t.minCoeff() < 0 || static_cast<size_t>(t.maxCoeff()) >= mesh.vertices.size()) continue;
+    const Eigen::Vector3d& a = mesh.vertices[t[0]];
+    area += 0.5 * (mesh.vertices[t[1]] - a).cross(mesh.vertices[t[2]] - a).norm();
+  }
+  const double count = std::max(1.0, std::round(area * o.mesh_points_per_m2));
+  require(count <= 1e7, (mesh.source.empty() ? std::string("mesh") : mesh.source) +
+                            ": mesh_points_per_m2 x area asks for " + std::to_string(count) +
+                            " points (over 10 million)");
+  return static_cast<int>(count);
+}
+
 std::vector<Eigen::Vector3d> sample_mesh_surface(const TriangleMesh& mesh, int count,
                                                  std::uint64_t seed) {
   require(count >= 0, "mesh sample count must be >= 0");

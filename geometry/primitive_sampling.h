@@ -29,6 +29,9 @@ struct PointSamplingOptions {  // PARC's char_point_samples keys and defaults
   int cylinder_num_circle_points = 8;
   int cylinder_num_slices = 4;
   int mesh_num_points = 64;
+  // > 0: a mesh geom gets round(area x this) points (at least 1) instead of mesh_num_points,
+  // so a large mesh geom is covered as densely as a small one.
+  double mesh_points_per_m2 = 0.0;
   std::uint64_t seed = 0;
 };
 
@@ -54,5 +57,8 @@ std::vector<Eigen::Vector3d> sample_cylinder(double radius, double half_length,
 // when the mesh has no area or count < 0.
 std::vector<Eigen::Vector3d> sample_mesh_surface(const TriangleMesh& mesh, int count,
                                                  std::uint64_t seed);
+// How many points sample_body_points takes on this (scaled) mesh geom: mesh_num_points, or
+// by density when mesh_points_per_m2 > 0. Throws std::invalid_argument above 10 million.
+int mesh_sample_count(const TriangleMesh& mesh, const PointSamplingOptions& o);
 
 }  // namespace motionopt

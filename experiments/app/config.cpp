@@ -137,6 +137,8 @@ const std::vector<Field>& fields() {
                           char_point_samples.cylinder_num_slices, 1),
       MOTIONOPT_FIELD_MIN(int, "char_point_samples.mesh_num_points",
                           char_point_samples.mesh_num_points, 0),
+      MOTIONOPT_FIELD_MIN(double, "char_point_samples.mesh_points_per_m2",
+                          char_point_samples.mesh_points_per_m2, 0.0),
       MOTIONOPT_FIELD(std::uint64_t, "char_point_samples.seed", char_point_samples.seed),
       MOTIONOPT_FIELD(bool, "char_point_samples.parc_capsule_orientation",
                       char_point_samples.parc_capsule_orientation),

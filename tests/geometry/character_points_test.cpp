@@ -159,6 +159,15 @@ TEST(CharacterPointsGeoms, CylindersMeshesAndEmptyBodies) {
   EXPECT_EQ(points[1][0], Vector3d::Zero());
   EXPECT_EQ(sample_body_points(model, o), points);  // deterministic
 
+  // By density: the scaled box has 2 (2x1 + 2x0.5 + 1x0.5) = 7 m^2 of surface.
+  PointSamplingOptions dense = o;
+  dense.mesh_points_per_m2 = 10.0;
+  EXPECT_EQ(sample_body_points(model, dense)[0].size(), num_cyl + 70);
+  dense.mesh_points_per_m2 = 1e-3;  // at least one point
+  EXPECT_EQ(sample_body_points(model, dense)[0].size(), num_cyl + 1);
+  dense.mesh_points_per_m2 = 1e7;
+  EXPECT_THROW(sample_body_points(model, dense), std::invalid_argument);
+
   spec.bodies[0].geoms[1].mesh_file = "/nonexistent/thing.stl";
   try {
     sample_body_points(Model(spec), o);
