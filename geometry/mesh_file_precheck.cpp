@@ -134,6 +134,7 @@ MeshFileDeclared precheck_ply(const std::string& path, uint64_t file_bytes) {
   MeshFileDeclared declared;
   uint64_t total = 0;
   int64_t line_number = 0;
+  bool seen_element = false;
   for (std::string line; std::getline(in, line);) {
     ++line_number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -157,12 +158,15 @@ MeshFileDeclared precheck_ply(const std::string& path, uint64_t file_bytes) {
       total += n;
       check_fits(path, line_number, total, "the header (up to element '" + t[1] + "')", file_bytes);
       if (t[1] == "vertex") declared.vertices = static_cast<int64_t>(n);
+      seen_element = true;
     } else if (keyword == "property") {
       const bool list = t.size() == 5 && t[1] == "list" && is_ply_type(t[2]) && is_ply_type(t[3]);
       const bool scalar = t.size() == 3 && is_ply_type(t[1]);
       if (!list && !scalar)
         throw error_at(path, line_number,
                        "expected 'property <type> <name>' or 'property list <type> <type> <name>'");
+      // OpenMesh reads past its (empty) element list otherwise (fuzzing: a crash).
+      if (!seen_element) throw error_at(path, line_number, "a property before any 'element' line");
     } else {
       throw error_at(path, line_number, "'" + line.substr(0, 40) + "' is not a PLY header line");
     }

@@ -80,6 +80,8 @@ TEST(MeshFilePrecheck, PlyAndOffHeadersMayNotDeclareMoreThanTheFileHolds) {
                     "line 2: expected 'format ascii|binary_little_endian|binary_big_endian 1.0'");
   const std::string nul_count("ply\nformat ascii 1.0\nelement vertex \0D4\nend_header\n", 51);
   expect_load_error(write_file("nul.ply", nul_count), "line 3: element 'vertex' count");
+  expect_load_error(write_file("orphan.ply", "ply\nformat ascii 1.0\nproperty int r\nend_header"),
+                    "line 3: a property before any 'element' line");
   expect_load_error(
       write_file("prop.ply",
                  "ply\nformat ascii 1.0\nelement vertex 3\nproperty flot x\nend_header\n"),
