@@ -40,6 +40,17 @@ void apply_frame_stride(int stride, MotionFrames& motion, BodyConstraints& const
     }
 }
 
+ApproxBodyConstraintOptions constraint_options_for(const std::string& projection,
+                                                   const std::string& where) {
+  ApproxBodyConstraintOptions options;
+  if (projection == "parc") {
+    options.projection = ConstraintProjection::kParcColumnSgd;
+  } else if (projection != "closest") {
+    throw UsageError(where + ": unknown projection '" + projection + "' (expected closest or parc)");
+  }
+  return options;
+}
+
 const char* constraint_source_name(ConstraintSource source) {
   switch (source) {
     case ConstraintSource::kNone: return "none";
@@ -70,7 +81,9 @@ BodyConstraints choose_body_constraints(const Config& config, const std::string&
   if (config.auto_compute_body_constraints) {
     *source = ConstraintSource::kComputed;
     require_terrain_mesh(terrain, "auto_compute_body_constraints (projecting contacts onto it)");
-    return compute_approx_body_constraints(input.motion, model, terrain);
+    return compute_approx_body_constraints(
+        input.motion, model, terrain,
+        constraint_options_for(config.body_constraint_projection, "body_constraint_projection"));
   }
   if (input.has_body_constraints) {
     *source = ConstraintSource::kInputFile;

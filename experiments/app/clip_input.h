@@ -7,6 +7,7 @@
 #include "experiments/app/config.h"
 #include "geometry/terrain.h"
 #include "io/motion_file.h"
+#include "optim/approx_body_constraints.h"
 
 namespace motionopt {
 
@@ -18,6 +19,11 @@ MotionFile load_motion(const std::string& path, const Model& model);
 // afterwards is fps // s (PARC); the optimization keeps the source fps for JERK's dt,
 // as PARC's hard-coded 1/30 does.
 void apply_frame_stride(int stride, MotionFrames& motion, BodyConstraints& constraints);
+
+// "closest" or "parc" (Config::body_constraint_projection) as the optimizer's option; throws
+// UsageError naming `where` for anything else.
+ApproxBodyConstraintOptions constraint_options_for(const std::string& projection,
+                                                   const std::string& where);
 
 enum class ConstraintSource { kNone, kExplicitFile, kConfigFile, kComputed, kInputFile };
 const char* constraint_source_name(ConstraintSource source);

@@ -92,6 +92,27 @@ std::function<std::string(const Config&)> at_least(std::function<double(const Co
   };
 }
 
+// A string key whose value must be one of `names` ("what": the word for it in the message).
+std::function<std::string(const Config&)> one_of(std::function<std::string(const Config&)> get,
+                                                 std::vector<std::string> names, const char* key,
+                                                 const char* what) {
+  return [get, names, key, what](const Config& c) -> std::string {
+    const std::string value = get(c);
+    for (const auto& n : names)
+      if (value == n) return "";
+    std::string expected;
+    for (size_t i = 0; i < names.size(); ++i)
+      expected += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+    const std::string hint = nearest_key(value, names);
+    return std::string(key) + ": unknown " + what + " '" + value + "' (expected " + expected +
+           (hint.empty() ? "" : "; did you mean '" + hint + "'?") + ")";
+  };
+}
+
+#define MOTIONOPT_FIELD_ONE_OF(key, member, what, ...)                                    \
+  field<std::string>(key, [](Config& c) -> std::string& { return c.member; },               \
+                     one_of([](const Config& c) { return c.member; }, {__VA_ARGS__}, key, what))
+
 #define MOTIONOPT_FIELD(T, key, member) \
   field<T>(key, [](Config& c) -> T& { return c.member; })
 #define MOTIONOPT_FIELD_MIN(T, key, member, lower)                              \
@@ -119,6 +140,8 @@ const std::vector<Field>& fields() {
       MOTIONOPT_FIELD(bool, "use_wandb", use_wandb),
       MOTIONOPT_FIELD_MIN(int, "frame_stride", frame_stride, 1),
       MOTIONOPT_FIELD(bool, "auto_compute_body_constraints", auto_compute_body_constraints),
+      MOTIONOPT_FIELD_ONE_OF("body_constraint_projection", body_constraint_projection,
+                             "projection", "closest", "parc"),
       MOTIONOPT_FIELD_MIN(int, "char_point_samples.sphere_num_subdivisions",
                           char_point_samples.sphere_num_subdivisions, 0),
       MOTIONOPT_FIELD_MIN(int, "char_point_samples.box_num_slices",
@@ -143,30 +166,13 @@ const std::vector<Field>& fields() {
       MOTIONOPT_FIELD(bool, "char_point_samples.parc_capsule_orientation",
                       char_point_samples.parc_capsule_orientation),
       MOTIONOPT_FIELD(std::string, "terrain.file", terrain.file),
-      field<std::string>(
-          "terrain.backend", [](Config& c) -> std::string& { return c.terrain.backend; },
-          [](const Config& c) -> std::string {
-            static const std::vector<std::string> names = {"auto", "heightfield", "vdb",
-                                                           "mesh-exact", "embree"};
-            for (const auto& n : names)
-              if (c.terrain.backend == n) return "";
-            std::string hint = nearest_key(c.terrain.backend, names);
-            return "terrain.backend: unknown backend '" + c.terrain.backend +
-                   "' (expected auto, heightfield, vdb, mesh-exact or embree" +
-                   (hint.empty() ? "" : "; did you mean '" + hint + "'?") + ")";
-          }),
+      MOTIONOPT_FIELD_ONE_OF("terrain.backend", terrain.backend, "backend", "auto", "heightfield",
+                             "vdb", "mesh-exact", "embree"),
       MOTIONOPT_FIELD_MIN(double, "terrain.voxel_size", terrain.voxel_size, 1e-6),
       MOTIONOPT_FIELD_MIN(double, "terrain.exterior_band", terrain.exterior_band, 0),
       MOTIONOPT_FIELD_MIN(double, "terrain.interior_band", terrain.interior_band, 0),
-      field<std::string>(
-          "terrain.far_field", [](Config& c) -> std::string& { return c.terrain.far_field; },
-          [](const Config& c) -> std::string {
-            if (c.terrain.far_field == "exact" || c.terrain.far_field == "coarse") return "";
-            std::string hint = nearest_key(c.terrain.far_field, {"exact", "coarse"});
-            return "terrain.far_field: unknown far field '" + c.terrain.far_field +
-                   "' (expected exact or coarse" +
-                   (hint.empty() ? "" : "; did you mean '" + hint + "'?") + ")";
-          }),
+      MOTIONOPT_FIELD_ONE_OF("terrain.far_field", terrain.far_field, "far field", "exact",
+                             "coarse"),
       MOTIONOPT_FIELD_MIN(double, "terrain.far_voxel_size", terrain.far_voxel_size, 1e-6),
       MOTIONOPT_FIELD_MIN(double, "terrain.far_exterior_band", terrain.far_exterior_band, 0),
       MOTIONOPT_FIELD(std::string, "terrain.cache_dir", terrain.cache_dir),

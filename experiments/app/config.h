@@ -40,6 +40,10 @@ struct Config {
   bool use_wandb = false;           // accepted; we never log to wandb (noted)
   int frame_stride = 1;
   bool auto_compute_body_constraints = false;
+  // Ours: how recomputed constraints reach the terrain. "closest": the exact closest surface
+  // point (Embree); "parc": PARC's SGD on the heightfield columns, to reproduce PARC's points
+  // (optim/parc_column_projection.h; heightfield terrains only).
+  std::string body_constraint_projection = "closest";
   PointSamplingOptions char_point_samples;
   // Ours.
   TerrainConfig terrain;

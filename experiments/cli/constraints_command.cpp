@@ -1,5 +1,5 @@
-// motionopt constraints --char C --motion M [--terrain T] --out BC.json: PARC's approximate
-// body constraints from the motion's contact labels.
+// motionopt constraints --char C --motion M [--terrain T] [--projection closest|parc]
+// --out BC.json: PARC's approximate body constraints from the motion's contact labels.
 #include "experiments/app/character_input.h"
 #include "experiments/app/clip_input.h"
 #include "experiments/app/terrain_input.h"
@@ -13,6 +13,7 @@ namespace motionopt {
 void add_constraints_command(CLI::App& app) {
   struct Flags {
     std::string char_path, motion_path, terrain_path, out_path;
+    std::string projection = "closest";
   };
   auto flags = std::make_shared<Flags>();
   CLI::App* command = app.add_subcommand(
@@ -25,6 +26,11 @@ void add_constraints_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   command->add_option("--terrain,-t", flags->terrain_path, "Terrain; else the motion's own")
       ->check(CLI::ExistingFile);
+  command
+      ->add_option("--projection", flags->projection,
+                   "closest: the exact closest surface point (default); parc: PARC's SGD on "
+                   "the heightfield columns, to reproduce PARC's points")
+      ->check(CLI::IsMember({"closest", "parc"}));
   command->add_option("--out,-o", flags->out_path, "Output JSON")->required();
   command->callback([flags]() {
     const Model model = load_character_model(flags->char_path);
@@ -38,7 +44,9 @@ void add_constraints_command(CLI::App& app) {
     options.inputs = {flags->char_path, flags->motion_path};
     if (!flags->terrain_path.empty()) options.inputs.push_back(flags->terrain_path);
     write_body_constraints_json(flags->out_path,
-                                compute_approx_body_constraints(motion.motion, model, terrain),
+                                compute_approx_body_constraints(
+                                    motion.motion, model, terrain,
+                                    constraint_options_for(flags->projection, "--projection")),
                                 options);
   });
 }

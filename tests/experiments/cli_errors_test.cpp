@@ -26,7 +26,7 @@ TEST(CliErrorsTest, VersionAndHelpSucceed) {
   EXPECT_EQ(v.exit_code, 0);
   EXPECT_NE(v.out.find("motionopt"), std::string::npos);
   for (const char* sub : {"optimize", "eval", "fk", "constraints", "points", "sdf", "simplify",
-                          "convert", "batch", "example"}) {
+                          "convert", "batch", "example", "export", "view"}) {
     const CliResult h = run_cli({sub, "--help"});
     EXPECT_EQ(h.exit_code, 0) << sub;
     EXPECT_NE(h.out.find("Usage"), std::string::npos) << sub;

@@ -75,6 +75,19 @@ TEST(ConfigTest, RangeAndBackendChecks) {
   const std::string e = error_of("terrain: {backend: vbd}\n");
   EXPECT_NE(e.find("unknown backend 'vbd'"), std::string::npos) << e;
   EXPECT_NE(e.find("did you mean 'vdb'"), std::string::npos) << e;
+  EXPECT_NE(e.find("(expected auto, heightfield, vdb, mesh-exact or embree"), std::string::npos)
+      << e;
+  const std::string p = error_of("body_constraint_projection: prac\n");
+  EXPECT_NE(p.find("body_constraint_projection: unknown projection 'prac' (expected closest or "
+                   "parc; did you mean 'parc'?)"),
+            std::string::npos)
+      << p;
+  EXPECT_EQ(load_config_from_string("body_constraint_projection: parc\n", "cfg.yaml")
+                .body_constraint_projection,
+            "parc");
+  EXPECT_NE(error_of("char_point_samples: {mesh_points_per_m2: -1}\n")
+                .find("char_point_samples.mesh_points_per_m2: expected a value >= 0"),
+            std::string::npos);
 }
 
 TEST(ConfigTest, BadYamlGivesLineAndColumn) {

@@ -1,4 +1,4 @@
-// fk, points, constraints, sdf and convert end to end on PARC's cases.
+// fk, points, constraints, sdf and convert end to end on both of PARC's cases.
 #include <gtest/gtest.h>
 
 #include "cli_runner.h"
@@ -8,7 +8,6 @@ namespace {
 using namespace motionopt::testing;
 namespace fs = std::filesystem;
 
-const std::string kCase = "parc/cases/teaser/";
 
 double max_abs_diff(const nlohmann::json& a, const nlohmann::json& b) {
   if (a.is_number()) return std::abs(a.get<double>() - b.get<double>());
@@ -18,7 +17,10 @@ double max_abs_diff(const nlohmann::json& a, const nlohmann::json& b) {
   return m;
 }
 
-TEST(SubcommandsTest, FkMatchesParc) {
+class SubcommandsOnCase : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SubcommandsOnCase, FkMatchesParc) {
+  const std::string kCase = "parc/cases/" + GetParam() + "/";
   const fs::path dir = test_dir();
   const CliResult r = run_cli({"fk", "--char", shared("parc/humanoid.xml"), "--motion",
                                shared(kCase + "input.pkl"), "--out", (dir / "fk.json").string()});
@@ -29,7 +31,8 @@ TEST(SubcommandsTest, FkMatchesParc) {
   EXPECT_LT(max_abs_diff(fk["body_pos"], ref["fk"]["body_pos"]), 1e-4);
 }
 
-TEST(SubcommandsTest, PointsWithParcDefaultsMatchParc) {
+TEST_P(SubcommandsOnCase, PointsWithParcDefaultsMatchParc) {
+  const std::string kCase = "parc/cases/" + GetParam() + "/";
   const fs::path dir = test_dir();
   const CliResult r = run_cli({"points", "--char", shared("parc/humanoid.xml"), "--config",
                                std::string(MOTIONOPT_SOURCE_DIR) + "/experiments/configs/parc_cases.yaml",
@@ -43,25 +46,49 @@ TEST(SubcommandsTest, PointsWithParcDefaultsMatchParc) {
   EXPECT_LT(max_abs_diff(ours, parc), 1e-5);
 }
 
-TEST(SubcommandsTest, ConstraintsFromLabelsAreParcs) {
+// Both projections find PARC's frame runs. "parc" (PARC's SGD on the columns) puts the
+// points within 1 cm of PARC's; "closest" puts them exactly on the terrain surface, where
+// PARC's can sit inside the solid (sfu: a left-foot point 0.047 m deep on a column face).
+TEST_P(SubcommandsOnCase, ConstraintsFromLabelsAreParcs) {
+  const std::string kCase = "parc/cases/" + GetParam() + "/";
   const fs::path dir = test_dir();
-  const CliResult r = run_cli({"constraints", "--char", shared("parc/humanoid.xml"), "--motion",
-                               shared(kCase + "input.pkl"), "--out", (dir / "bc.json").string()});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const nlohmann::json ours = read_json(dir / "bc.json");
   const nlohmann::json parc = read_json(shared(kCase + "constraints.json"));
-  ASSERT_EQ(ours.size(), parc.size());
-  for (size_t b = 0; b < ours.size(); ++b) {
-    ASSERT_EQ(ours[b].size(), parc[b].size()) << b;
-    for (size_t k = 0; k < ours[b].size(); ++k) {
-      EXPECT_EQ(ours[b][k]["start_frame"], parc[b][k]["start_frame"]);
-      EXPECT_EQ(ours[b][k]["end_frame"], parc[b][k]["end_frame"]);
-      EXPECT_LT(max_abs_diff(ours[b][k]["point"], parc[b][k]["point"]), 0.02);  // PARC: SGD
+  for (const std::string projection : {"parc", "closest"}) {
+    SCOPED_TRACE(projection);
+    const fs::path out = dir / ("bc_" + projection + ".json");
+    const CliResult r = run_cli({"constraints", "--char", shared("parc/humanoid.xml"), "--motion",
+                                 shared(kCase + "input.pkl"), "--projection", projection, "--out",
+                                 out.string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json ours = read_json(out);
+    ASSERT_EQ(ours.size(), parc.size());
+    nlohmann::json points = nlohmann::json::array();
+    for (size_t b = 0; b < ours.size(); ++b) {
+      ASSERT_EQ(ours[b].size(), parc[b].size()) << b;
+      for (size_t k = 0; k < ours[b].size(); ++k) {
+        EXPECT_EQ(ours[b][k]["start_frame"], parc[b][k]["start_frame"]);
+        EXPECT_EQ(ours[b][k]["end_frame"], parc[b][k]["end_frame"]);
+        if (projection == "parc") {
+          EXPECT_LT(max_abs_diff(ours[b][k]["point"], parc[b][k]["point"]), 0.01) << b << " " << k;
+        }
+        points.push_back(ours[b][k]["point"]);
+      }
     }
+    ASSERT_GT(points.size(), 0u);
+    if (projection != "closest") continue;
+    std::ofstream(dir / "q.json") << points.dump();
+    ASSERT_EQ(run_cli({"sdf", "--terrain", shared(kCase + "input.json"), "--backend", "heightfield",
+                       "--points", (dir / "q.json").string(), "--out",
+                       (dir / "d.json").string()}).exit_code, 0);
+    for (const auto& v : read_json(dir / "d.json")["value"]) EXPECT_LT(std::abs(v.get<double>()), 1e-6);
   }
+  EXPECT_EQ(run_cli({"constraints", "--char", shared("parc/humanoid.xml"), "--motion",
+                     shared(kCase + "input.pkl"), "--projection", "sgd", "--out",
+                     (dir / "x.json").string()}).exit_code, 2);
 }
 
-TEST(SubcommandsTest, SdfBackendsAgreeOnTheCaseTerrain) {
+TEST_P(SubcommandsOnCase, SdfBackendsAgreeOnTheCaseTerrain) {
+  const std::string kCase = "parc/cases/" + GetParam() + "/";
   const fs::path dir = test_dir();
   // Points around the character's first frame.
   const nlohmann::json ref = read_json(shared(kCase + "reference.json"));
@@ -84,7 +111,8 @@ TEST(SubcommandsTest, SdfBackendsAgreeOnTheCaseTerrain) {
   EXPECT_GT(results[0]["value"][0].get<double>(), 0.3);
 }
 
-TEST(SubcommandsTest, ConvertRoundTripsThroughJsonAndMimicKit) {
+TEST_P(SubcommandsOnCase, ConvertRoundTripsThroughJsonAndMimicKit) {
+  const std::string kCase = "parc/cases/" + GetParam() + "/";
   const fs::path dir = test_dir();
   const std::string character = shared("parc/humanoid.xml");
   ASSERT_EQ(run_cli({"convert", shared(kCase + "input.pkl"), (dir / "a.json").string(), "--char",
@@ -105,6 +133,8 @@ TEST(SubcommandsTest, ConvertRoundTripsThroughJsonAndMimicKit) {
   // Without a character there is no dof layout: a usage error.
   EXPECT_EQ(run_cli({"convert", shared(kCase + "input.pkl"), (dir / "c.json").string()}).exit_code, 2);
 }
+
+INSTANTIATE_TEST_SUITE_P(Parc, SubcommandsOnCase, ::testing::Values("teaser", "sfu"));
 
 TEST(SubcommandsTest, ExampleIsDeterministicForItsSeed) {
   const fs::path dir = test_dir();
