@@ -202,6 +202,14 @@ bool is_off_keyword(const std::string& key) {
 
 // The layout OpenMesh reads: the keyword alone on its line (or with BINARY), then
 // "<vertices> <faces> <edges>" on the next line that is not a comment.
+// The words of an OFF line without its '#' comment.
+std::vector<std::string> off_words(std::string line) {
+  const size_t hash = line.find('#');
+  if (hash != std::string::npos) line.erase(hash);
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  return words_of(line);
+}
+
 // One vertex or face per line. OpenMesh reads a face's corner count and then that many
 // indices even past the end of the file (fuzzing: "66666666621" spun for minutes).
 void check_off_body(const std::string& path, std::istream& in, int64_t line_number, uint64_t nv,
@@ -209,10 +217,7 @@ void check_off_body(const std::string& path, std::istream& in, int64_t line_numb
   uint64_t vertices = 0, faces = 0;
   for (std::string line; faces < nf && std::getline(in, line);) {
     ++line_number;
-    const size_t hash = line.find('#');
-    if (hash != std::string::npos) line.erase(hash);
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    const std::vector<std::string> words = words_of(line);
+    const std::vector<std::string> words = off_words(line);
     if (words.empty()) continue;
     if (vertices < nv) {
       if (words.size() < 3) throw error_at(path, line_number, "a vertex needs three coordinates");
@@ -248,10 +253,7 @@ MeshFileDeclared precheck_off(const std::string& path, uint64_t file_bytes) {
   bool seen_keyword = false;
   for (std::string line; std::getline(in, line);) {
     ++line_number;
-    const size_t hash = line.find('#');
-    if (hash != std::string::npos) line.erase(hash);
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    const std::vector<std::string> words = words_of(line);
+    const std::vector<std::string> words = off_words(line);
     if (words.empty()) continue;
     if (!seen_keyword) {
       const bool binary = words.size() == 2 && words[1] == "BINARY";
