@@ -13,6 +13,7 @@
 
 #include "geometry/heightfield_sdf.h"
 #include "geometry/procedural_terrain.h"
+#include "parc_case_heightfield.h"
 
 namespace motionopt {
 namespace {
@@ -123,22 +124,14 @@ BENCHMARK(BM_WholeBodyCapped);
 
 // PARC's own case: its terrain and the world points of its body samples, frame by frame.
 void BM_ParcCase(benchmark::State& state, const std::string& name) {
-  const std::string dir = std::string(MOTIONOPT_SHARED_DIR) + "/parc/cases/" + name + "/";
-  std::ifstream input(dir + "input.json"), reference(dir + "reference.json"),
-      body_points(dir + "body_points.json");
-  if (!input || !reference || !body_points) {
+  const std::string dir = parc_case_dir(name);
+  std::ifstream reference(dir + "reference.json"), body_points(dir + "body_points.json");
+  const std::optional<Heightfield> case_terrain = load_parc_case_heightfield(name);
+  if (!case_terrain || !reference || !body_points) {
     state.SkipWithError("PARC case files not found");
     return;
   }
-  const nlohmann::json terrain = nlohmann::json::parse(input)["terrain_data"];
-  Heightfield hf;
-  hf.nx = static_cast<int>(terrain["hf"].size());
-  hf.ny = static_cast<int>(terrain["hf"][0].size());
-  hf.dx = terrain["dx"];
-  hf.min_point = Eigen::Vector2d(terrain["min_point"][0], terrain["min_point"][1]);
-  for (const auto& row : terrain["hf"]) {
-    for (double h : row) hf.heights.push_back(h);
-  }
+  const Heightfield& hf = *case_terrain;
   const nlohmann::json fk = nlohmann::json::parse(reference)["fk"];
   const nlohmann::json local = nlohmann::json::parse(body_points);
   std::vector<Eigen::Vector3d> points;

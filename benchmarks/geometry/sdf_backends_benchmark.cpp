@@ -21,6 +21,7 @@
 #include "geometry/procedural_terrain.h"
 #include "geometry/sdf_factory.h"
 #include "geometry/surface_projection.h"
+#include "parc_case_heightfield.h"
 
 namespace motionopt {
 namespace {
@@ -33,17 +34,17 @@ struct Scenario {
   std::string name;
   Terrain terrain;
   std::function<double(double, double)> ground;  // surface height under (x, y)
-  double half_size;                              // terrain spans [-half_size, half_size]^2
+  double half_size;                              // terrain spans center +- half_size
+  Eigen::Vector2d center = Eigen::Vector2d::Zero();
   SdfOptions vdb;                                // grid settings that fit this terrain
 };
 
-// TEASER_TERRAIN's size: 102 x 102 cells of 0.4 m with blocks up to 4.6 m.
-Scenario teaser_like() {
+// A heightfield scenario: the motion crosses its middle, vdb at PARC-terrain settings.
+Scenario heightfield_scenario(std::string name, Heightfield heightfield, std::string source) {
   Scenario s;
-  s.name = "teaser_like_hf";
-  const HeightfieldGrid grid{102, 102, 0.4, Eigen::Vector2d(-20.2, -20.2)};
-  s.terrain.heightfield = boxes_heightfield(grid, 300, 0.2, 4.6, 6, 7);
-  s.terrain.source = "teaser-like boxes heightfield";
+  s.name = std::move(name);
+  s.terrain.heightfield = std::move(heightfield);
+  s.terrain.source = std::move(source);
   const Heightfield& hf = *s.terrain.heightfield;
   s.ground = [hf](double x, double y) {
     const int i = std::clamp(static_cast<int>(std::floor((x - hf.min_point.x()) / hf.dx + 0.5)), 0,
@@ -52,11 +53,19 @@ Scenario teaser_like() {
                              hf.ny - 1);
     return hf.height(i, j);
   };
-  s.half_size = 20.0;
+  s.half_size = 0.5 * (std::min(hf.nx, hf.ny) - 1) * hf.dx;
+  s.center = hf.min_point + 0.5 * hf.dx * Eigen::Vector2d(hf.nx - 1, hf.ny - 1);
   s.vdb.voxel_size = 0.05;
   s.vdb.exterior_band = 0.2;
   s.vdb.interior_band = 0.15;
   return s;
+}
+
+// TEASER_TERRAIN's size: 102 x 102 cells of 0.4 m with blocks up to 4.6 m.
+Scenario teaser_like() {
+  const HeightfieldGrid grid{102, 102, 0.4, Eigen::Vector2d(-20.2, -20.2)};
+  return heightfield_scenario("teaser_like_hf", boxes_heightfield(grid, 300, 0.2, 4.6, 6, 7),
+                              "teaser-like boxes heightfield");
 }
 
 double bump(double x, double y) {
@@ -117,7 +126,13 @@ Scenario bumpy_mesh(int n) {
 }
 
 const std::vector<Scenario>& scenarios() {
-  static const std::vector<Scenario> all = {teaser_like(), bumpy_mesh(240)};
+  static const std::vector<Scenario> all = [] {
+    std::vector<Scenario> list = {teaser_like(), bumpy_mesh(240)};
+    // PARC's own TEASER_TERRAIN when the shared data is there.
+    if (std::optional<Heightfield> teaser = load_parc_case_heightfield("teaser"))
+      list.push_back(heightfield_scenario("parc_teaser_hf", std::move(*teaser), "PARC teaser"));
+    return list;
+  }();
   return all;
 }
 
@@ -130,7 +145,8 @@ std::vector<Eigen::Vector3d> motion_points(const Scenario& s, double spread) {
                          uniform(rng, -0.01, spread));
   std::vector<Eigen::Vector3d> points;
   for (int t = 0; t < 200; ++t) {
-    const Eigen::Vector3d root(-0.8 * s.half_size + t * 0.05, 2.0 * std::sin(0.03 * t), 0.0);
+    const Eigen::Vector3d root(s.center.x() - 0.8 * s.half_size + t * 0.05,
+                               s.center.y() + 2.0 * std::sin(0.03 * t), 0.0);
     for (const Eigen::Vector3d& o : offsets) {
       Eigen::Vector3d p = root + o;
       p.z() += s.ground(p.x(), p.y());
