@@ -1,11 +1,12 @@
 #include "geometry/mesh_file_precheck.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <vector>
 
@@ -16,10 +17,18 @@ std::runtime_error error_at(const std::string& path, int64_t line, const std::st
   return std::runtime_error(path + ": line " + std::to_string(line) + ": " + what);
 }
 
+// Words as `stream >> word` reads them (split on " \t\n\v\f\r"), without a stream per line:
+// the PLY body check calls this once per element.
 std::vector<std::string> tokens_of(const std::string& line) {
-  std::istringstream in(line);
   std::vector<std::string> tokens;
-  for (std::string t; in >> t;) tokens.push_back(t);
+  size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+    size_t j = i;
+    while (j < line.size() && !std::isspace(static_cast<unsigned char>(line[j]))) ++j;
+    if (j > i) tokens.emplace_back(line, i, j - i);
+    i = j;
+  }
   return tokens;
 }
 
@@ -128,19 +137,146 @@ bool is_ply_type(const std::string& t) {
   return false;
 }
 
+int ply_type_bytes(const std::string& t) {
+  if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+  if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+  if (t == "double" || t == "float64") return 8;
+  return 4;
+}
+
+bool is_ply_integer(const std::string& t) {
+  return is_ply_type(t) && t.find("float") == std::string::npos && t != "double";
+}
+
+struct PlyProperty {
+  std::string count_type;  // empty: a scalar
+  std::string type;
+};
+struct PlyElement {
+  std::string name;
+  uint64_t count = 0;
+  std::vector<PlyProperty> properties;
+};
+
+std::runtime_error ply_body_error(const std::string& path, const PlyElement& e, uint64_t k,
+                                  const std::string& what) {
+  return std::runtime_error(path + ": element '" + e.name + "' #" + std::to_string(k) + ": " +
+                            what);
+}
+
+// ASCII body: one element per line, a list's count no more than the words after it. OpenMesh
+// reads a list's declared count of values even past the end of the file (fuzzing: a face
+// "3000...0 0 1" spun for minutes).
+void check_ply_ascii_body(const std::string& path, std::istream& in,
+                          const std::vector<PlyElement>& elements) {
+  for (const PlyElement& e : elements) {
+    for (uint64_t k = 0; k < e.count; ++k) {
+      std::string line;
+      std::vector<std::string> t;
+      while (t.empty()) {
+        if (!std::getline(in, line)) throw ply_body_error(path, e, k, "the file ends before it");
+        t = tokens_of(line);
+      }
+      size_t at = 0;
+      for (const PlyProperty& p : e.properties) {
+        if (at >= t.size()) throw ply_body_error(path, e, k, "fewer values than its properties");
+        if (p.count_type.empty()) {
+          ++at;
+          continue;
+        }
+        char* end = nullptr;
+        errno = 0;
+        const unsigned long long n = std::strtoull(t[at].c_str(), &end, 10);
+        if (t[at][0] == '-' || errno != 0 || end != t[at].c_str() + t[at].size() ||
+            n > t.size() - at - 1) {
+          throw ply_body_error(path, e, k,
+                               "list count '" + t[at] + "' is not a count of the values after it");
+        }
+        at += 1 + n;
+      }
+    }
+  }
+}
+
+uint64_t read_unsigned(std::istream& in, int bytes, bool big_endian, bool* negative,
+                       bool is_signed) {
+  unsigned char b[8] = {};
+  in.read(reinterpret_cast<char*>(b), bytes);
+  uint64_t v = 0;
+  for (int i = 0; i < bytes; ++i) v |= uint64_t{b[big_endian ? bytes - 1 - i : i]} << (8 * i);
+  *negative = is_signed && (v >> (8 * bytes - 1)) != 0;
+  return v;
+}
+
+// Binary body: every list fits in what remains of the file. Reads forward only (a seek per
+// face would cost a system call each on meshes of millions of faces).
+void check_ply_binary_body(const std::string& path, std::istream& in, uint64_t file_bytes,
+                           bool big_endian, const std::vector<PlyElement>& elements) {
+  uint64_t at = static_cast<uint64_t>(in.tellg());
+  for (const PlyElement& e : elements) {
+    bool has_list = false;
+    uint64_t row = 0;
+    for (const PlyProperty& p : e.properties) {
+      has_list = has_list || !p.count_type.empty();
+      row += ply_type_bytes(p.type);
+    }
+    if (!has_list) {  // fixed-size rows: one multiplication
+      if (e.count > (file_bytes - at) / std::max<uint64_t>(row, 1)) {
+        throw ply_body_error(path, e, (file_bytes - at) / std::max<uint64_t>(row, 1),
+                             "the file ends before it");
+      }
+      at += e.count * row;
+      in.seekg(static_cast<std::streamoff>(at));
+      continue;
+    }
+    for (uint64_t k = 0; k < e.count; ++k) {
+      for (const PlyProperty& p : e.properties) {
+        if (p.count_type.empty()) {
+          at += ply_type_bytes(p.type);
+          in.ignore(ply_type_bytes(p.type));
+          continue;
+        }
+        const int count_bytes = ply_type_bytes(p.count_type);
+        if (at + count_bytes > file_bytes) throw ply_body_error(path, e, k, "the file ends before it");
+        bool negative = false;
+        const uint64_t n = read_unsigned(in, count_bytes, big_endian, &negative,
+                                         p.count_type[0] != 'u');
+        at += count_bytes;
+        if (negative || n > (file_bytes - at) / ply_type_bytes(p.type)) {
+          throw ply_body_error(path, e, k,
+                               negative ? std::string("a list count is negative")
+                                        : "list count " + std::to_string(n) +
+                                              " runs past the end of the file");
+        }
+        at += n * ply_type_bytes(p.type);
+        in.ignore(static_cast<std::streamsize>(n * ply_type_bytes(p.type)));
+      }
+      if (at > file_bytes) throw ply_body_error(path, e, k, "the file ends inside it");
+    }
+  }
+}
+
 MeshFileDeclared precheck_ply(const std::string& path, uint64_t file_bytes) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot open mesh file");
   MeshFileDeclared declared;
   uint64_t total = 0;
   int64_t line_number = 0;
-  bool seen_element = false;
+  std::string format;
+  std::vector<PlyElement> elements;
   for (std::string line; std::getline(in, line);) {
     ++line_number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line_number == 1 && line != "ply") throw error_at(path, 1, "a PLY file starts with 'ply'");
     if (line_number == 1) continue;
-    if (line == "end_header") return declared;
+    if (line == "end_header") {
+      if (format == "ascii") {
+        check_ply_ascii_body(path, in, elements);
+      } else if (!format.empty()) {
+        check_ply_binary_body(path, in, file_bytes, format == "binary_big_endian", elements);
+      }
+      return declared;
+    }
     // Only the header lines PLY defines: OpenMesh loops forever on some it does not expect
     // (found by fuzzing: "element vertex/3").
     const std::vector<std::string> t = tokens_of(line);
@@ -152,21 +288,25 @@ MeshFileDeclared precheck_ply(const std::string& path, uint64_t file_bytes) {
           (t[1] != "ascii" && t[1] != "binary_little_endian" && t[1] != "binary_big_endian"))
         throw error_at(path, line_number,
                        "expected 'format ascii|binary_little_endian|binary_big_endian 1.0'");
+      format = t[1];
     } else if (keyword == "element") {
       if (t.size() != 3) throw error_at(path, line_number, "expected 'element <name> <count>'");
       const uint64_t n = parse_count(path, line_number, t[2], "element '" + t[1] + "' count");
       total += n;
       check_fits(path, line_number, total, "the header (up to element '" + t[1] + "')", file_bytes);
       if (t[1] == "vertex") declared.vertices = static_cast<int64_t>(n);
-      seen_element = true;
+      elements.push_back(PlyElement{t[1], n, {}});
     } else if (keyword == "property") {
-      const bool list = t.size() == 5 && t[1] == "list" && is_ply_type(t[2]) && is_ply_type(t[3]);
+      const bool list =
+          t.size() == 5 && t[1] == "list" && is_ply_integer(t[2]) && is_ply_type(t[3]);
       const bool scalar = t.size() == 3 && is_ply_type(t[1]);
       if (!list && !scalar)
         throw error_at(path, line_number,
-                       "expected 'property <type> <name>' or 'property list <type> <type> <name>'");
+                       "expected 'property <type> <name>' or 'property list <integer type> "
+                       "<type> <name>'");
       // OpenMesh reads past its (empty) element list otherwise (fuzzing: a crash).
-      if (!seen_element) throw error_at(path, line_number, "a property before any 'element' line");
+      if (elements.empty()) throw error_at(path, line_number, "a property before any 'element' line");
+      elements.back().properties.push_back(list ? PlyProperty{t[2], t[3]} : PlyProperty{"", t[1]});
     } else {
       throw error_at(path, line_number, "'" + line.substr(0, 40) + "' is not a PLY header line");
     }

@@ -123,6 +123,39 @@ TEST(MeshFilePrecheck, AVertexTheReaderDropsIsAnError) {
   }
 }
 
+// A list's count must fit what follows it: OpenMesh reads that many values past the end.
+TEST(MeshFilePrecheck, PlyListCountsMustFitTheirLineOrTheFile) {
+  const std::string header =
+      "element vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n";
+  const std::string ascii = "ply\nformat ascii 1.0\n" + header + "0 0 0\n1 0 0\n0 1 0\n";
+  EXPECT_EQ(load_mesh(write_file("tri.ply", ascii + "3 0 1 2\n")).triangles.size(), 1u);
+  expect_load_error(write_file("long.ply", ascii + "30000000000000000000000 0 1\n"),
+                    "element 'face' #0: list count '30000000000000000000000' is not a count");
+  expect_load_error(write_file("four.ply", ascii + "4 0 1 2\n"), "element 'face' #0: list count '4'");
+  expect_load_error(write_file("novert.ply", "ply\nformat ascii 1.0\n" + header + "0 0 0\n1 0\n"),
+                    "element 'vertex' #1: fewer values than its properties");
+  auto binary = [&](unsigned char corners) {
+    std::string file = "ply\nformat binary_little_endian 1.0\n" + header;
+    const float coords[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    file.append(reinterpret_cast<const char*>(coords), sizeof coords);
+    file.push_back(static_cast<char>(corners));
+    const int ids[3] = {0, 1, 2};
+    file.append(reinterpret_cast<const char*>(ids), sizeof ids);
+    return file;
+  };
+  EXPECT_EQ(load_mesh(write_file("tri_bin.ply", binary(3))).triangles.size(), 1u);
+  expect_load_error(write_file("long_bin.ply", binary(200)),
+                    "element 'face' #0: list count 200 runs past the end of the file");
+  std::string cut = binary(3);
+  cut.resize(cut.size() - 20);  // inside the vertices
+  expect_load_error(write_file("cut_bin.ply", cut), "element 'vertex' #2: the file ends before it");
+  expect_load_error(
+      write_file("float_count.ply", "ply\nformat ascii 1.0\nelement face 1\n"
+                                    "property list float int vertex_indices\nend_header\n"),
+      "line 4: expected 'property <type> <name>' or 'property list <integer type>");
+}
+
 TEST(MeshFilePrecheck, StlIsLeftToTheReader) {
   EXPECT_EQ(precheck_mesh_file(write_file("x.stl", "solid x\nendsolid x\n"), "stl").vertices, -1);
 }
