@@ -19,7 +19,9 @@ struct MeshFileDeclared {
 // std::runtime_error naming the file (and line) for: OBJ vertex lines with fewer than three
 // numbers or a coordinate that is not finite, face lines with fewer than three vertices or an
 // index that names no vertex defined before it; PLY/OFF headers that cannot be read or
-// declare more elements than the file has bytes.
+// declare more elements than the file has bytes; PLY/OFF bodies whose lists (face corner
+// counts) run past their line or the file, OFF face indices beyond the vertex count. Each
+// body rule stops an OpenMesh hang, out-of-memory or crash found by fuzzing.
 MeshFileDeclared precheck_mesh_file(const std::string& path, const std::string& extension);
 
 }  // namespace motionopt
