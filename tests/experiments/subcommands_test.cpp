@@ -1,6 +1,9 @@
 // fk, points, constraints, sdf and convert end to end on both of PARC's cases.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "cli_runner.h"
 
 namespace motionopt {
@@ -135,6 +138,68 @@ TEST_P(SubcommandsOnCase, ConvertRoundTripsThroughJsonAndMimicKit) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Parc, SubcommandsOnCase, ::testing::Values("teaser", "sfu"));
+
+// The same tools on the project's own example: its character (with a mesh geom), its
+// heightfield inside the motion file and its overhang mesh.
+TEST(SubcommandsTest, EveryToolRunsOnTheBundledExample) {
+  const fs::path dir = test_dir();
+  ASSERT_EQ(run_cli({"example", "--out-dir", (dir / "ex").string()}).exit_code, 0);
+  const fs::path ex = dir / "ex";
+  const std::string character = (ex / "humanoid_example.xml").string();
+  const std::string motion = (ex / "walk_stairs.pkl").string();
+
+  ASSERT_EQ(run_cli({"fk", "--char", character, "--motion", motion, "--out",
+                     (dir / "fk.json").string()}).exit_code, 0);
+  const nlohmann::json fk = read_json(dir / "fk.json");
+  const size_t bodies = fk["body_names"].size();
+  EXPECT_EQ(bodies, 15u);
+  EXPECT_EQ(fk["body_pos"].size(), 195u);
+
+  ASSERT_EQ(run_cli({"points", "--char", character, "--config", (ex / "example.yaml").string(),
+                     "--out", (dir / "p.json").string()}).exit_code, 0);
+  const nlohmann::json points = read_json(dir / "p.json");
+  ASSERT_EQ(points.size(), bodies);
+  size_t most = 0;
+  for (const auto& b : points) most = std::max(most, b.size());
+  EXPECT_EQ(most, 48u);  // the head's mesh geom: mesh_num_points in example.yaml
+
+  ASSERT_EQ(run_cli({"constraints", "--char", character, "--motion", motion, "--out",
+                     (dir / "bc.json").string()}).exit_code, 0);
+  nlohmann::json constraint_points = nlohmann::json::array();
+  for (const auto& b : read_json(dir / "bc.json"))
+    for (const auto& c : b) constraint_points.push_back(c["point"]);
+  EXPECT_GE(constraint_points.size(), 2u);  // both feet step
+  std::ofstream(dir / "cq.json") << constraint_points.dump();
+  ASSERT_EQ(run_cli({"sdf", "--terrain", motion, "--points", (dir / "cq.json").string(), "--out",
+                     (dir / "cd.json").string()}).exit_code, 0);
+  for (const auto& v : read_json(dir / "cd.json")["value"]) EXPECT_LT(std::abs(v.get<double>()), 1e-6);
+
+  // Exact backends agree on both terrains at the first frame's body positions.
+  std::ofstream(dir / "q.json") << fk["body_pos"][0].dump();
+  auto sdf = [&](const std::string& terrain, const std::string& backend) {
+    const fs::path out = dir / ("d_" + backend + ".json");
+    EXPECT_EQ(run_cli({"sdf", "--terrain", terrain, "--backend", backend, "--points",
+                       (dir / "q.json").string(), "--out", out.string()}).exit_code, 0);
+    return read_json(out)["value"];
+  };
+  EXPECT_LT(max_abs_diff(sdf(motion, "heightfield"), sdf(motion, "embree")), 1e-5);
+  const std::string overhang = (ex / "overhang_terrain.obj").string();
+  EXPECT_LT(max_abs_diff(sdf(overhang, "embree"), sdf(overhang, "mesh-exact")), 1e-6);
+
+  ASSERT_EQ(run_cli({"convert", motion, (dir / "w.json").string(), "--char", character}).exit_code, 0);
+  ASSERT_EQ(run_cli({"convert", (dir / "w.json").string(), (dir / "m.pkl").string(), "--char",
+                     character, "--format", "mimickit"}).exit_code, 0);
+  ASSERT_EQ(run_cli({"fk", "--char", character, "--motion", (dir / "m.pkl").string(), "--out",
+                     (dir / "fk_m.json").string()}).exit_code, 0);
+  EXPECT_LT(max_abs_diff(read_json(dir / "fk_m.json")["body_pos"], fk["body_pos"]), 1e-5);
+
+  const CliResult eval = run_cli({"eval", "--char", character, "--motion", motion, "--config",
+                                  (ex / "example.yaml").string()});
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  const nlohmann::json terms = nlohmann::json::parse(eval.out);
+  EXPECT_GT(terms["PENETRATION_LOSS"].get<double>(), 50.0);  // the example is sunk on purpose
+  EXPECT_EQ(terms["ROOT_POS_LOSS"].get<double>(), 0.0);      // target = source
+}
 
 TEST(SubcommandsTest, ExampleIsDeterministicForItsSeed) {
   const fs::path dir = test_dir();
