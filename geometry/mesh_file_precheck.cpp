@@ -342,10 +342,16 @@ bool is_off_keyword(const std::string& key) {
 
 // The layout OpenMesh reads: the keyword alone on its line (or with BINARY), then
 // "<vertices> <faces> <edges>" on the next line that is not a comment.
-// The words of an OFF line without its '#' comment.
-std::vector<std::string> off_words(std::string line) {
-  const size_t hash = line.find('#');
-  if (hash != std::string::npos) line.erase(hash);
+// The words of an OFF line. OpenMesh's OFF reader does not skip '#' comments: it misreads
+// the numbers after one (seen: faces silently dropped; counts read as garbage and a 2 GB
+// allocation, found by fuzzing), so a comment is an error here.
+std::vector<std::string> off_words(const std::string& path, int64_t line_number,
+                                   std::string line) {
+  if (line.find('#') != std::string::npos) {
+    throw error_at(path, line_number,
+                   "a '#' comment: the OFF reader (OpenMesh) does not skip comments and would "
+                   "misread the file; remove the comment lines");
+  }
   if (!line.empty() && line.back() == '\r') line.pop_back();
   return words_of(line);
 }
@@ -357,7 +363,7 @@ void check_off_body(const std::string& path, std::istream& in, int64_t line_numb
   uint64_t vertices = 0, faces = 0;
   for (std::string line; faces < nf && std::getline(in, line);) {
     ++line_number;
-    const std::vector<std::string> words = off_words(line);
+    const std::vector<std::string> words = off_words(path, line_number, line);
     if (words.empty()) continue;
     if (vertices < nv) {
       if (words.size() < 3) throw error_at(path, line_number, "a vertex needs three coordinates");
@@ -393,7 +399,7 @@ MeshFileDeclared precheck_off(const std::string& path, uint64_t file_bytes) {
   bool seen_keyword = false;
   for (std::string line; std::getline(in, line);) {
     ++line_number;
-    const std::vector<std::string> words = off_words(line);
+    const std::vector<std::string> words = off_words(path, line_number, line);
     if (words.empty()) continue;
     if (!seen_keyword) {
       const bool binary = words.size() == 2 && words[1] == "BINARY";

@@ -86,7 +86,9 @@ TEST(MeshFilePrecheck, PlyAndOffHeadersMayNotDeclareMoreThanTheFileHolds) {
       write_file("prop.ply",
                  "ply\nformat ascii 1.0\nelement vertex 3\nproperty flot x\nend_header\n"),
       "line 4: expected 'property <type> <name>'");
-  expect_load_error(write_file("huge.off", "OFF\n# big\n999999999 1 0\n0 0 0\n"),
+  expect_load_error(write_file("comment.off", "OFF\n# c\n4 4 0\n"),
+                    "line 2: a '#' comment: the OFF reader (OpenMesh) does not skip comments");
+  expect_load_error(write_file("huge.off", "OFF\n\n999999999 1 0\n0 0 0\n"),
                     "declares 1000000000 entries");
   expect_load_error(write_file("bad.off", "OFX\n3 1 0\n"), "expected the OFF keyword");
   expect_load_error(write_file("vt.off", "OFF\v4 4 \xd0\n"), "line 1: expected the OFF keyword");
