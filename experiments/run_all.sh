@@ -8,7 +8,9 @@
 # --build-dir  CMake build folder (default: <repo>/build); configured when missing.
 # --out        result folder (default: experiments/results/<UTC date>-<short rev>[-dirty]).
 # --only       comma-separated subset of the programs.
-# ARGS after -- go to every program (e.g. --threads 1).
+# ARGS after -- go to every program. nonheightfield_terrain, parc_parity and
+# scaling take --threads N; compare_sdf_backends always measures 1 and 2 threads, so pair
+# --threads with --only.
 set -euo pipefail
 
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -25,7 +27,7 @@ while [ $# -gt 0 ]; do
     --out) out="$2"; shift 2 ;;
     --only) only="$2"; shift 2 ;;
     --) shift; extra=("$@"); break ;;
-    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
     *) echo "run_all.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
