@@ -176,6 +176,7 @@ const std::vector<Field>& fields() {
       MOTIONOPT_FIELD_MIN(double, "terrain.far_voxel_size", terrain.far_voxel_size, 1e-6),
       MOTIONOPT_FIELD_MIN(double, "terrain.far_exterior_band", terrain.far_exterior_band, 0),
       MOTIONOPT_FIELD(std::string, "terrain.cache_dir", terrain.cache_dir),
+      MOTIONOPT_FIELD(bool, "terrain.close_open_mesh", terrain.close_open_mesh),
       MOTIONOPT_FIELD(std::string, "body_points_file", body_points_file),
       MOTIONOPT_FIELD(std::string, "body_constraints_file", body_constraints_file),
       MOTIONOPT_FIELD_MIN(int, "threads", threads, 0),

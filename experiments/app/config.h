@@ -27,6 +27,9 @@ struct TerrainConfig {
   double far_voxel_size = 0.2;      // metres (vdb, far_field coarse)
   double far_exterior_band = 2.0;   // metres (vdb, far_field coarse)
   std::string cache_dir;            // where .vdb grids are cached; empty: no cache
+  // An open mesh terrain (a sheet with one rim) gets walls and a floor 1 m below its lowest
+  // vertex before a mesh backend signs it (geometry/terrain_sheet_closure.h).
+  bool close_open_mesh = false;
 };
 
 struct Config {

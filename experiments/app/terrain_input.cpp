@@ -9,8 +9,10 @@
 #include "experiments/app/text_file.h"
 #include "experiments/app/usage_error.h"
 #include "geometry/heightfield_mesh.h"
+#include "geometry/mesh_check.h"
 #include "geometry/mesh_io.h"
 #include "geometry/sdf_factory.h"
+#include "geometry/terrain_sheet_closure.h"
 #include "io/terrain_file.h"
 
 namespace motionopt {
@@ -117,11 +119,27 @@ TerrainSdf make_terrain_sdf(const Terrain& terrain, const TerrainConfig& config)
   options.vdb_far_voxel_size = config.far_voxel_size;
   options.vdb_far_exterior_band = config.far_exterior_band;
   options.cache_dir = config.cache_dir;
+  auto is_open_mesh = [&terrain] {
+    return !terrain.heightfield && !terrain.mesh.triangles.empty() &&
+           check_mesh(terrain.mesh).boundary_edges > 0;
+  };
+  const bool close_sheet = config.close_open_mesh && is_open_mesh();
   TerrainSdf out;
   try {
-    out.sdf = make_signed_distance(terrain, options);
+    if (close_sheet) {
+      Terrain closed = terrain;
+      closed.mesh = close_terrain_sheet(terrain.mesh, kOpenSheetFloorDepth);
+      out.sdf = make_signed_distance(closed, options);
+    } else {
+      out.sdf = make_signed_distance(terrain, options);
+    }
   } catch (const std::invalid_argument& e) {
-    throw UsageError(config_key_of(e.what()) + ": " + e.what());
+    if (close_sheet) throw UsageError(std::string("terrain.close_open_mesh: ") + e.what());
+    const bool hint = !config.close_open_mesh && is_open_mesh();
+    throw UsageError(config_key_of(e.what()) + ": " + e.what() +
+                     (hint ? " (an open terrain sheet with one rim can be closed: "
+                             "terrain.close_open_mesh: true, or sdf --close-open-mesh)"
+                           : ""));
   }
   out.backend = out.sdf->name();
   return out;

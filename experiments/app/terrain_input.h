@@ -14,6 +14,8 @@ namespace motionopt {
 
 // Depth of the floor under a heightfield's blocky mesh (the SDF columns are unbounded).
 inline constexpr double kHeightfieldMeshFloorDepth = 1.0;
+// Depth of the floor under an open terrain sheet closed by terrain.close_open_mesh.
+inline constexpr double kOpenSheetFloorDepth = 1.0;
 
 // A heightfield terrain with its closed blocky mesh.
 Terrain terrain_from_heightfield(const Heightfield& heightfield, const std::string& source);

@@ -55,6 +55,8 @@ void add_sdf_command(CLI::App& app) {
                       "vdb voxel size (metres; a .vdb terrain keeps its own)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  command->add_flag("--close-open-mesh", flags->terrain.close_open_mesh,
+                    "Close an open terrain sheet (one rim) with walls and a floor first");
   command->add_option("--points", flags->points_path, "JSON list of [x, y, z]")
       ->required()
       ->check(CLI::ExistingFile);

@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <vector>
+
 #include "cli_runner.h"
 #include "experiments/app/usage_error.h"
 
@@ -18,6 +21,51 @@ void write_box_obj(const fs::path& path) {
     out << "v " << (i & 1 ? 1.0 : 0.0) << " " << (i & 2 ? 0.8 : 0.0) << " " << (i & 4 ? 0.2 : -0.3)
         << "\n";
   out << "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+}
+
+// An open sheet: a 6 x 5 vertex grid over [0, 2.5] x [0, 2] at z = 0.1 x, facing up.
+void write_sheet_obj(const fs::path& path) {
+  std::ofstream out(path);
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 5; ++j) out << "v " << 0.5 * i << " " << 0.5 * j << " " << 0.05 * i << "\n";
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 4; ++j) {
+      const int a = i * 5 + j + 1, b = (i + 1) * 5 + j + 1;
+      out << "f " << a << " " << b << " " << b + 1 << " " << a + 1 << "\n";
+    }
+}
+
+// terrain.close_open_mesh: every mesh backend signs the closed sheet alike; without it the
+// error says how to close it.
+TEST(TerrainInputTest, AnOpenSheetIsClosedOnRequest) {
+  const fs::path dir = test_dir();
+  write_sheet_obj(dir / "sheet.obj");
+  const Terrain sheet = load_terrain_file((dir / "sheet.obj").string());
+  TerrainConfig config;
+  config.backend = "embree";
+  try {
+    make_terrain_sdf(sheet, config);
+    FAIL() << "an open sheet was accepted";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("terrain.close_open_mesh: true"), std::string::npos)
+        << e.what();
+  }
+  config.close_open_mesh = true;
+  const std::vector<Eigen::Vector3d> points = {{1.2, 1.1, 0.5}, {1.2, 1.1, -0.3}, {0.4, 0.3, 0.021}};
+  // Distance to the plane z = 0.1 x (walls and floor are farther from these points); the
+  // mesh holds float32 vertices, hence 1e-6 for the exact backends.
+  std::vector<double> expected;
+  for (const Eigen::Vector3d& p : points) expected.push_back((p.z() - 0.1 * p.x()) / std::sqrt(1.01));
+  for (const std::string backend : {"embree", "mesh-exact", "vdb"}) {
+    config.backend = backend;
+    const auto sdf = make_terrain_sdf(sheet, config).sdf;
+    for (size_t k = 0; k < points.size(); ++k) {
+      double value = 0.0;
+      Eigen::Vector3d gradient;
+      sdf->query(&points[k], 1, &value, &gradient);
+      EXPECT_NEAR(value, expected[k], backend == "vdb" ? 0.02 : 1e-6) << backend << " " << k;
+    }
+  }
 }
 
 // The vdb backend's grid for the box, cached under dir/cache; returns the grid file.
