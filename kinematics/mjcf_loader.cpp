@@ -1,7 +1,6 @@
 #include "kinematics/mjcf_loader.h"
 
 #include <cctype>
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -12,18 +11,15 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "kinematics/mjcf_attributes.h"
+
 namespace motionopt {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // Nesting of <body> and of <default> elements; the parser recurses, so a hostile file
 // nested far deeper would overflow the stack. Real characters nest a few tens deep.
 constexpr int kMaxNesting = 1000;
-
-using AttributeMap = std::map<std::string, std::string>;
-// Per default class: element tag (joint, geom, mesh...) -> attributes.
-using DefaultClass = std::map<std::string, AttributeMap>;
 
 struct MeshAsset {
   std::string file;
@@ -53,8 +49,7 @@ class MjcfParser {
       if (tag == "compiler") parse_compiler(node);
       if (tag == "include") fail("<include>", "file", "includes are not supported");
     }
-    classes_["main"] = DefaultClass();
-    for (const pugi::xml_node& node : mujoco.children("default")) parse_default(node, "");
+    for (const pugi::xml_node& node : mujoco.children("default")) defaults_.read(node, source_);
     for (const pugi::xml_node& asset : mujoco.children("asset"))
       for (const pugi::xml_node& mesh : asset.children("mesh")) parse_mesh_asset(mesh);
     for (const pugi::xml_node& custom : mujoco.children("custom")) parse_custom(custom);
@@ -80,158 +75,39 @@ class MjcfParser {
 
   // ---- attributes and numbers -------------------------------------------------------------
 
-  // The element's own attribute, else the one of its default class (MuJoCo's cascade).
   std::optional<std::string> attribute(const pugi::xml_node& node, const std::string& name,
                                        const std::string& cls) const {
-    if (const pugi::xml_attribute a = node.attribute(name.c_str())) return std::string(a.value());
-    const auto c = classes_.find(cls);
-    if (c == classes_.end()) return std::nullopt;
-    const auto element = c->second.find(node.name());
-    if (element == c->second.end()) return std::nullopt;
-    const auto value = element->second.find(name);
-    if (value == element->second.end()) return std::nullopt;
-    return value->second;
+    return defaults_.attribute(node, name, cls);
   }
 
-  // min_count..max_count finite numbers separated by whitespace.
   std::vector<double> numbers(const std::string& text, size_t min_count, size_t max_count,
                               const std::string& context, const std::string& name) const {
-    std::vector<double> values;
-    std::istringstream stream(text);
-    std::string token;
-    while (stream >> token) {
-      errno = 0;
-      char* end = nullptr;
-      const double value = std::strtod(token.c_str(), &end);
-      if (end == token.c_str() || *end != '\0' || errno == ERANGE || !std::isfinite(value))
-        fail(context, name, "expected numbers, got " + in_quotes(text));
-      values.push_back(value);
-    }
-    if (values.size() < min_count || values.size() > max_count) {
-      const std::string expected =
-          min_count == max_count ? std::to_string(min_count)
-                                 : std::to_string(min_count) + " to " + std::to_string(max_count);
-      fail(context, name,
-           "expected " + expected + " numbers, got " + std::to_string(values.size()) + " (" +
-               in_quotes(text) + ")");
-    }
-    return values;
+    return mjcf_numbers(text, min_count, max_count, source_ + ": " + context, name);
   }
 
   Vec3 vec3(const std::string& text, const std::string& context, const std::string& name) const {
-    const std::vector<double> v = numbers(text, 3, 3, context, name);
-    return Vec3(v[0], v[1], v[2]);
+    return mjcf_vec3(text, source_ + ": " + context, name);
   }
 
-  double to_radians(double angle) const { return degrees_ ? angle * kPi / 180.0 : angle; }
-
-  // ---- orientation (body and geom) --------------------------------------------------------
+  double to_radians(double angle) const { return angles_.to_radians(angle); }
 
   Quat orientation(const pugi::xml_node& node, const std::string& cls,
                    const std::string& context) const {
-    static const char* kKinds[] = {"quat", "axisangle", "euler", "xyaxes", "zaxis"};
-    std::string kind, text;
-    for (const char* k : kKinds) {
-      if (const std::optional<std::string> value = attribute(node, k, cls)) {
-        if (!kind.empty())
-          fail(context, k, "more than one orientation given (" + kind + " and " + k + ")");
-        kind = k;
-        text = *value;
-      }
-    }
-    if (kind.empty()) return Quat::Identity();
-    if (kind == "quat") {
-      const std::vector<double> v = numbers(text, 4, 4, context, kind);
-      Quat q(v[0], v[1], v[2], v[3]);  // MJCF writes w x y z
-      if (q.norm() < 1e-12) fail(context, kind, "expected a non-zero quaternion");
-      return q.normalized();
-    }
-    if (kind == "axisangle") {
-      const std::vector<double> v = numbers(text, 4, 4, context, kind);
-      const Vec3 axis(v[0], v[1], v[2]);
-      if (axis.norm() < 1e-12) fail(context, kind, "expected a non-zero axis");
-      return quat_from_axis_angle(axis.normalized(), to_radians(v[3]));
-    }
-    if (kind == "euler") {
-      const Vec3 angles = vec3(text, context, kind);
-      Quat q = Quat::Identity();
-      for (int i = 0; i < 3; ++i) {
-        const char axis_char = eulerseq_[i];
-        const int axis_index = std::tolower(axis_char) - 'x';
-        const Quat r = quat_from_axis_angle(Vec3::Unit(axis_index), to_radians(angles[i]));
-        // Lower case: axes move with the frame (post-multiply); upper case: fixed axes.
-        q = std::islower(axis_char) ? Quat(q * r) : Quat(r * q);
-      }
-      return q.normalized();
-    }
-    if (kind == "zaxis") {
-      const Vec3 z = vec3(text, context, kind);
-      if (z.norm() < 1e-12) fail(context, kind, "expected a non-zero vector");
-      return Quat::FromTwoVectors(Vec3::UnitZ(), z).normalized();
-    }
-    // xyaxes
-    const std::vector<double> v = numbers(text, 6, 6, context, kind);
-    Vec3 x(v[0], v[1], v[2]), y(v[3], v[4], v[5]);
-    if (x.norm() < 1e-12) fail(context, kind, "expected a non-zero x axis");
-    x.normalize();
-    y -= x * x.dot(y);
-    if (y.norm() < 1e-12) fail(context, kind, "expected a y axis not parallel to x");
-    y.normalize();
-    Mat3 m;
-    m.col(0) = x;
-    m.col(1) = y;
-    m.col(2) = x.cross(y);
-    return Quat(m).normalized();
+    return mjcf_orientation(
+        [&](const char* name) { return attribute(node, name, cls); }, angles_,
+        source_ + ": " + context);
   }
 
   // ---- top-level sections -----------------------------------------------------------------
 
   void parse_compiler(const pugi::xml_node& node) {
-    if (const pugi::xml_attribute a = node.attribute("angle")) {
-      const std::string value = a.value();
-      if (value == "degree") {
-        degrees_ = true;
-      } else if (value == "radian") {
-        degrees_ = false;
-      } else {
-        fail("<compiler>", "angle", "expected 'degree' or 'radian', got " + in_quotes(value));
-      }
-    }
-    if (const pugi::xml_attribute a = node.attribute("eulerseq")) {
-      const std::string value = a.value();
-      bool ok = value.size() == 3;
-      for (char c : value) ok = ok && std::string("xyzXYZ").find(c) != std::string::npos;
-      if (!ok)
-        fail("<compiler>", "eulerseq", "expected 3 letters of xyzXYZ, got " + in_quotes(value));
-      eulerseq_ = value;
-    }
+    angles_.read_compiler(node, source_ + ": <compiler>");
     if (const pugi::xml_attribute a = node.attribute("meshdir")) meshdir_ = a.value();
     if (const pugi::xml_attribute a = node.attribute("coordinate")) {
       if (std::string(a.value()) != "local")
         fail("<compiler>", "coordinate",
              "only 'local' coordinates are supported, got " + in_quotes(a.value()));
     }
-  }
-
-  void parse_default(const pugi::xml_node& node, const std::string& parent, int depth = 0) {
-    if (depth > kMaxNesting)
-      fail("<default>", "class",
-           "defaults nested deeper than " + std::to_string(kMaxNesting) + " levels");
-    std::string name = node.attribute("class").as_string();
-    if (name.empty()) {
-      if (!parent.empty()) fail("<default> inside class " + in_quotes(parent), "class", "missing");
-      name = "main";
-    }
-    DefaultClass cls = parent.empty() ? classes_["main"] : classes_.at(parent);
-    for (const pugi::xml_node& element : node.children()) {
-      if (element.type() != pugi::node_element || std::string(element.name()) == "default")
-        continue;
-      AttributeMap& attrs = cls[element.name()];
-      for (const pugi::xml_attribute& a : element.attributes()) attrs[a.name()] = a.value();
-    }
-    classes_[name] = cls;
-    for (const pugi::xml_node& child : node.children("default"))
-      parse_default(child, name, depth + 1);
   }
 
   void parse_mesh_asset(const pugi::xml_node& node) {
@@ -266,7 +142,7 @@ class MjcfParser {
   }
 
   void require_class(const std::string& cls, const std::string& context) const {
-    if (!classes_.count(cls)) fail(context, "class", "unknown default class " + in_quotes(cls));
+    if (!defaults_.has(cls)) fail(context, "class", "unknown default class " + in_quotes(cls));
   }
 
   // ---- bodies -----------------------------------------------------------------------------
@@ -531,10 +407,9 @@ class MjcfParser {
 
   std::string source_;
   std::string base_dir_;
-  bool degrees_ = true;  // MuJoCo's default
-  std::string eulerseq_ = "xyz";
+  MjcfAngles angles_;
   std::string meshdir_;
-  std::map<std::string, DefaultClass> classes_;
+  MjcfDefaults defaults_;
   std::map<std::string, MeshAsset> meshes_;
   ModelSpec spec_;
 };
