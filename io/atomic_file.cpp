@@ -14,11 +14,23 @@ namespace motionopt {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+fs::path folder_of(const fs::path& target) {
+  const fs::path folder = target.parent_path();
+  return folder.empty() ? fs::path(".") : folder;
+}
+
+std::string temp_prefix(const fs::path& target) {
+  return "." + target.filename().string() + ".tmp-";
+}
+
+}  // namespace
+
 AtomicFileWriter::AtomicFileWriter(const std::string& path) : path_(path) {
   const fs::path target(path);
-  fs::path folder = target.parent_path();
-  if (folder.empty()) folder = ".";
-  std::string pattern = (folder / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
+  const fs::path folder = folder_of(target);
+  std::string pattern = (folder / (temp_prefix(target) + "XXXXXX")).string();
   // mkstemp picks a fresh name atomically, so concurrent writers never share a temp file.
   int fd = ::mkstemp(pattern.data());
   if (fd < 0) {
@@ -67,6 +79,22 @@ void write_file_atomically(const std::string& path, const std::string& contents)
   AtomicFileWriter writer(path);
   writer.stream().write(contents.data(), static_cast<std::streamsize>(contents.size()));
   writer.commit();
+}
+
+int remove_stale_temporaries(const std::string& path) {
+  const fs::path target(path);
+  const std::string prefix = temp_prefix(target);
+  std::error_code ec;
+  int removed = 0;
+  for (fs::directory_iterator it(folder_of(target), ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    // mkstemp's suffix is exactly six characters.
+    if (name.size() == prefix.size() + 6 && name.compare(0, prefix.size(), prefix) == 0) {
+      std::error_code remove_error;
+      if (fs::remove(it->path(), remove_error)) ++removed;
+    }
+  }
+  return removed;
 }
 
 bool same_file(const std::string& a, const std::string& b) {

@@ -32,6 +32,11 @@ class AtomicFileWriter {
 
 void write_file_atomically(const std::string& path, const std::string& contents);
 
+// Removes the temporary files a writer of `path` left when it was killed before commit()
+// (".<name>.tmp-XXXXXX" beside it); returns how many. Only for a caller that knows no other
+// writer of `path` is running (e.g. it holds a lock all writers take).
+int remove_stale_temporaries(const std::string& path);
+
 // True when both name the same file (existing files by identity, others by normalised path).
 bool same_file(const std::string& a, const std::string& b);
 

@@ -6,9 +6,11 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "io/atomic_file.h"
+#include "io/file_lock.h"
 
 namespace motionopt {
 namespace fs = std::filesystem;
@@ -38,6 +40,7 @@ const char* clip_status_name(ClipStatus status) {
     case ClipStatus::kOptimized: return "optimized";
     case ClipStatus::kSkipped: return "skipped";
     case ClipStatus::kFailed: return "failed";
+    case ClipStatus::kBusy: return "busy (running in another process)";
     case ClipStatus::kPending: return "pending";
   }
   return "?";
@@ -47,6 +50,7 @@ BatchPlan plan_batch(const std::vector<ManifestEntry>& manifest, const std::stri
                      const ShardSpec& shard, const std::string& extension) {
   BatchPlan plan;
   plan.out_dir = out_dir;
+  plan.lock_dir = (fs::path(out_dir) / ".motionopt-locks").string();
   plan.spec = shard;
   plan.shard = shard_range(shard.index, shard.count, static_cast<int>(manifest.size()));
   // Names come from the whole manifest so that every shard agrees on them.
@@ -63,9 +67,15 @@ BatchPlan plan_batch(const std::vector<ManifestEntry>& manifest, const std::stri
     task.summary_path = base.string() + ".summary.json";
     task.failed_path = base.string() + ".failed.json";
     task.log_path = base.string() + ".log";
+    task.lock_path = (fs::path(plan.lock_dir) / (task.name + ".lock")).string();
     plan.all.push_back(task);
   }
   return plan;
+}
+
+bool clip_done(const ClipTask& task) {
+  std::error_code ec;
+  return fs::exists(task.output_path, ec) && read_json_or_null(task.summary_path).is_object();
 }
 
 BatchResult run_batch(const BatchPlan& plan, const ClipRunner& runner,
@@ -76,7 +86,7 @@ BatchResult run_batch(const BatchPlan& plan, const ClipRunner& runner,
   const int count = plan.shard.end - plan.shard.begin;
   BatchResult result;
   result.outcomes.resize(count);
-  fs::create_directories(plan.out_dir);
+  fs::create_directories(plan.lock_dir);
 
   std::mutex mutex;
   BatchProgress progress;
@@ -94,9 +104,10 @@ BatchResult run_batch(const BatchPlan& plan, const ClipRunner& runner,
       case ClipStatus::kOptimized: ++progress.done; break;
       case ClipStatus::kSkipped: ++progress.skipped; break;
       case ClipStatus::kFailed: ++progress.failed; break;
+      case ClipStatus::kBusy: ++progress.busy; break;
       case ClipStatus::kPending: break;
     }
-    if (outcome.status != ClipStatus::kSkipped) {
+    if (outcome.status == ClipStatus::kOptimized || outcome.status == ClipStatus::kFailed) {
       run_seconds += outcome.seconds;
       ++ran;
     }
@@ -105,35 +116,48 @@ BatchResult run_batch(const BatchPlan& plan, const ClipRunner& runner,
     if (options.on_clip) options.on_clip(plan.all[first + k], outcome, progress);
   };
 
+  // The clip's whole life under its lock; returns kSkipped/kBusy without running it.
+  auto run_clip = [&](const ClipTask& task) -> ClipOutcome {
+    ClipOutcome outcome;
+    if (!options.force && clip_done(task)) return {ClipStatus::kSkipped, "", 0.0};
+    std::optional<FileLock> lock = FileLock::try_lock(task.lock_path);
+    if (!lock) return {ClipStatus::kBusy, "", 0.0};
+    // Another process may have finished it between the check and the lock.
+    if (!options.force && clip_done(task)) return {ClipStatus::kSkipped, "", 0.0};
+    for (const std::string* path : {&task.output_path, &task.summary_path, &task.failed_path})
+      remove_stale_temporaries(*path);
+    const auto clip_start = Clock::now();
+    try {
+      outcome = runner(task);
+    } catch (const std::exception& e) {
+      outcome.status = ClipStatus::kFailed;
+      outcome.error = e.what();
+    }
+    outcome.seconds = std::chrono::duration<double>(Clock::now() - clip_start).count();
+    std::error_code ec;
+    if (outcome.status == ClipStatus::kOptimized && !clip_done(task)) {
+      outcome.status = ClipStatus::kFailed;
+      outcome.error = "finished without writing " +
+                      (fs::exists(task.output_path, ec) ? task.summary_path : task.output_path);
+    }
+    if (outcome.status == ClipStatus::kFailed) {
+      nlohmann::json failed = {{"input", task.entry.file},
+                               {"error", outcome.error},
+                               {"seconds", outcome.seconds}};
+      write_file_atomically(task.failed_path, failed.dump(2) + "\n");
+    } else {
+      fs::remove(task.failed_path, ec);
+    }
+    return outcome;
+  };
+
   auto worker = [&]() {
     for (int k = next++; k < count; k = next++) {
-      const ClipTask& task = plan.all[first + k];
       ClipOutcome outcome;
-      std::error_code ec;
-      if (!options.force && fs::exists(task.output_path, ec)) {
-        outcome.status = ClipStatus::kSkipped;
-        report(k, outcome);
-        continue;
-      }
-      const auto clip_start = Clock::now();
       try {
-        outcome = runner(task);
-      } catch (const std::exception& e) {
-        outcome.status = ClipStatus::kFailed;
-        outcome.error = e.what();
-      }
-      outcome.seconds = std::chrono::duration<double>(Clock::now() - clip_start).count();
-      if (outcome.status == ClipStatus::kOptimized && !fs::exists(task.output_path, ec)) {
-        outcome.status = ClipStatus::kFailed;
-        outcome.error = "finished without writing " + task.output_path;
-      }
-      if (outcome.status == ClipStatus::kFailed) {
-        nlohmann::json failed = {{"input", task.entry.file},
-                                 {"error", outcome.error},
-                                 {"seconds", outcome.seconds}};
-        write_file_atomically(task.failed_path, failed.dump(2) + "\n");
-      } else {
-        fs::remove(task.failed_path, ec);
+        outcome = run_clip(plan.all[first + k]);
+      } catch (const std::exception& e) {  // the lock or failed.json could not be written
+        outcome = {ClipStatus::kFailed, e.what(), 0.0};
       }
       report(k, outcome);
     }
@@ -147,6 +171,7 @@ BatchResult run_batch(const BatchPlan& plan, const ClipRunner& runner,
   result.optimized = progress.done;
   result.skipped = progress.skipped;
   result.failed = progress.failed;
+  result.busy = progress.busy;
   result.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return result;
 }
@@ -159,16 +184,14 @@ nlohmann::json collect_batch_summary(const BatchPlan& plan) {
                            {"input", task.entry.file},
                            {"weight", task.entry.weight},
                            {"output", task.output_path}};
-    std::error_code ec;
     const nlohmann::json summary = read_json_or_null(task.summary_path);
     const nlohmann::json failure = read_json_or_null(task.failed_path);
-    if (fs::exists(task.output_path, ec)) {
+    if (clip_done(task)) {
       clip["status"] = "done";
       ++done;
-      if (!summary.is_null()) {
-        for (const char* key : {"before", "after", "iterations", "seconds", "seconds_per_iter"})
-          if (summary.contains(key)) clip[key] = summary[key];
-      }
+      for (const char* key :
+           {"before", "after", "iterations", "seconds", "seconds_per_iter", "timings"})
+        if (summary.contains(key)) clip[key] = summary[key];
     } else if (!failure.is_null()) {
       clip["status"] = "failed";
       clip["error"] = failure.value("error", std::string());
@@ -189,6 +212,10 @@ nlohmann::json collect_batch_summary(const BatchPlan& plan) {
 }
 
 void write_batch_summary(const BatchPlan& plan, const std::string& path) {
+  fs::create_directories(plan.lock_dir);
+  // Collecting under the lock too: a shard that ends second sees the first one's clips.
+  const FileLock lock((fs::path(plan.lock_dir) / "batch_summary.lock").string());
+  remove_stale_temporaries(path);
   write_file_atomically(path, collect_batch_summary(plan).dump(2) + "\n");
 }
 

@@ -19,6 +19,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
+double seconds_since(std::chrono::steady_clock::time_point& mark) {
+  const auto now = std::chrono::steady_clock::now();
+  const double seconds = std::chrono::duration<double>(now - mark).count();
+  mark = now;
+  return seconds;
+}
+
 std::vector<LossType> reported_terms(bool simplified) {
   if (simplified)
     return {LossType::kRootPos, LossType::kRootRot, LossType::kJointRot, LossType::kJerkSimple};
@@ -79,9 +86,12 @@ OptimizeReport run_optimize(const OptimizeRequest& request) {
   report.threads = static_cast<int>(
       tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
 
+  auto mark = std::chrono::steady_clock::now();
   const Model model = load_character_model(report.char_path);
-  MotionFile input = load_motion(report.motion_path, model);
   const BodyPoints body_points = character_body_points(model, config);
+  report.character_seconds = seconds_since(mark);
+  MotionFile input = load_motion(report.motion_path, model);
+  report.motion_seconds = seconds_since(mark);
 
   // Terrain: --terrain, then terrain.file, then the motion file's own heightfield.
   const std::string terrain_path = terrain_path_of(request.terrain_path, config);
@@ -95,12 +105,14 @@ OptimizeReport run_optimize(const OptimizeRequest& request) {
   } else {
     report.backend = "none";
   }
+  report.terrain_seconds = seconds_since(mark);
 
   ConstraintSource constraint_source = ConstraintSource::kNone;
   BodyConstraints constraints;
   if (!request.simplified)
     constraints = choose_body_constraints(config, request.constraints_path, input, model,
                                           terrain, &constraint_source);
+  report.constraints_seconds = seconds_since(mark);
   report.constraints_source = constraint_source_name(constraint_source);
   MotionFrames source = input.motion;
   apply_frame_stride(config.frame_stride, source, constraints);
@@ -120,13 +132,13 @@ OptimizeReport run_optimize(const OptimizeRequest& request) {
   report.terms = reported_terms(request.simplified);
 
   OptimizationReport result;
-  const auto start = std::chrono::steady_clock::now();
+  mark = std::chrono::steady_clock::now();
   const MotionFrames optimized =
       request.simplified
           ? simplified_motion_optimization(source, model, options, &result)
           : motion_contact_optimization(source, body_points, *sdf.sdf, model, options,
                                         constraints, &result);
-  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report.seconds = seconds_since(mark);
   report.iterations = result.adam.iterations;
   report.seconds_per_iter = report.iterations > 0 ? report.seconds / report.iterations : 0.0;
   report.before = result.initial_losses;
@@ -150,6 +162,7 @@ OptimizeReport run_optimize(const OptimizeRequest& request) {
   write_options.inputs = {report.motion_path, report.char_path};
   if (!terrain_path.empty()) write_options.inputs.push_back(terrain_path);
   write_motion_file(report.out_path, output, model, format, write_options);
+  report.finish_seconds = seconds_since(mark);
 
   if (!request.summary_path.empty())
     write_file_atomically(request.summary_path, to_json(report).dump(2) + "\n");
@@ -157,22 +170,29 @@ OptimizeReport run_optimize(const OptimizeRequest& request) {
 }
 
 nlohmann::json to_json(const OptimizeReport& r) {
-  nlohmann::json j = {{"motion", r.motion_path},
-                      {"character", r.char_path},
-                      {"output", r.out_path},
-                      {"terrain", r.terrain_source},
-                      {"before", losses_to_json(r.before, r.terms)},
-                      {"after", losses_to_json(r.after, r.terms)},
-                      {"iterations", r.iterations},
-                      {"seconds", r.seconds},
-                      {"seconds_per_iter", r.seconds_per_iter},
-                      {"backend", r.backend},
-                      {"threads", r.threads},
-                      {"frames", r.frames},
-                      {"points_per_frame", r.points_per_frame},
-                      {"frame_stride", r.frame_stride},
-                      {"body_constraints", {{"source", r.constraints_source},
-                                            {"count", r.num_constraints}}}};
+  nlohmann::json j = {
+      {"motion", r.motion_path},
+      {"character", r.char_path},
+      {"output", r.out_path},
+      {"terrain", r.terrain_source},
+      {"before", losses_to_json(r.before, r.terms)},
+      {"after", losses_to_json(r.after, r.terms)},
+      {"iterations", r.iterations},
+      {"seconds", r.seconds},
+      {"seconds_per_iter", r.seconds_per_iter},
+      {"timings",
+       {{"character", r.character_seconds},
+        {"motion", r.motion_seconds},
+        {"terrain_and_sdf", r.terrain_seconds},
+        {"body_constraints", r.constraints_seconds},
+        {"optimize", r.seconds},
+        {"metrics_and_write", r.finish_seconds}}},
+      {"backend", r.backend},
+      {"threads", r.threads},
+      {"frames", r.frames},
+      {"points_per_frame", r.points_per_frame},
+      {"frame_stride", r.frame_stride},
+      {"body_constraints", {{"source", r.constraints_source}, {"count", r.num_constraints}}}};
   if (r.backend != "none") {
     j["metrics_before"] = to_json(r.metrics_before);
     j["metrics_after"] = to_json(r.metrics_after);

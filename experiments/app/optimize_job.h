@@ -34,7 +34,13 @@ struct OptimizeReport {
   std::vector<LossType> terms;  // the terms the problem computes, in LossType order
   ContactMetrics metrics_before, metrics_after;  // not for simplified runs
   int iterations = 0;
-  double seconds = 0.0, seconds_per_iter = 0.0;
+  double seconds = 0.0, seconds_per_iter = 0.0;  // the optimizer's loop
+  // Wall time of the other phases, to weigh loading against optimizing (summary "timings").
+  double character_seconds = 0.0;  // MJCF and body points
+  double motion_seconds = 0.0;
+  double terrain_seconds = 0.0;  // terrain file and its SDF (grid build or cache load)
+  double constraints_seconds = 0.0;
+  double finish_seconds = 0.0;   // contact metrics and writing the motion
   std::string backend;           // SDF backend ("none" for simplified)
   int threads = 0;
   int frames = 0, points_per_frame = 0, frame_stride = 1;

@@ -1,13 +1,15 @@
 // motionopt batch --manifest M.yaml --config CFG --out-dir DIR [--jobs K] [--shard I/N]
-//                 [--force] [--set k=v]
+//                 [--force] [--no-grid-cache] [--set k=v]
 // Each clip runs as its own `motionopt optimize` process, so a clip that crashes is recorded
-// as failed and the others go on. Exit code 0 when every clip of the shard is done, else 1.
+// as failed and the others go on. Exit code 0 when no clip of the shard failed, else 1.
 #include <fcntl.h>
-#include <spawn.h>
+#include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -40,23 +42,33 @@ std::string last_line_of(const std::string& path) {
 }
 
 // Runs argv with stdout and stderr into log_path; returns the exit status (128 + signal).
+// The child is killed when the thread that started it dies (kill -9 of the batch, scancel),
+// so no orphaned optimize run goes on writing into the output folder behind a rerun.
 int run_process(const std::vector<std::string>& args, const std::string& log_path) {
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  posix_spawn_file_actions_addclose(&actions, STDIN_FILENO);
+  // Everything the child needs is prepared here: between fork and exec only system calls.
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) throw std::runtime_error("batch: cannot start " + args[0]);
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("batch: cannot start " + args[0] + ": fork failed");
+  if (pid == 0) {
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(127);  // the batch died before prctl
+    const int log = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    const int null = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
+    if (log < 0 || null < 0) ::_exit(126);
+    ::dup2(null, STDIN_FILENO);
+    ::dup2(log, STDOUT_FILENO);
+    ::dup2(log, STDERR_FILENO);
+    ::execve(argv[0], argv.data(), environ);
+    ::_exit(127);
+  }
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
+  if (WIFEXITED(status) && WEXITSTATUS(status) >= 126 && last_line_of(log_path).empty())
+    throw std::runtime_error("batch: cannot start " + args[0] + " (log " + log_path + ")");
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
   return 1;
@@ -78,6 +90,7 @@ void add_batch_command(CLI::App& app) {
     std::string manifest, out_dir, shard, extension = ".pkl";
     int jobs = 1;
     bool force = false;
+    bool no_grid_cache = false;
   };
   auto flags = std::make_shared<Flags>();
   CLI::App* command = app.add_subcommand(
@@ -98,6 +111,10 @@ void add_batch_command(CLI::App& app) {
       ->check(CLI::IsMember({".pkl", ".json"}))
       ->capture_default_str();
   command->add_flag("--force", flags->force, "Rerun clips whose output exists");
+  command->add_flag("--no-grid-cache", flags->no_grid_cache,
+                    "Without terrain.cache_dir, the vdb backend's grids are cached in "
+                    "OUT_DIR/.motionopt-grids for the batch's clips; this builds them in every "
+                    "clip instead");
   command->callback([flags]() {
     // Load once here so a bad config fails the batch up front, not every clip.
     const Config config = load_config_with_overrides(flags->config);
@@ -118,12 +135,21 @@ void add_batch_command(CLI::App& app) {
         config.threads > 0 ? config.threads
                            : std::max(1, static_cast<int>(cores) / std::max(1, flags->jobs));
 
+    // Clips of one batch usually share a terrain: its vdb grid (the only backend with a cache)
+    // is built by the first clip and read from the cache by the others (2.4 -> 0.6 s of
+    // loading per clip on the example's mesh; experiments/scripts/batch_throughput.sh).
+    std::vector<std::string> extra_overrides = {"threads=" + std::to_string(threads_per_clip)};
+    if (config.terrain.cache_dir.empty() && !flags->no_grid_cache)
+      extra_overrides.push_back(
+          "terrain.cache_dir=" +
+          (std::filesystem::absolute(flags->out_dir) / ".motionopt-grids").string());
+
     const ClipRunner runner = [&](const ClipTask& task) {
       std::vector<std::string> args = {exe, "optimize", "--quiet", "--config",
                                        flags->config.config_path, "--motion", task.entry.file,
                                        "--out", task.output_path, "--summary", task.summary_path};
       for (const std::string& s : flags->config.overrides) args.insert(args.end(), {"--set", s});
-      args.insert(args.end(), {"--set", "threads=" + std::to_string(threads_per_clip)});
+      for (const std::string& s : extra_overrides) args.insert(args.end(), {"--set", s});
       const int status = run_process(args, task.log_path);
       ClipOutcome outcome;
       outcome.status = status == 0 ? ClipStatus::kOptimized : ClipStatus::kFailed;
@@ -162,9 +188,9 @@ void add_batch_command(CLI::App& app) {
     const std::string summary_path = flags->out_dir + "/batch_summary.json";
     write_batch_summary(plan, summary_path);
     std::cerr << "motionopt batch: " << result.optimized << " optimized, " << result.skipped
-              << " skipped (done before), " << result.failed << " failed in " << std::fixed
-              << std::setprecision(1) << result.seconds << " s; summary: " << summary_path
-              << "\n";
+              << " skipped (done before), " << result.failed << " failed, " << result.busy
+              << " busy (running in another process) in " << std::fixed << std::setprecision(1)
+              << result.seconds << " s; summary: " << summary_path << "\n";
     if (result.failed > 0) throw ExitStatus(kFailureExitCode);
   });
 }

@@ -1,6 +1,7 @@
 #include "io/atomic_file.h"
 
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
@@ -41,6 +42,31 @@ TEST(AtomicFile, UncommittedWriterLeavesTargetUntouched) {
   }
   EXPECT_EQ(test::read_text(path), "old");
   EXPECT_EQ(files_in(dir.path()), 1u);
+}
+
+TEST(AtomicFile, StaleTemporariesOfAKilledWriterAreRemovedOthersKept) {
+  test::ScratchDir dir;
+  const std::string path = dir.file("out.pkl");
+  write_file_atomically(path, "done");
+  // What a writer killed before commit() leaves: its mkstemp file, never renamed.
+  std::string stale;
+  {
+    AtomicFileWriter writer(path);
+    writer.stream() << "half";
+    stale = writer.temp_path();
+    fs::copy_file(stale, stale + "-copy");
+  }
+  fs::rename(stale + "-copy", stale);
+  write_file_atomically(dir.file("other.pkl"), "x");
+  std::ofstream(dir.file(".out.pkl.tmp-notsixchars")) << "not mkstemp's";
+  std::ofstream(dir.file(".out.pkl.summary.tmp-ABCDEF")) << "another target's";
+  EXPECT_EQ(files_in(dir.path()), 5u);
+  EXPECT_EQ(remove_stale_temporaries(path), 1);
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_EQ(test::read_text(path), "done");
+  EXPECT_EQ(files_in(dir.path()), 4u);
+  EXPECT_EQ(remove_stale_temporaries(path), 0);
+  EXPECT_EQ(remove_stale_temporaries(dir.file("missing/out.pkl")), 0);
 }
 
 TEST(AtomicFile, MissingFolderIsAnErrorNamingThePath) {
