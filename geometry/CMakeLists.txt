@@ -12,6 +12,11 @@ foreach(backend vdb embree cgal)
   endif()
 endforeach()
 
+# Body points from a skinned glTF character (tinygltf).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/skin/CMakeLists.txt)
+  add_subdirectory(skin)
+endif()
+
 # The factory that picks a backend by name links every backend.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sdf_factory.cpp)
   motionopt_library(motionopt_sdf SOURCES sdf_factory.cpp

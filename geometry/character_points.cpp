@@ -6,7 +6,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "geometry/mesh_io.h"
 
 namespace motionopt {
 
@@ -28,14 +27,48 @@ Eigen::Matrix3d capsule_sampling_frame(const Eigen::Vector3d& unit_axis, double 
   return Eigen::AngleAxisd(angle, axis).toRotationMatrix();
 }
 
+bool geom_selected(const Geom& geom, const PointSamplingOptions& o) {
+  bool kind = false;
+  if (o.geoms == "collision") {
+    kind = geom.collides();
+  } else if (o.geoms == "visual") {
+    kind = !geom.collides();
+  } else if (o.geoms == "all") {
+    kind = true;
+  } else {
+    throw std::invalid_argument("char_point_samples.geoms: unknown value '" + o.geoms +
+                                "' (expected collision, visual or all)");
+  }
+  return kind && (o.geom_groups.empty() || std::find(o.geom_groups.begin(), o.geom_groups.end(),
+                                                     geom.group) != o.geom_groups.end());
+}
+
+std::string BodyPointSamplingReport::summary() const {
+  if (mesh_faces.clean()) return "";
+  std::string line = "character meshes: " + describe_soup_problems(mesh_faces) + " (";
+  for (size_t i = 0; i < mesh_problems.size() && i < 3; ++i)
+    line += (i ? "; " : "") + mesh_problems[i];
+  if (mesh_problems.size() > 3) line += "; " + std::to_string(mesh_problems.size() - 3) + " more";
+  return line + ")";
+}
+
 std::vector<std::vector<Eigen::Vector3d>> sample_body_points(const Model& model,
-                                                             const PointSamplingOptions& o) {
+                                                             const PointSamplingOptions& o,
+                                                             BodyPointSamplingReport* report) {
+  BodyPointSamplingReport local_report;
+  BodyPointSamplingReport& r = report ? *report : local_report;
+  r = BodyPointSamplingReport();
   std::vector<std::vector<Eigen::Vector3d>> all(model.num_bodies());
   for (int b = 0; b < model.num_bodies(); ++b) {
     const Body& body = model.body(b);
     std::vector<Eigen::Vector3d>& out = all[b];
     for (size_t g = 0; g < body.geoms.size(); ++g) {
       const Geom& geom = body.geoms[g];
+      if (!geom_selected(geom, o)) {
+        ++r.geoms_skipped;
+        continue;
+      }
+      ++r.geoms_sampled;
       const std::string where = (model.source_file().empty() ? model.name() : model.source_file()) +
                                 ": body " + body.name + ", geom " +
                                 (geom.name.empty() ? "#" + std::to_string(g) : geom.name);
@@ -59,7 +92,14 @@ std::vector<std::vector<Eigen::Vector3d>> sample_body_points(const Model& model,
             local = sample_cylinder(geom.size[0], geom.size[1], o);
             break;
           case GeomType::kMesh: {
-            TriangleMesh mesh = load_mesh(geom.mesh_file);
+            MeshSoup soup = read_mesh_soup(geom.mesh_file);
+            ++r.mesh_geoms;
+            r.mesh_faces.faces_in_file += soup.stats.faces_in_file;
+            r.mesh_faces.degenerate += soup.stats.degenerate;
+            r.mesh_faces.duplicate += soup.stats.duplicate;
+            if (!soup.stats.clean())
+              r.mesh_problems.push_back(geom.mesh_file + ": " + describe_soup_problems(soup.stats));
+            TriangleMesh& mesh = soup.mesh;
             for (auto& v : mesh.vertices) v = v.cwiseProduct(geom.mesh_scale);
             const std::uint64_t seed =
                 o.seed ^ (0x9E3779B97F4A7C15ull * (static_cast<std::uint64_t>(b) * 1024 + g + 1));

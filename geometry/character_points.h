@@ -5,6 +5,9 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include <string>
+
+#include "geometry/mesh_soup.h"
 #include "geometry/primitive_sampling.h"
 #include "kinematics/model.h"
 
@@ -19,9 +22,25 @@ namespace motionopt {
 // mesh geom's file is loaded (mesh_io.h), scaled by mesh_scale and sampled with
 // o.mesh_num_points points (or o.mesh_points_per_m2 per square metre) from a seed derived
 // from o.seed and the geom's position.
-// Throws std::runtime_error / std::invalid_argument naming the body and geom on bad geoms.
-std::vector<std::vector<Eigen::Vector3d>> sample_body_points(const Model& model,
-                                                             const PointSamplingOptions& o);
+// Mesh files are read as triangle soups (mesh_soup.h): every face is kept and nothing is
+// printed; degenerate and duplicate faces get no samples and are counted in `report`.
+// Only the geoms o.geoms and o.geom_groups select are sampled; a body with geoms of which
+// none is selected gets no points (a body without any geom keeps PARC's origin point).
+// Throws std::runtime_error / std::invalid_argument naming the body and geom on bad geoms
+// (and the file for an unusable mesh), std::invalid_argument for an unknown o.geoms.
+struct BodyPointSamplingReport {
+  int geoms_sampled = 0, geoms_skipped = 0;  // skipped: not selected by o.geoms / o.geom_groups
+  int mesh_geoms = 0;
+  MeshSoupStats mesh_faces;                  // summed over the sampled mesh geoms
+  std::vector<std::string> mesh_problems;    // "file: 2 degenerate of 80 faces left out"
+  // One line for the user when a mesh had degenerate or duplicate faces, else empty.
+  std::string summary() const;
+};
+std::vector<std::vector<Eigen::Vector3d>> sample_body_points(
+    const Model& model, const PointSamplingOptions& o, BodyPointSamplingReport* report = nullptr);
+
+// Whether sample_body_points samples `geom` under `o` (throws on an unknown o.geoms).
+bool geom_selected(const Geom& geom, const PointSamplingOptions& o);
 
 // The rotation PARC or we use for a capsule whose axis (from -> to) is `axis`, of total
 // cylinder length `length`: local ring points p map to R * p.

@@ -6,16 +6,25 @@
 
 #include "geometry/mesh_io.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cctype>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
+#include <iostream>
+#include <mutex>
+#include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include "geometry/mesh_file_precheck.h"
 
 // MeshIO has to be included before the mesh kernels.
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
+#include <OpenMesh/Core/System/omstream.hh>
 
 namespace motionopt {
 namespace {
@@ -36,9 +45,52 @@ std::string lower_extension(const std::string& path) {
   return ext;
 }
 
+// While alive, OpenMesh's omerr/omlog/omout write into `captured` instead of the terminal
+// (their default targets are std::cerr and std::cout). One reader at a time: the streams
+// are global.
+class CapturedOpenMeshStreams {
+ public:
+  CapturedOpenMeshStreams() : lock_(mutex()) {
+    for (OpenMesh::mostream* s : {&omerr(), &omlog(), &omout()}) {
+      const bool had_cerr = s->disconnect(std::cerr);
+      const bool had_cout = s->disconnect(std::cout);
+      s->connect(captured);
+      streams_.push_back({s, had_cerr, had_cout});
+    }
+  }
+  ~CapturedOpenMeshStreams() {
+    for (const Stream& s : streams_) {
+      s.stream->flush();
+      s.stream->disconnect(captured);
+      if (s.had_cerr) s.stream->connect(std::cerr);
+      if (s.had_cout) s.stream->connect(std::cout);
+    }
+  }
+  std::ostringstream captured;
+
+ private:
+  struct Stream {
+    OpenMesh::mostream* stream;
+    bool had_cerr, had_cout;
+  };
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  std::lock_guard<std::mutex> lock_;
+  std::vector<Stream> streams_;
+};
+
+int count_lines(const std::string& text) {
+  int lines = 0;
+  for (size_t i = 0; i < text.size(); ++i)
+    if (text[i] == '\n' || (i + 1 == text.size())) ++lines;
+  return lines;
+}
+
 }  // namespace
 
-TriangleMesh load_mesh(const std::string& path) {
+TriangleMesh load_mesh(const std::string& path, MeshLoadNotes* notes) {
   const std::string ext = lower_extension(path);
   if (ext != "obj" && ext != "ply" && ext != "stl" && ext != "off") {
     throw std::runtime_error(path + ": unsupported mesh file extension '" + ext +
@@ -48,12 +100,28 @@ TriangleMesh load_mesh(const std::string& path) {
   const MeshFileDeclared declared = precheck_mesh_file(path, ext);
   PolyMesh poly;
   OpenMesh::IO::Options options;
+  std::string library_messages;
   try {
-    if (!OpenMesh::IO::read_mesh(poly, path, options)) {
-      throw std::runtime_error(path + ": could not parse the mesh file");
+    CapturedOpenMeshStreams capture;
+    bool read = false;
+    try {
+      read = OpenMesh::IO::read_mesh(poly, path, options);
+    } catch (const std::bad_alloc&) {
+      throw std::runtime_error(path + ": out of memory while reading the mesh file");
+    }
+    capture.captured.flush();
+    library_messages = capture.captured.str();
+    if (!read) {
+      const std::string first = library_messages.substr(0, library_messages.find('\n'));
+      throw std::runtime_error(path + ": could not parse the mesh file" +
+                               (first.empty() ? std::string() : " (OpenMesh: " + first + ")"));
     }
   } catch (const std::bad_alloc&) {
     throw std::runtime_error(path + ": out of memory while reading the mesh file");
+  }
+  if (notes) {
+    notes->library_lines = count_lines(library_messages);
+    notes->first_library_line = library_messages.substr(0, library_messages.find('\n'));
   }
   // The reader may add vertices (to split non-manifold edges) but never drops one we count.
   if (declared.vertices >= 0 && static_cast<int64_t>(poly.n_vertices()) < declared.vertices) {
@@ -86,11 +154,46 @@ TriangleMesh load_mesh(const std::string& path) {
   return mesh;
 }
 
+void save_binary_stl(const TriangleMesh& mesh, const std::string& path) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw std::runtime_error(path + ": cannot open for writing");
+  std::string header = "binary STL by motionopt";
+  header.resize(80, ' ');
+  out.write(header.data(), 80);
+  auto put_u32 = [&](uint32_t v) {
+    const char b[4] = {char(v & 0xff), char((v >> 8) & 0xff), char((v >> 16) & 0xff),
+                       char((v >> 24) & 0xff)};
+    out.write(b, 4);
+  };
+  auto put_f32 = [&](double x) {
+    const float f = static_cast<float>(x);
+    uint32_t bits;
+    std::memcpy(&bits, &f, 4);
+    put_u32(bits);
+  };
+  put_u32(static_cast<uint32_t>(mesh.triangles.size()));
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    const Eigen::Vector3d& a = mesh.vertices[t[0]];
+    const Eigen::Vector3d n = (mesh.vertices[t[1]] - a).cross(mesh.vertices[t[2]] - a);
+    const Eigen::Vector3d unit = n.norm() > 0.0 ? Eigen::Vector3d(n.normalized()) : n;
+    for (int k = 0; k < 3; ++k) put_f32(unit[k]);
+    for (int c = 0; c < 3; ++c)
+      for (int k = 0; k < 3; ++k) put_f32(mesh.vertices[t[c]][k]);
+    out.write("\0\0", 2);
+  }
+  out.close();
+  if (!out) throw std::runtime_error(path + ": write failed");
+}
+
 void save_mesh(const TriangleMesh& mesh, const std::string& path) {
   const std::string ext = lower_extension(path);
-  if (ext != "obj" && ext != "ply") {
+  if (ext != "obj" && ext != "ply" && ext != "stl") {
     throw std::runtime_error(path + ": cannot write mesh extension '" + ext +
-                             "' (expected .obj or .ply)");
+                             "' (expected .obj, .ply or .stl)");
+  }
+  if (ext == "stl") {
+    save_binary_stl(mesh, path);
+    return;
   }
   // Written by hand (not through OpenMesh) so that any mesh, manifold or not, survives.
   std::ofstream out(path);

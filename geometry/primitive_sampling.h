@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "geometry/triangle_mesh.h"
@@ -33,6 +34,11 @@ struct PointSamplingOptions {  // PARC's char_point_samples keys and defaults
   // so a large mesh geom is covered as densely as a small one.
   double mesh_points_per_m2 = 0.0;
   std::uint64_t seed = 0;
+  // Which geoms are the body (sample_body_points): "collision" (MuJoCo's rule: contype or
+  // conaffinity non-zero; every geom of PARC's humanoid), "visual" (both zero) or "all".
+  std::string geoms = "collision";
+  // Non-empty: only geoms whose MJCF group is listed.
+  std::vector<int> geom_groups;
 };
 
 // Icosphere vertices (trimesh's order: subdivisions 0 gives the 12 icosahedron vertices;

@@ -1,6 +1,7 @@
 #include "kinematics/mjcf_loader.h"
 
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -103,6 +104,12 @@ class MjcfParser {
   void parse_compiler(const pugi::xml_node& node) {
     angles_.read_compiler(node, source_ + ": <compiler>");
     if (const pugi::xml_attribute a = node.attribute("meshdir")) meshdir_ = a.value();
+    if (const pugi::xml_attribute a = node.attribute("autolimits")) {
+      const std::string value = a.value();
+      if (value != "true" && value != "false")
+        fail("<compiler>", "autolimits", "expected true or false, got " + in_quotes(value));
+      autolimits_ = value == "true";
+    }
     if (const pugi::xml_attribute a = node.attribute("coordinate")) {
       if (std::string(a.value()) != "local")
         fail("<compiler>", "coordinate",
@@ -274,6 +281,11 @@ class MjcfParser {
     if (const std::optional<std::string> range = attribute(node, "range", cls)) {
       const std::vector<double> r = numbers(*range, 2, 2, context, "range");
       if (r[0] > r[1]) fail(context, "range", "expected lower <= upper, got " + in_quotes(*range));
+      // MuJoCo: limited="auto" means "limited when a range is given" under autolimits (the
+      // default since MuJoCo 3); with autolimits="false" a range needs limited="true".
+      if (limited == "auto" && !autolimits_)
+        fail(context, "limited",
+             "a range without limited=\"true\" while <compiler autolimits=\"false\">");
       if (limited != "false" && joint.type != "free")
         joint.range = {to_radians(r[0]), to_radians(r[1])};
     }
@@ -339,6 +351,24 @@ class MjcfParser {
     }
   }
 
+  // contype, conaffinity (bit masks) and group: integers, defaults from the class cascade.
+  void read_collision_bits(const pugi::xml_node& node, const std::string& cls,
+                           const std::string& context, Geom& geom) const {
+    const std::pair<const char*, int*> fields[] = {
+        {"contype", &geom.contype}, {"conaffinity", &geom.conaffinity}, {"group", &geom.group}};
+    for (const auto& [name, out] : fields) {
+      const std::optional<std::string> text = attribute(node, name, cls);
+      if (!text) continue;
+      errno = 0;
+      char* end = nullptr;
+      const long value = std::strtol(text->c_str(), &end, 10);
+      while (end && std::isspace(static_cast<unsigned char>(*end))) ++end;
+      if (end == text->c_str() || *end != '\0' || errno == ERANGE || value < 0 || value > 2147483647L)
+        fail(context, name, "expected a non-negative integer, got " + in_quotes(*text));
+      *out = static_cast<int>(value);
+    }
+  }
+
   void parse_geom(const pugi::xml_node& node, const std::string& inherited,
                   const std::string& body_context, Body& body) const {
     Geom geom;
@@ -377,6 +407,7 @@ class MjcfParser {
         geom.size = Vec3(size(1)[0], 0.5 * d.norm(), 0.0);
         geom.pos = 0.5 * (a + b);
         geom.quat = Quat::FromTwoVectors(Vec3::UnitZ(), d).normalized();
+        read_collision_bits(node, cls, context, geom);
         body.geoms.push_back(geom);
         return;
       }
@@ -402,12 +433,14 @@ class MjcfParser {
     if (const std::optional<std::string> pos = attribute(node, "pos", cls))
       geom.pos = vec3(*pos, context, "pos");
     geom.quat = orientation(node, cls, context);
+    read_collision_bits(node, cls, context, geom);
     body.geoms.push_back(geom);
   }
 
   std::string source_;
   std::string base_dir_;
   MjcfAngles angles_;
+  bool autolimits_ = true;  // MuJoCo 3's default (2.x defaulted to false)
   std::string meshdir_;
   MjcfDefaults defaults_;
   std::map<std::string, MeshAsset> meshes_;

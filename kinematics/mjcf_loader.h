@@ -10,11 +10,14 @@
 // - Joints: the root has one free joint (freejoint or type="free") or none; any other body
 //   has none (fixed), one hinge (type defaults to hinge, axis to 0 0 1), three hinges (ONE
 //   spherical joint as PARC, axes ignored; limits kept per hinge) or one ball. Ranges are
-//   read unless limited="false". Errors: slide joints, joint pos offsets, 2 or 4+ hinges...
+//   read unless limited="false" (in compiler angle units); with <compiler autolimits="false">
+//   a range needs limited="true" (MuJoCo's rule; autolimits defaults to true as in MuJoCo 3).
+//   Errors: slide joints, joint pos offsets, 2 or 4+ hinges...
 // - Geoms: sphere (the default type), box, capsule, cylinder (fromto or pos/size/
 //   orientation), mesh naming an <asset><mesh file scale>: the file is resolved against
 //   meshdir and the MJCF folder and must exist (geometry/ loads it; MuJoCo's mesh
-//   recentring is not applied).
+//   recentring is not applied). contype, conaffinity and group are kept (defaults 1, 1, 0):
+//   geometry/ samples collision geoms only by default.
 // - Contact bodies: PARC/MimicKit keep them outside the MJCF, so we read
 //   <custom><text name="contact_bodies" data="name1 name2 ..."/></custom>
 //   (name "custom_contact_info" is accepted too); without it every body is a contact body.

@@ -32,6 +32,10 @@ struct Geom {
   Vec3 size = Vec3::Zero();
   std::string mesh_file;          // absolute or MJCF-relative path resolved by the loader
   Vec3 mesh_scale = Vec3::Ones();
+  // MJCF collision bits and visual group (MuJoCo's defaults): a geom collides when contype or
+  // conaffinity is non-zero; contype = conaffinity = 0 marks a visual-only geom.
+  int contype = 1, conaffinity = 1, group = 0;
+  bool collides() const { return contype != 0 || conaffinity != 0; }
 };
 
 struct Body {

@@ -6,6 +6,8 @@
 // p + R * offset) projected onto the terrain surface. PARC projects with 1000 SGD steps on
 // phi^2; we take the exact closest surface point (Embree, SurfaceProjector). PARC's quirk of
 // dropping a final run that is a single frame is kept (options.drop_final_single_frame_run).
+// Bodies whose first geom is a sphere or box keep exactly PARC's constraints; any other body
+// gets the sole rule of ours below (sole points with their own targets).
 #pragma once
 
 #include <string>
@@ -29,6 +31,18 @@ struct ApproxBodyConstraintOptions {
   std::vector<std::string> feet{"left_foot", "right_foot"};
   std::vector<std::string> hands{"left_hand", "right_hand"};
   bool drop_final_single_frame_run = true;  // PARC
+  // Ours: when the model has none of `feet` and `hands`, the MJCF's contact bodies
+  // (custom contact_bodies text) are constrained instead.
+  bool contact_bodies_when_unnamed = true;
+  // Ours, the sole rule for bodies whose first geom is neither a sphere nor a box (needs
+  // body_points, the body-local sample points the optimizer uses): at the run's mean pose,
+  // the points within sole_height of the body's lowest point form its sole; each sole point's
+  // mean world position over the run is projected onto the terrain (the same projection as
+  // PARC's points) and the point is held within sole_radius of it. Without body_points such
+  // bodies get PARC's point-only constraint, which no rule reads.
+  const std::vector<std::vector<Vec3>>* body_points = nullptr;
+  double sole_height = 0.02;
+  double sole_radius = 0.02;
 };
 
 // Frame runs of `flags` (true frames), as PARC's extract_consecutive_trues groups them.

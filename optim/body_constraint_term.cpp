@@ -33,6 +33,15 @@ double body_constraint_term(const TermInputs& in, double weight, TermScratch& sc
           adjoints->body.pos[tb] += g;
           adjoints->body.rot[tb] += arm.cross(g);
         }
+      } else if (c.kind == ResolvedConstraint::Kind::kSole) {
+        for (size_t k = 0; k < c.sole_layout_points.size(); ++k) {
+          const int i = t * P + c.sole_layout_points[k];
+          const Vec3 diff = in.points.pos[i] - c.sole_targets[k];
+          const double d = diff.norm();
+          const double s = d - c.radius;
+          if (s > 0.0) sum += s;
+          if (adjoints && s >= 0.0 && d > 0.0) adjoints->point[i] += (weight / d) * diff;
+        }
       } else {
         const int first = t * P + in.layout.body_offset[c.body];
         for (int i = first; i < first + c.num_sole_points; ++i) {

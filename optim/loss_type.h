@@ -8,7 +8,8 @@
 namespace motionopt {
 
 // Same order and names as PARC's LossType (ROOT_POS_LOSS = 0 ... JERK_LOSS = 8), then ours:
-// kJerkSimple (simplified optimization's squared jerk) and kTotal (the weighted sum).
+// kJerkSimple (simplified optimization's squared jerk), kJointLimit (hinge ranges,
+// joint_limit_term.h) and kTotal (the weighted sum).
 enum class LossType {
   kRootPos = 0,
   kRootRot,
@@ -20,11 +21,12 @@ enum class LossType {
   kBodyConstraint,
   kJerk,
   kJerkSimple,
+  kJointLimit,
   kTotal,
 };
-inline constexpr int kNumLossTypes = 11;
+inline constexpr int kNumLossTypes = 12;
 
-// "ROOT_POS_LOSS", ..., "JERK_LOSS", "JERK_SIMPLE_LOSS", "TOTAL".
+// "ROOT_POS_LOSS", ..., "JERK_LOSS", "JERK_SIMPLE_LOSS", "JOINT_LIMIT_LOSS", "TOTAL".
 const char* loss_type_name(LossType type);
 // Inverse of loss_type_name; throws std::invalid_argument listing the known names.
 LossType loss_type_from_name(const std::string& name);

@@ -8,6 +8,7 @@ LossWeights LossWeights::none() {
   LossWeights w;
   w.w_root_pos = w.w_root_rot = w.w_joint_rot = w.w_smoothness = w.w_penetration = 0.0;
   w.w_contact = w.w_sliding = w.w_body_constraints = w.w_jerk = 0.0;
+  w.w_joint_limits = 0.0;
   return w;
 }
 
@@ -21,6 +22,7 @@ std::string LossWeights::invalid_reason() const {
                                                    {"w_sliding", w_sliding},
                                                    {"w_body_constraints", w_body_constraints},
                                                    {"w_jerk", w_jerk},
+                                                   {"w_joint_limits", w_joint_limits},
                                                    {"max_jerk", max_jerk}};
   for (const auto& [name, value] : fields) {
     if (!std::isfinite(value) || value < 0.0) {

@@ -16,6 +16,7 @@ struct LossWeights {
   double w_sliding = 1000.0;  // 0 skips SLIDING entirely (PARC)
   double w_body_constraints = 500.0;
   double w_jerk = 1.0;
+  double w_joint_limits = 0.0;  // ours (JOINT_LIMIT); 0 keeps PARC's totals
   double max_jerk = 1000.0;  // J in m/s^3; threshold J * dt^3
 
   // All term weights zero (handy to switch on one term).

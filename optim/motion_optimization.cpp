@@ -19,7 +19,7 @@ LossResult to_result(const MotionProblem& problem, const Evaluation& e) {
         problem.kind() == ProblemKind::kTerrainContact
             ? t != LossType::kJerkSimple
             : (t == LossType::kRootPos || t == LossType::kRootRot || t == LossType::kJointRot ||
-               t == LossType::kJerkSimple || t == LossType::kTotal);
+               t == LossType::kJerkSimple || t == LossType::kJointLimit || t == LossType::kTotal);
     if (defined) r.losses[t] = e.losses[t];
   }
   return r;

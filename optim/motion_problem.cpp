@@ -14,6 +14,7 @@
 #include "optim/height_max_table.h"
 #include "optim/jerk_simple_term.h"
 #include "optim/jerk_term.h"
+#include "optim/joint_limit_term.h"
 #include "optim/joint_rot_term.h"
 #include "optim/parallel_frames.h"
 #include "optim/penetration_term.h"
@@ -48,6 +49,8 @@ TermFunction term_function(LossType type) {
       return jerk_term;
     case LossType::kJerkSimple:
       return jerk_simple_term;
+    case LossType::kJointLimit:
+      return joint_limit_term;
     default:
       return nullptr;
   }
@@ -278,6 +281,7 @@ MotionProblem::MotionProblem(const Model& model, const MotionFrames& source,
   set(LossType::kBodyConstraint, full, weights.w_body_constraints);
   set(LossType::kJerk, full, weights.w_jerk);
   set(LossType::kJerkSimple, !full, weights.w_jerk);
+  set(LossType::kJointLimit, true, weights.w_joint_limits);  // always reported, cheap
   needs_points_ = full && layout_.num_points() > 0;
 
   if (const auto* hf_sdf = dynamic_cast<const HeightfieldSignedDistance*>(sdf)) {

@@ -16,8 +16,8 @@ ResolvedConstraints resolve_body_constraints(const Model& model, const BodyConst
   ResolvedConstraints out;
   out.sliding_mask.assign(static_cast<size_t>(std::max(0, num_frames - 1)) * B, 0);
   for (int b = 0; b < static_cast<int>(constraints.size()); ++b) {
-    if (constraints[b].empty() || model.body(b).geoms.empty()) continue;
-    const Geom& geom = model.body(b).geoms[0];
+    if (constraints[b].empty()) continue;
+    bool dropped = false;
     for (const BodyConstraint& c : constraints[b]) {
       ResolvedConstraint r;
       r.body = b;
@@ -25,15 +25,36 @@ ResolvedConstraints resolve_body_constraints(const Model& model, const BodyConst
       // Python slicing [s : e + 1] clips to the motion.
       r.start_frame = std::max(0, c.start_frame);
       r.end_frame = std::min(num_frames - 1, c.end_frame);
-      if (geom.type == GeomType::kSphere) {
+      const std::vector<Geom>& geoms = model.body(b).geoms;
+      if (!c.sole_points.empty()) {
+        if (c.sole_targets.size() != c.sole_points.size())
+          throw std::invalid_argument("body constraints: body " + model.body(b).name + ": " +
+                                      std::to_string(c.sole_points.size()) + " sole points but " +
+                                      std::to_string(c.sole_targets.size()) + " targets");
+        r.kind = ResolvedConstraint::Kind::kSole;
+        r.radius = c.sole_radius;
+        for (int i : c.sole_points) {
+          if (i < 0 || i >= layout.count(b))
+            throw std::invalid_argument("body constraints: body " + model.body(b).name +
+                                        ": sole point " + std::to_string(i) + " of " +
+                                        std::to_string(layout.count(b)) + " sample points");
+          r.sole_layout_points.push_back(layout.body_offset[b] + i);
+        }
+        r.sole_targets = c.sole_targets;
+      } else if (geoms.empty()) {
+        dropped = true;
+        continue;
+      } else if (geoms[0].type == GeomType::kSphere) {
+        const Geom& geom = geoms[0];
         r.kind = ResolvedConstraint::Kind::kSphere;
         r.radius = geom.size[0];
         r.offset = geom.pos;
-      } else if (geom.type == GeomType::kBox) {
+      } else if (geoms[0].type == GeomType::kBox) {
         r.kind = ResolvedConstraint::Kind::kBox;
-        r.radius = kBoxRadiusScale * geom.size.norm();
+        r.radius = kBoxRadiusScale * geoms[0].size.norm();
         r.num_sole_points = std::min(kBoxSolePoints, layout.count(b));
       } else {
+        dropped = true;
         continue;  // PARC ignores it, and it does not mask sliding
       }
       for (int t = r.start_frame; t <= std::min(r.end_frame, num_frames - 2); ++t) {
@@ -41,6 +62,7 @@ ResolvedConstraints resolve_body_constraints(const Model& model, const BodyConst
       }
       out.entries.push_back(r);
     }
+    if (dropped) out.unruled_bodies.push_back(b);
   }
   out.frame_begin.assign(static_cast<size_t>(num_frames) + 1, 0);
   for (const ResolvedConstraint& r : out.entries)

@@ -22,3 +22,7 @@ endforeach()
 motionopt_library(motionopt_app SOURCES ${APP_SOURCES}
   PUBLIC_LIBS ${APP_LIBS} yaml-cpp nlohmann_json::nlohmann_json TBB::tbb Threads::Threads)
 target_compile_definitions(motionopt_app PRIVATE MOTIONOPT_VERSION="${PROJECT_VERSION}")
+if(TARGET motionopt_geometry_skin)
+  target_link_libraries(motionopt_app PUBLIC motionopt_geometry_skin)
+  target_compile_definitions(motionopt_app PRIVATE MOTIONOPT_HAVE_SKIN=1)
+endif()

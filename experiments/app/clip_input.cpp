@@ -64,7 +64,8 @@ const char* constraint_source_name(ConstraintSource source) {
 
 BodyConstraints choose_body_constraints(const Config& config, const std::string& explicit_path,
                                         const MotionFile& input, const Model& model,
-                                        const Terrain& terrain, ConstraintSource* source) {
+                                        const Terrain& terrain, ConstraintSource* source,
+                                        const BodyPoints* body_points) {
   auto from_file = [&](const std::string& path, const char* what) {
     require_readable_file(path, what);
     return read_body_constraints_json(path, model, input.motion.num_frames());
@@ -81,9 +82,12 @@ BodyConstraints choose_body_constraints(const Config& config, const std::string&
   if (config.auto_compute_body_constraints) {
     *source = ConstraintSource::kComputed;
     require_terrain_mesh(terrain, "auto_compute_body_constraints (projecting contacts onto it)");
-    return compute_approx_body_constraints(
-        input.motion, model, terrain,
-        constraint_options_for(config.body_constraint_projection, "body_constraint_projection"));
+    ApproxBodyConstraintOptions options =
+        constraint_options_for(config.body_constraint_projection, "body_constraint_projection");
+    options.body_points = body_points;
+    options.sole_height = config.body_constraint_sole_height;
+    options.sole_radius = config.body_constraint_sole_radius;
+    return compute_approx_body_constraints(input.motion, model, terrain, options);
   }
   if (input.has_body_constraints) {
     *source = ConstraintSource::kInputFile;

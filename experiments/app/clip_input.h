@@ -8,6 +8,7 @@
 #include "geometry/terrain.h"
 #include "io/motion_file.h"
 #include "optim/approx_body_constraints.h"
+#include "optim/body_point_layout.h"
 
 namespace motionopt {
 
@@ -31,8 +32,11 @@ const char* constraint_source_name(ConstraintSource source);
 // In order: `explicit_path` (--constraints), config.body_constraints_file, recomputed from
 // the contact labels when config.auto_compute_body_constraints, else the input file's
 // misc_data["opt:body_constraints"], else none. Frames are those of the full-rate motion.
+// `body_points` (the optimizer's) give recomputed constraints the sole rule on bodies whose
+// first geom is neither a sphere nor a box.
 BodyConstraints choose_body_constraints(const Config& config, const std::string& explicit_path,
                                         const MotionFile& input, const Model& model,
-                                        const Terrain& terrain, ConstraintSource* source);
+                                        const Terrain& terrain, ConstraintSource* source,
+                                        const BodyPoints* body_points = nullptr);
 
 }  // namespace motionopt

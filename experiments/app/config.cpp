@@ -57,6 +57,19 @@ void read_into(const YAML::Node& node, const Location& where, double& out) {
 void read_into(const YAML::Node& node, const Location& where, bool& out) {
   out = read_scalar<bool>(node, where, "true or false");
 }
+void read_into(const YAML::Node& node, const Location& where, std::vector<int>& out) {
+  if (!node.IsSequence()) fail_type(where, node, "a list of integers");
+  out.clear();
+  for (const YAML::Node& item : node) out.push_back(read_scalar<int>(item, where, "a list of integers"));
+}
+void read_into(const YAML::Node& node, const Location& where,
+               std::map<std::string, std::string>& out) {
+  if (!node.IsMap()) fail_type(where, node, "a mapping of names to names");
+  out.clear();
+  for (const auto& entry : node)
+    out[entry.first.as<std::string>()] =
+        read_scalar<std::string>(entry.second, where, "a mapping of names to names");
+}
 void read_into(const YAML::Node& node, const Location& where, std::string& out) {
   if (node.IsNull()) {
     out.clear();
@@ -136,12 +149,15 @@ const std::vector<Field>& fields() {
       MOTIONOPT_FIELD(double, "w_sliding", weights.w_sliding),
       MOTIONOPT_FIELD(double, "w_body_constraints", weights.w_body_constraints),
       MOTIONOPT_FIELD(double, "w_jerk", weights.w_jerk),
+      MOTIONOPT_FIELD(double, "w_joint_limits", weights.w_joint_limits),
       MOTIONOPT_FIELD_MIN(double, "max_jerk", weights.max_jerk, 0),
       MOTIONOPT_FIELD(bool, "use_wandb", use_wandb),
       MOTIONOPT_FIELD_MIN(int, "frame_stride", frame_stride, 1),
       MOTIONOPT_FIELD(bool, "auto_compute_body_constraints", auto_compute_body_constraints),
       MOTIONOPT_FIELD_ONE_OF("body_constraint_projection", body_constraint_projection,
                              "projection", "closest", "parc"),
+      MOTIONOPT_FIELD_MIN(double, "body_constraint_sole_height", body_constraint_sole_height, 0.0),
+      MOTIONOPT_FIELD_MIN(double, "body_constraint_sole_radius", body_constraint_sole_radius, 0.0),
       MOTIONOPT_FIELD_MIN(int, "char_point_samples.sphere_num_subdivisions",
                           char_point_samples.sphere_num_subdivisions, 0),
       MOTIONOPT_FIELD_MIN(int, "char_point_samples.box_num_slices",
@@ -165,6 +181,16 @@ const std::vector<Field>& fields() {
       MOTIONOPT_FIELD(std::uint64_t, "char_point_samples.seed", char_point_samples.seed),
       MOTIONOPT_FIELD(bool, "char_point_samples.parc_capsule_orientation",
                       char_point_samples.parc_capsule_orientation),
+      MOTIONOPT_FIELD_ONE_OF("char_point_samples.geoms", char_point_samples.geoms, "geom kind",
+                             "collision", "visual", "all"),
+      MOTIONOPT_FIELD(std::vector<int>, "char_point_samples.geom_groups",
+                      char_point_samples.geom_groups),
+      MOTIONOPT_FIELD(std::string, "char_point_samples.skin", skin_file),
+      field<std::map<std::string, std::string>>(
+          "char_point_samples.skin_body_map",
+          [](Config& c) -> std::map<std::string, std::string>& { return c.skin_body_map; }),
+      MOTIONOPT_FIELD(bool, "char_point_samples.skin_y_up", skin_y_up),
+      MOTIONOPT_FIELD_MIN(int, "char_point_samples.skin_num_points", skin_num_points, 1),
       MOTIONOPT_FIELD(std::string, "terrain.file", terrain.file),
       MOTIONOPT_FIELD_ONE_OF("terrain.backend", terrain.backend, "backend", "auto", "heightfield",
                              "vdb", "mesh-exact", "embree"),

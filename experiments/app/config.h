@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -47,7 +48,18 @@ struct Config {
   // point (Embree); "parc": PARC's SGD on the heightfield columns, to reproduce PARC's points
   // (optim/parc_column_projection.h; heightfield terrains only).
   std::string body_constraint_projection = "closest";
+  // Ours: the sole rule of recomputed constraints for bodies whose first geom is neither a
+  // sphere nor a box (optim/approx_body_constraints.h), metres.
+  double body_constraint_sole_height = 0.02;
+  double body_constraint_sole_radius = 0.02;
   PointSamplingOptions char_point_samples;
+  // Ours: body points from a skinned glTF character instead of the geoms
+  // (geometry/skin/skin_points.h): char_point_samples.skin, .skin_body_map (skin joint ->
+  // body), .skin_y_up, .skin_num_points (mesh_points_per_m2 applies when > 0).
+  std::string skin_file;
+  std::map<std::string, std::string> skin_body_map;
+  bool skin_y_up = true;
+  int skin_num_points = 2048;
   // Ours.
   TerrainConfig terrain;
   std::string body_points_file;       // JSON list per body of body-local [x, y, z]

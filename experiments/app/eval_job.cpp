@@ -49,7 +49,7 @@ nlohmann::json run_eval(const EvalRequest& request) {
 
   ConstraintSource constraint_source;
   BodyConstraints constraints = choose_body_constraints(config, request.constraints_path, source,
-                                                        model, terrain, &constraint_source);
+                                                        model, terrain, &constraint_source, &body_points);
   BodyConstraints unused;
   apply_frame_stride(config.frame_stride, source.motion, constraints);
   apply_frame_stride(config.frame_stride, target.motion, unused);

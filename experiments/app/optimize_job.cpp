@@ -12,7 +12,9 @@
 #include "experiments/app/terrain_input.h"
 #include "experiments/app/usage_error.h"
 #include "io/atomic_file.h"
+#include "optim/joint_limit_term.h"
 #include "optim/motion_optimization.h"
+#include "optim/resolved_constraints.h"
 
 namespace motionopt {
 namespace fs = std::filesystem;
@@ -28,10 +30,12 @@ double seconds_since(std::chrono::steady_clock::time_point& mark) {
 
 std::vector<LossType> reported_terms(bool simplified) {
   if (simplified)
-    return {LossType::kRootPos, LossType::kRootRot, LossType::kJointRot, LossType::kJerkSimple};
+    return {LossType::kRootPos, LossType::kRootRot, LossType::kJointRot, LossType::kJerkSimple,
+            LossType::kJointLimit};
   return {LossType::kRootPos,     LossType::kRootRot,  LossType::kJointRot,
           LossType::kSmoothness,  LossType::kPenetration, LossType::kContact,
-          LossType::kSliding,     LossType::kBodyConstraint, LossType::kJerk};
+          LossType::kSliding,     LossType::kBodyConstraint, LossType::kJerk,
+          LossType::kJointLimit};
 }
 
 std::string required_path(const std::string& flag_value, const std::string& config_value,
@@ -50,6 +54,27 @@ MotionFileFormat output_format(const std::string& path, OutputFormat format) {
   if (ext == ".pkl") return MotionFileFormat::kParcMs;
   throw UsageError("--out " + path + ": unknown extension (expected .pkl or .json, or give "
                    "--format mimickit)");
+}
+
+// Which rule holds each constrained body (summary "body_constraints"), and which bodies
+// have constraints that no rule reads (dropped, as PARC drops them).
+void describe_constraint_rules(const Model& model, const BodyConstraints& constraints,
+                               const BodyPoints& body_points, OptimizeReport& report) {
+  if (constraints.empty()) return;
+  const ResolvedConstraints resolved = resolve_body_constraints(
+      model, constraints, make_body_point_layout(body_points, model.num_bodies()),
+      report.frames);
+  report.constraint_bodies = nlohmann::json::object();
+  for (const ResolvedConstraint& r : resolved.entries) {
+    nlohmann::json& body = report.constraint_bodies[model.body(r.body).name];
+    body["rule"] = r.kind == ResolvedConstraint::Kind::kSphere ? "sphere"
+                   : r.kind == ResolvedConstraint::Kind::kBox  ? "box"
+                                                               : "sole";
+    body["count"] = body.value("count", 0) + 1;
+    if (r.kind == ResolvedConstraint::Kind::kSole)
+      body["sole_points"] = static_cast<int>(r.sole_layout_points.size());
+  }
+  for (int b : resolved.unruled_bodies) report.unruled_constraint_bodies.push_back(model.body(b).name);
 }
 
 }  // namespace
@@ -111,7 +136,7 @@ OptimizeReport run_optimize(const OptimizeRequest& request) {
   BodyConstraints constraints;
   if (!request.simplified)
     constraints = choose_body_constraints(config, request.constraints_path, input, model,
-                                          terrain, &constraint_source);
+                                          terrain, &constraint_source, &body_points);
   report.constraints_seconds = seconds_since(mark);
   report.constraints_source = constraint_source_name(constraint_source);
   MotionFrames source = input.motion;
@@ -119,6 +144,7 @@ OptimizeReport run_optimize(const OptimizeRequest& request) {
   report.frame_stride = config.frame_stride;
   for (const auto& body : constraints) report.num_constraints += static_cast<int>(body.size());
   report.frames = source.num_frames();
+  if (!request.simplified) describe_constraint_rules(model, constraints, body_points, report);
 
   OptimizationOptions options;
   options.num_iters = config.num_iters;
@@ -145,6 +171,9 @@ OptimizeReport run_optimize(const OptimizeRequest& request) {
   report.after = result.final_losses;
   report.error = result.error;
   for (const auto& body : body_points) report.points_per_frame += static_cast<int>(body.size());
+  report.joint_limit_coverage = joint_limit_coverage(model);
+  report.joint_limits_before = joint_limit_violations(model, params_from_motion(model, source));
+  report.joint_limits_after = joint_limit_violations(model, result.params);
   if (!request.simplified) {
     report.metrics_before = contact_metrics(model, source, body_points, *sdf.sdf);
     report.metrics_after = contact_metrics(model, optimized, body_points, *sdf.sdf);
@@ -192,7 +221,20 @@ nlohmann::json to_json(const OptimizeReport& r) {
       {"frames", r.frames},
       {"points_per_frame", r.points_per_frame},
       {"frame_stride", r.frame_stride},
-      {"body_constraints", {{"source", r.constraints_source}, {"count", r.num_constraints}}}};
+      {"body_constraints",
+       {{"source", r.constraints_source},
+        {"count", r.num_constraints},
+        {"by_body", r.constraint_bodies},
+        {"no_rule", r.unruled_constraint_bodies}}}};
+  auto limits = [](const JointLimitViolations& v) {
+    nlohmann::json out = {{"dof_frames", v.dof_frames}, {"worst_rad", v.worst_rad}};
+    if (v.dof_frames > 0) out["worst"] = {{"body", v.worst_body}, {"frame", v.worst_frame}};
+    return out;
+  };
+  j["joint_limits"] = {{"limited_hinges", r.joint_limit_coverage.limited_hinges},
+                       {"spherical_bodies_not_limited", r.joint_limit_coverage.spherical_with_ranges},
+                       {"before", limits(r.joint_limits_before)},
+                       {"after", limits(r.joint_limits_after)}};
   if (r.backend != "none") {
     j["metrics_before"] = to_json(r.metrics_before);
     j["metrics_after"] = to_json(r.metrics_after);

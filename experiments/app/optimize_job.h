@@ -9,6 +9,7 @@
 
 #include "experiments/app/config.h"
 #include "experiments/app/motion_metrics.h"
+#include "optim/joint_limit_term.h"
 #include "optim/loss_type.h"
 
 namespace motionopt {
@@ -33,6 +34,8 @@ struct OptimizeReport {
   LossValues before, after;
   std::vector<LossType> terms;  // the terms the problem computes, in LossType order
   ContactMetrics metrics_before, metrics_after;  // not for simplified runs
+  JointLimitCoverage joint_limit_coverage;
+  JointLimitViolations joint_limits_before, joint_limits_after;  // every run, whatever the weight
   int iterations = 0;
   double seconds = 0.0, seconds_per_iter = 0.0;  // the optimizer's loop
   // Wall time of the other phases, to weigh loading against optimizing (summary "timings").
@@ -46,6 +49,8 @@ struct OptimizeReport {
   int frames = 0, points_per_frame = 0, frame_stride = 1;
   std::string constraints_source;
   int num_constraints = 0;
+  nlohmann::json constraint_bodies = nlohmann::json::object();  // name -> {rule, count}
+  std::vector<std::string> unruled_constraint_bodies;           // constraints no rule reads
   std::string error;             // a numerical failure (the result is the last finite iterate)
 };
 

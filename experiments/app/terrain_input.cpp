@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <iostream>
 #include <optional>
 #include <stdexcept>
 #include <utility>
@@ -63,8 +64,14 @@ Terrain load_terrain_file(const std::string& path) {
     return terrain_from_heightfield(heightfield_from_file(path), path);
   if (ext == ".obj" || ext == ".ply" || ext == ".stl" || ext == ".off") {
     Terrain terrain;
-    terrain.mesh = load_mesh(path);
+    MeshLoadNotes notes;
+    terrain.mesh = load_mesh(path, &notes);
     terrain.source = path;
+    // OpenMesh's lines are captured; the user gets one of ours.
+    if (notes.library_lines > 0)
+      std::cerr << "motionopt: note: terrain " << path << ": the mesh reader reported "
+                << notes.library_lines << " problem line(s), first: " << notes.first_library_line
+                << "\n";
     return terrain;
   }
   if (ext == ".vdb") {

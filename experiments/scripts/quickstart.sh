@@ -4,6 +4,7 @@
 # penetration depth, foot sliding and contact distance in metres.
 #   experiments/scripts/quickstart.sh            (heightfield terrain, a second or so)
 #   experiments/scripts/quickstart.sh overhang   (mesh terrain with a roof slab, vdb backend)
+#   experiments/scripts/quickstart.sh robot      (hinge robot with CAD meshes and joint limits)
 # Environment: MOTIONOPT_BUILD_DIR (default: build), MOTIONOPT_JOBS (default: 2).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
@@ -29,16 +30,30 @@ fi
 
 config=$example/example.yaml
 out=$example/walk_stairs_opt.pkl
+motion=$example/walk_stairs.pkl
+character=$example/humanoid_example.xml
 if [ "${1:-}" = "overhang" ]; then
   config=$example/example_overhang.yaml
   out=$example/walk_overhang_opt.pkl
 fi
+if [ "${1:-}" = "robot" ]; then
+  robot=$example/robot
+  if [ ! -f "$robot/robot_walk.pkl" ]; then
+    echo "== generating the robot example in $robot"
+    "$exe" example --robot --out-dir "$robot" >/dev/null
+  fi
+  config=$robot/robot.yaml
+  out=$robot/robot_walk_opt.pkl
+  motion=$robot/robot_walk.pkl
+  character=$robot/robot.xml
+  report_dir=$robot
+fi
 summary=${out%.pkl}.summary.json
 log=${out%.pkl}.log.jsonl
-report=$example/report.html
+report=${report_dir:-$example}/report.html
 
-echo "== motionopt optimize --config $(basename "$config") --motion walk_stairs.pkl"
-"$exe" optimize --config "$config" --motion "$example/walk_stairs.pkl" --out "$out" \
+echo "== motionopt optimize --config $(basename "$config") --motion $(basename "$motion")"
+"$exe" optimize --config "$config" --motion "$motion" --out "$out" \
                 --summary "$summary" --set "log_file=$log" --quiet
 
 python3 - "$summary" <<'PY'
@@ -48,7 +63,7 @@ b, a = s["before"], s["after"]
 print(f"\n{'term':<24}{'before':>14}{'after':>14}")
 order = ["ROOT_POS_LOSS", "ROOT_ROT_LOSS", "JOINT_ROT_LOSS", "SMOOTHNESS_LOSS",
          "PENETRATION_LOSS", "CONTACT_LOSS", "SLIDING_LOSS", "BODY_CONSTRAINT_LOSS",
-         "JERK_LOSS", "JERK_SIMPLE_LOSS", "TOTAL"]
+         "JERK_LOSS", "JERK_SIMPLE_LOSS", "JOINT_LIMIT_LOSS", "TOTAL"]
 for name in sorted(b, key=lambda n: order.index(n) if n in order else len(order)):
     print(f"{name:<24}{b[name]:>14.6g}{a[name]:>14.6g}")
 mb, ma = s["metrics_before"], s["metrics_after"]
@@ -59,14 +74,21 @@ rows = [("max penetration (m)", "max_penetration_m"),
 print()
 for label, key in rows:
     print(f"{label:<24}{mb[key]:>14.4f}{ma[key]:>14.4f}")
-print(f"\n{s['iterations']} iterations in {s['seconds']:.2f} s "
+jl = s["joint_limits"]
+print(f"{'joint-limit dof-frames':<24}{jl['before']['dof_frames']:>14d}{jl['after']['dof_frames']:>14d}")
+print(f"{'worst past limit (rad)':<24}{jl['before']['worst_rad']:>14.4f}{jl['after']['worst_rad']:>14.4f}")
+bc = s["body_constraints"]
+rules = ", ".join(f"{n} {v['count']} {v['rule']}" for n, v in bc.get("by_body", {}).items())
+print(f"\nbody constraints: {bc['count']} ({bc['source']}{': ' + rules if rules else ''}); "
+      f"no rule: {', '.join(bc.get('no_rule', [])) or 'none'}")
+print(f"{s['iterations']} iterations in {s['seconds']:.2f} s "
       f"({1000 * s['seconds_per_iter']:.1f} ms/iter, {s['threads']} threads, "
       f"{s['backend']} SDF, {s['frames']} frames x {s['points_per_frame']} points)")
 print(f"result: {s['output']}")
 PY
 
 # The before/after page (needs the viewer bundle: experiments/viewer/build.sh).
-if "$exe" view --char "$example/humanoid_example.xml" --motion "$example/walk_stairs.pkl" \
+if "$exe" view --char "$character" --motion "$motion" \
                --compare "$out" --log "$log" --out "$report" --force >/dev/null; then
   echo "report: $report"
 else

@@ -51,3 +51,11 @@ target_include_directories(motionopt_mesh_file_fuzzer PRIVATE ${PROJECT_SOURCE_D
 target_compile_options(motionopt_mesh_file_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
 target_link_options(motionopt_mesh_file_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
 target_link_libraries(motionopt_mesh_file_fuzzer PRIVATE Eigen3::Eigen OpenMeshCore motionopt_warnings)
+
+# The character mesh soup reader (our own parsers, all instrumented), run by .ci/fuzz.sh.
+add_executable(motionopt_mesh_soup_fuzzer mesh_soup_fuzzer.cpp
+  ${PROJECT_SOURCE_DIR}/geometry/mesh_soup.cpp ${PROJECT_SOURCE_DIR}/geometry/mesh_file_precheck.cpp)
+target_include_directories(motionopt_mesh_soup_fuzzer PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_options(motionopt_mesh_soup_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
+target_link_options(motionopt_mesh_soup_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
+target_link_libraries(motionopt_mesh_soup_fuzzer PRIVATE Eigen3::Eigen motionopt_warnings)

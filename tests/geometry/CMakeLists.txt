@@ -6,3 +6,9 @@ motionopt_test(motionopt_geometry_tests SOURCES ${GEOMETRY_TEST_SOURCES}
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/backends/CMakeLists.txt)
   add_subdirectory(backends)
 endif()
+
+# Skinned glTF characters (tinygltf), a program of their own like the heavy backends.
+if(TARGET motionopt_geometry_skin)
+  motionopt_test(motionopt_geometry_skin_tests SOURCES skin/skin_points_test.cpp
+    LIBS motionopt_geometry_skin nlohmann_json::nlohmann_json)
+endif()

@@ -177,5 +177,60 @@ TEST(CharacterPointsGeoms, CylindersMeshesAndEmptyBodies) {
   }
 }
 
+// A link as robots publish it: one mesh twice, as a visual geom (contype = conaffinity = 0,
+// group 1) and as a collision geom (group 3); plus a body whose only geom is visual.
+TEST(CharacterPointsGeoms, CollisionGeomsByDefaultVisualOrAllOnRequestAndGroups) {
+  const std::string mesh_path =
+      std::string(MOTIONOPT_BINARY_DIR) + "/character_points_test_link.stl";
+  TriangleMesh link = bumpy_terrain_mesh(0.2, 20, 0.0, 0.1, 1);
+  link.triangles.push_back(link.triangles[0]);  // a duplicate face, as CAD exports have
+  save_mesh(link, mesh_path);
+  ModelSpec spec;
+  Body root;
+  root.name = "root";
+  root.joint = JointType::kRoot;
+  Geom visual;
+  visual.name = "visual";
+  visual.type = GeomType::kMesh;
+  visual.mesh_file = mesh_path;
+  visual.contype = visual.conaffinity = 0;
+  visual.group = 1;
+  Geom collision = visual;
+  collision.name = "collision";
+  collision.contype = 0;  // conaffinity alone makes it collide (MuJoCo's rule)
+  collision.conaffinity = 1;
+  collision.group = 3;
+  root.geoms = {visual, collision};
+  Body shell;
+  shell.name = "shell";
+  shell.parent = 0;
+  shell.geoms = {visual};
+  spec.bodies = {root, shell};
+  const Model model(spec);
+  PointSamplingOptions o;
+  o.mesh_num_points = 30;
+  BodyPointSamplingReport report;
+  const auto points = sample_body_points(model, o, &report);
+  EXPECT_EQ(points[0].size(), 30u);
+  EXPECT_EQ(points[1].size(), 0u);  // geoms, none of them selected: no points
+  EXPECT_EQ(report.geoms_sampled, 1);
+  EXPECT_EQ(report.geoms_skipped, 2);
+  EXPECT_EQ(report.mesh_faces.duplicate, 1);
+  EXPECT_EQ(report.mesh_faces.kept() + 1, static_cast<int64_t>(link.triangles.size()));
+  EXPECT_NE(report.summary().find("1 duplicate"), std::string::npos) << report.summary();
+  EXPECT_NE(report.summary().find(mesh_path), std::string::npos) << report.summary();
+
+  o.geoms = "visual";
+  EXPECT_EQ(sample_body_points(model, o)[0].size(), 30u);
+  EXPECT_EQ(sample_body_points(model, o)[1].size(), 30u);
+  o.geoms = "all";
+  EXPECT_EQ(sample_body_points(model, o)[0].size(), 60u);
+  o.geom_groups = {3};
+  EXPECT_EQ(sample_body_points(model, o)[0].size(), 30u);
+  EXPECT_EQ(sample_body_points(model, o)[1].size(), 0u);
+  o.geoms = "visible";
+  EXPECT_THROW(sample_body_points(model, o), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace motionopt

@@ -106,7 +106,7 @@ TEST(MeshIo, ClearErrors) {
     out.close();
     expect_error_naming_file(path, "not a finite number");
   }
-  EXPECT_THROW(save_mesh(TriangleMesh{}, temp_path("out.stl")), std::runtime_error);
+  EXPECT_THROW(save_mesh(TriangleMesh{}, temp_path("out.off")), std::runtime_error);
 }
 
 TEST(MeshIo, SaveReportsAWriteThatFailsAtClose) {

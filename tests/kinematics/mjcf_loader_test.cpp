@@ -179,6 +179,27 @@ TEST(MjcfLoader, BallJointsAndLimits) {
   EXPECT_EQ(spec.bodies[2].dof_offset, 3);
 }
 
+TEST(MjcfLoader, HingeRangesFollowLimitedAutolimitsAndAngle) {
+  // Default autolimits (MuJoCo 3): a range alone limits; limited="false" keeps it free; a
+  // class default's limited="true" applies; degrees by default.
+  const ModelSpec spec = parse(mjcf(
+      "<body name=\"auto\"><joint range=\"-90 45\"/></body>"
+      "<body name=\"free\"><joint limited=\"false\" range=\"-1 1\"/></body>"
+      "<body name=\"cls\" childclass=\"lim\"><joint range=\"-10 10\"/></body>"
+      "<body name=\"none\"><joint/></body>",
+      "<default><default class=\"lim\"><joint limited=\"true\"/></default></default>"));
+  EXPECT_NEAR(spec.bodies[1].limits.lower[0], -kPi / 2, 1e-15);
+  EXPECT_NEAR(spec.bodies[1].limits.upper[0], kPi / 4, 1e-15);
+  EXPECT_TRUE(spec.bodies[2].limits.lower.empty());
+  EXPECT_NEAR(spec.bodies[3].limits.upper[0], 10 * kDeg, 1e-15);
+  EXPECT_TRUE(spec.bodies[4].limits.lower.empty());
+  // autolimits="false": limited="true" is needed (MuJoCo 2's rule); radians as given.
+  const ModelSpec old = parse(mjcf("<body name=\"a\"><joint limited=\"true\" range=\"-1 2\"/></body>",
+                                   "<compiler autolimits=\"false\" angle=\"radian\"/>"));
+  EXPECT_EQ(old.bodies[1].limits.lower[0], -1.0);
+  EXPECT_EQ(old.bodies[1].limits.upper[0], 2.0);
+}
+
 TEST(MjcfLoader, MeshGeomsResolveMeshdir) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() /
                                     ("motionopt_mjcf_test_" + std::to_string(::getpid()));
@@ -301,6 +322,13 @@ INSTANTIATE_TEST_SUITE_P(
         MalformedCase{"unknown_mesh",
                       mjcf("<geom name=\"g\" type=\"mesh\" mesh=\"ghost\"/>"),
                       {"geom 'g'", "'mesh'", "ghost"}},
+        MalformedCase{"range_without_limited_and_no_autolimits",
+                      mjcf("<body name=\"b\"><joint name=\"j\" range=\"-1 1\"/></body>",
+                           "<compiler autolimits=\"false\"/>"),
+                      {"joint 'j'", "'limited'", "autolimits"}},
+        MalformedCase{"bad_autolimits",
+                      mjcf("", "<compiler autolimits=\"yes\"/>"),
+                      {"<compiler>", "'autolimits'", "yes"}},
         MalformedCase{"inverted_range",
                       mjcf("<body name=\"b\"><joint name=\"j\" range=\"10 -10\"/></body>"),
                       {"joint 'j'", "'range'", "lower <= upper"}}),

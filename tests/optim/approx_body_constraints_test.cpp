@@ -1,9 +1,12 @@
 #include "optim/approx_body_constraints.h"
 
+#include <algorithm>
 #include <iostream>
 
 #include "geometry/heightfield_sdf.h"
 #include "geometry/terrain.h"
+#include "kinematics/forward_kinematics.h"
+#include "optim/resolved_constraints.h"
 #include "optim_test_support.h"
 
 namespace motionopt {
@@ -69,6 +72,85 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Combine(::testing::Values("teaser", "sfu"),
                        ::testing::Values(ConstraintProjection::kClosestSurfacePoint,
                                          ConstraintProjection::kParcColumnSgd)));
+
+// The sole rule: the test model's capsule thigh standing in for a mesh foot, its sphere hand
+// keeping PARC's rule.
+TEST(ApproxConstraintsSoleRule, SolePointsAreTheLowestAtTheMeanPoseWithTargetsOnTheSurface) {
+  const Model model = testing::make_test_model();
+  const BodyPoints points = testing::make_test_body_points(model);
+  const Heightfield hf = testing::make_test_heightfield();
+  const Terrain terrain = terrain_from_heightfield(hf);
+  const HeightfieldSignedDistance sdf(hf);
+  MotionFrames motion = testing::random_motion(model, 16, 3);
+  const int thigh = model.require_body("thigh"), hand = model.require_body("hand");
+  for (int t = 0; t < 16; ++t) {  // two stances of the thigh, one of the hand
+    motion.contacts[t][thigh] = (t < 6 || t > 9) ? 1.0 : 0.0;
+    motion.contacts[t][hand] = (t >= 3 && t < 8) ? 1.0 : 0.0;
+  }
+  ApproxBodyConstraintOptions options;
+  options.feet = {"thigh"};
+  options.hands = {"hand"};
+  options.body_points = &points;
+  options.sole_height = 0.05;
+  options.sole_radius = 0.01;
+  const BodyConstraints constraints = compute_approx_body_constraints(motion, model, terrain, options);
+  ASSERT_EQ(constraints[thigh].size(), 2u);
+  ASSERT_FALSE(constraints[hand].empty());
+  for (const BodyConstraint& c : constraints[thigh]) {
+    ASSERT_FALSE(c.sole_points.empty());
+    ASSERT_EQ(c.sole_points.size(), c.sole_targets.size());
+    EXPECT_EQ(c.sole_radius, 0.01);
+    for (const Vec3& y : c.sole_targets) EXPECT_NEAR(sdf.value(y), 0.0, 1e-9);
+  }
+  for (const BodyConstraint& c : constraints[hand]) EXPECT_TRUE(c.sole_points.empty());
+
+  // Resolved: the thigh's as sole rules, the hand's as PARC's sphere; nothing unruled.
+  const BodyPointLayout layout = make_body_point_layout(points, model.num_bodies());
+  const ResolvedConstraints resolved = resolve_body_constraints(model, constraints, layout, 16);
+  EXPECT_TRUE(resolved.unruled_bodies.empty());
+  for (const ResolvedConstraint& r : resolved.entries)
+    EXPECT_EQ(r.kind, r.body == thigh ? ResolvedConstraint::Kind::kSole
+                                      : ResolvedConstraint::Kind::kSphere);
+  // Without body points the thigh's constraints carry no sole and no rule reads them.
+  options.body_points = nullptr;
+  const BodyConstraints plain = compute_approx_body_constraints(motion, model, terrain, options);
+  EXPECT_EQ(resolve_body_constraints(model, plain, layout, 16).unruled_bodies,
+            std::vector<int>{thigh});
+}
+
+TEST(ApproxConstraintsSoleRule, SoleIsTheLowestPointsOfAStandingBody) {
+  // One pose held for 6 frames: the sole is exactly the points within sole_height of the
+  // lowest, in the body frame rotated by the pose.
+  const Model model = testing::make_test_model();
+  BodyPoints points = testing::make_test_body_points(model);
+  points[model.require_body("thigh")] = testing::make_test_body_points(model, 9)[2];  // 24 points
+  const Terrain terrain = terrain_from_heightfield(testing::make_test_heightfield());
+  MotionFrames motion = testing::random_motion(model, 6, 4);
+  for (int t = 1; t < 6; ++t) {
+    motion.root_pos[t] = motion.root_pos[0];
+    motion.root_rot[t] = motion.root_rot[0];
+    motion.joint_rot[t] = motion.joint_rot[0];
+  }
+  const int thigh = model.require_body("thigh");
+  for (int t = 0; t < 6; ++t) motion.contacts[t][thigh] = 1.0;
+  ApproxBodyConstraintOptions options;
+  options.feet = {"thigh"};
+  options.hands = {};
+  options.body_points = &points;
+  options.sole_height = 0.03;
+  const BodyConstraints constraints = compute_approx_body_constraints(motion, model, terrain, options);
+  ASSERT_EQ(constraints[thigh].size(), 1u);
+  BodyStates states;
+  forward_kinematics(model, motion, states);
+  std::vector<double> z;
+  for (const Vec3& p : points[thigh]) z.push_back((states.rotation(0, thigh) * p + states.position(0, thigh)).z());
+  const double lowest = *std::min_element(z.begin(), z.end());
+  std::vector<int> expected;
+  for (int i = 0; i < static_cast<int>(z.size()); ++i)
+    if (z[i] <= lowest + 0.03) expected.push_back(i);
+  EXPECT_EQ(constraints[thigh][0].sole_points, expected);
+  EXPECT_GT(expected.size(), 1u);
+}
 
 }  // namespace
 }  // namespace motionopt
