@@ -79,7 +79,8 @@ class SoupBuilder {
     const double x = std::strtod(word.c_str(), &end);
     if (end == word.c_str() || *end != '\0' || errno == ERANGE)
       throw error(where, "'" + word + "' is not a number");
-    if (!std::isfinite(x)) throw error(where, "a coordinate is not a finite number ('" + word + "')");
+    if (!std::isfinite(x))
+      throw error(where, "a coordinate is not a finite number ('" + word + "')");
     return x;
   }
 
@@ -183,15 +184,15 @@ MeshSoup read_ascii_stl(const std::string& path, const std::string& text) {
     } else if (key == "vertex") {
       if (!in_facet) throw soup.error(where, "'vertex' outside a facet");
       if (w.size() != 4) throw soup.error(where, "a vertex needs three coordinates");
-      facet.push_back(soup.add_vertex(
-          Eigen::Vector3d(soup.number(w[1], where), soup.number(w[2], where),
-                          soup.number(w[3], where)),
-          where));
+      facet.push_back(
+          soup.add_vertex(Eigen::Vector3d(soup.number(w[1], where), soup.number(w[2], where),
+                                          soup.number(w[3], where)),
+                          where));
     } else if (key == "endfacet") {
       if (!in_facet) throw soup.error(where, "'endfacet' without 'facet'");
       if (facet.size() < 3)
-        throw soup.error(where, "a facet needs three vertices, this one has " +
-                                    std::to_string(facet.size()));
+        throw soup.error(
+            where, "a facet needs three vertices, this one has " + std::to_string(facet.size()));
       soup.add_polygon(facet);
       in_facet = false;
     } else {
@@ -199,7 +200,8 @@ MeshSoup read_ascii_stl(const std::string& path, const std::string& text) {
                                   "' in an ASCII STL (expected facet, vertex, endfacet...)");
     }
   }
-  if (in_facet) throw std::runtime_error(path + ": truncated ASCII STL: the last facet has no 'endfacet'");
+  if (in_facet)
+    throw std::runtime_error(path + ": truncated ASCII STL: the last facet has no 'endfacet'");
   return soup.finish("an ASCII STL");
 }
 
@@ -220,8 +222,10 @@ MeshSoup read_stl(const std::string& path) {
                              " bytes, too short for a binary STL (84 at least) and not ASCII "
                              "('solid' ... 'facet')");
   const uint64_t count = little_u32(bytes.data() + 80);
-  throw std::runtime_error(path + ": binary STL size disagrees with its triangle count: the header "
-                           "counts " + std::to_string(count) + " triangles (" +
+  throw std::runtime_error(path +
+                           ": binary STL size disagrees with its triangle count: the header "
+                           "counts " +
+                           std::to_string(count) + " triangles (" +
                            std::to_string(84 + 50 * count) + " bytes) but the file has " +
                            std::to_string(size) + " bytes");
 }
@@ -311,7 +315,8 @@ class PlyBody {
     }
     uint64_t u = 0;
     for (int i = n - 1; i >= 0; --i) u = (u << 8) | b[i];
-    if (is_signed && n < 8 && (u >> (8 * n - 1)) != 0) return static_cast<double>(u) - std::ldexp(1.0, 8 * n);
+    if (is_signed && n < 8 && (u >> (8 * n - 1)) != 0)
+      return static_cast<double>(u) - std::ldexp(1.0, 8 * n);
     return static_cast<double>(u);
   }
 
@@ -350,8 +355,10 @@ MeshSoup read_ply(const std::string& path) {
     const std::vector<std::string> w = words_of(line);
     if (w.empty()) continue;
     if (w[0] == "format" && w.size() >= 2) {
-      format = w[1] == "ascii" ? 0 : w[1] == "binary_little_endian" ? 1
-               : w[1] == "binary_big_endian" ? 2 : -1;
+      format = w[1] == "ascii"                  ? 0
+               : w[1] == "binary_little_endian" ? 1
+               : w[1] == "binary_big_endian"    ? 2
+                                                : -1;
     } else if (w[0] == "element" && w.size() == 3) {
       elements.push_back({w[1], std::strtoull(w[2].c_str(), nullptr, 10), {}});
     } else if (w[0] == "property" && !elements.empty()) {
@@ -439,21 +446,23 @@ MeshSoup read_off(const std::string& path) {
   const std::string counts = "line " + std::to_string(numbers[1]);
   const double nv = soup.number(lines[1][0], counts), nf = soup.number(lines[1][1], counts);
   if (!(nv >= 0 && nf >= 0) || lines.size() < 2 + nv + nf)
-    throw std::runtime_error(path + ": truncated OFF: it declares more vertices or faces than it has");
+    throw std::runtime_error(path +
+                             ": truncated OFF: it declares more vertices or faces than it has");
   size_t at = 2;
   for (int64_t i = 0; i < static_cast<int64_t>(nv); ++i, ++at) {
     const std::string where = "line " + std::to_string(numbers[at]);
     if (lines[at].size() < 3) throw soup.error(where, "a vertex needs three coordinates");
-    soup.add_vertex(Eigen::Vector3d(soup.number(lines[at][0], where),
-                                    soup.number(lines[at][1], where),
-                                    soup.number(lines[at][2], where)),
-                    where);
+    soup.add_vertex(
+        Eigen::Vector3d(soup.number(lines[at][0], where), soup.number(lines[at][1], where),
+                        soup.number(lines[at][2], where)),
+        where);
   }
   for (int64_t i = 0; i < static_cast<int64_t>(nf); ++i, ++at) {
     const std::string where = "line " + std::to_string(numbers[at]);
     const std::vector<std::string>& w = lines[at];
     const double n = soup.number(w[0], where);
-    if (!(n >= 3) || n + 1 > w.size()) throw soup.error(where, "a face needs its corner count and corners");
+    if (!(n >= 3) || n + 1 > w.size())
+      throw soup.error(where, "a face needs its corner count and corners");
     std::vector<int> corners;
     for (int k = 1; k <= static_cast<int>(n); ++k) {
       const double index = soup.number(w[k], where);

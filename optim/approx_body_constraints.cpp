@@ -60,11 +60,14 @@ BodyConstraint sole_constraint(const BodyStates& states, int b, int first, int l
   c.end_frame = last;
   c.sole_radius = options.sole_radius;
   for (int i = 0; i < static_cast<int>(local.size()); ++i) {
-    if ((mean_rot * local[i] + mean_pos).z() > lowest + options.sole_height) continue;
+    const double height = (mean_rot * local[i] + mean_pos).z() - lowest;
+    if (height > options.sole_height) continue;
     Vec3 mean = Vec3::Zero();
     for (int t = first; t <= last; ++t) mean += states.rotation(t, b) * local[i] + states.position(t, b);
     c.sole_points.push_back(i);
-    c.sole_targets.push_back(project(mean / n));
+    // The point keeps its height above the sole's lowest point: a point on the side of the
+    // sole is held that far above the surface, not pulled into it.
+    c.sole_targets.push_back(project(mean / n) + Vec3(0.0, 0.0, height));
     c.point += c.sole_targets.back();
   }
   c.point /= static_cast<double>(c.sole_points.size());  // never empty: the lowest point is in

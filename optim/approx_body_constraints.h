@@ -38,7 +38,9 @@ struct ApproxBodyConstraintOptions {
   // body_points, the body-local sample points the optimizer uses): at the run's mean pose,
   // the points within sole_height of the body's lowest point form its sole; each sole point's
   // mean world position over the run is projected onto the terrain (the same projection as
-  // PARC's points) and the point is held within sole_radius of it. Without body_points such
+  // PARC's points), raised by the point's height h above the lowest sole point (so the sole
+  // keeps its shape: its lowest points on the surface, a point h up on the side h above it),
+  // and the point is held within sole_radius of that target. Without body_points such
   // bodies get PARC's point-only constraint, which no rule reads.
   const std::vector<std::vector<Vec3>>* body_points = nullptr;
   double sole_height = 0.02;

@@ -23,16 +23,16 @@ double joint_limit_term(const TermInputs& in, double weight, TermScratch& scratc
                         TermAdjoints* adjoints);
 
 struct JointLimitCoverage {
-  int limited_hinges = 0;              // single-hinge bodies with a range (the limited dofs)
-  int unlimited_hinges = 0;            // single-hinge bodies without one
-  int spherical_with_ranges = 0;       // three-hinge or ball bodies whose ranges are not applied
+  int limited_hinges = 0;         // single-hinge bodies with a range (the limited dofs)
+  int unlimited_hinges = 0;       // single-hinge bodies without one
+  int spherical_with_ranges = 0;  // three-hinge or ball bodies whose ranges are not applied
 };
 JointLimitCoverage joint_limit_coverage(const Model& model);
 
 struct JointLimitViolations {
-  int dof_frames = 0;        // (frame, limited hinge) pairs outside the range
-  double worst_rad = 0.0;    // largest distance outside a range, radians (0 when none)
-  std::string worst_body;    // where the worst one is (empty when none)
+  int dof_frames = 0;      // (frame, limited hinge) pairs outside the range
+  double worst_rad = 0.0;  // largest distance outside a range, radians (0 when none)
+  std::string worst_body;  // where the worst one is (empty when none)
   int worst_frame = -1;
 };
 // Over the limited hinges of `model` (those joint_limit_term reads).

@@ -68,8 +68,7 @@ void run(benchmark::State& state, const std::string& backend) {
   const int threads = static_cast<int>(state.range(0));
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
   RobotSetup& s = setup(backend);
-  MotionProblem problem(*s.model, s.motion, s.points, s.sdf.get(), s.constraints,
-                        s.config.weights);
+  MotionProblem problem(*s.model, s.motion, s.points, s.sdf.get(), s.constraints, s.config.weights);
   MotionObjective objective(problem);
   std::vector<double> x;
   pack_params(problem.source().params, x);
@@ -82,9 +81,8 @@ void run(benchmark::State& state, const std::string& backend) {
   state.counters["frames"] = problem.num_frames();
   state.counters["points_per_frame"] = problem.num_points_per_frame();
   state.counters["threads"] = threads;
-  state.counters["ms_per_iter"] =
-      benchmark::Counter(1e-3 * state.iterations(),
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ms_per_iter"] = benchmark::Counter(
+      1e-3 * state.iterations(), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["ns_per_point_iter"] =
       benchmark::Counter(1e-9 * point_iterations * state.iterations(),
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
@@ -92,8 +90,16 @@ void run(benchmark::State& state, const std::string& backend) {
 
 void BM_RobotIteration_Heightfield(benchmark::State& st) { run(st, "heightfield"); }
 void BM_RobotIteration_MeshEmbree(benchmark::State& st) { run(st, "embree"); }
-BENCHMARK(BM_RobotIteration_Heightfield)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_RobotIteration_MeshEmbree)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RobotIteration_Heightfield)
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RobotIteration_MeshEmbree)
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace motionopt

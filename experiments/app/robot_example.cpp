@@ -21,9 +21,9 @@ namespace fs = std::filesystem;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kFps = 30.0;
-constexpr double kThigh = 0.35, kShank = 0.35;  // hip to knee, knee to ankle
-constexpr double kAnkleHeight = 0.06;           // ankle above the sole
-constexpr double kHipDrop = 0.06;               // hip below the pelvis origin
+constexpr double kThigh = 0.35, kShank = 0.35;                    // hip to knee, knee to ankle
+constexpr double kAnkleHeight = 0.06;                             // ankle above the sole
+constexpr double kHipDrop = 0.06;                                 // hip below the pelvis origin
 constexpr double kPelvisHeight = kAnkleHeight + 0.65 + kHipDrop;  // standing, knees bent a little
 
 struct Link {
@@ -39,9 +39,11 @@ struct Link {
 std::vector<Link> robot_links() {
   const Vec3 none = Vec3::Zero();
   std::vector<Link> links = {
-      {"pelvis", "", Vec3(0, 0, kPelvisHeight), "", 0, 0, Vec3(0.08, 0.12, 0.06), Vec3(0, 0, 0), true},
+      {"pelvis", "", Vec3(0, 0, kPelvisHeight), "", 0, 0, Vec3(0.08, 0.12, 0.06), Vec3(0, 0, 0),
+       true},
       {"waist_yaw_link", "pelvis", Vec3(0, 0, 0.08), "0 0 1", -2.6, 2.6, none, none, false},
-      {"waist_roll_link", "waist_yaw_link", Vec3(0, 0, 0.02), "1 0 0", -0.5, 0.5, none, none, false},
+      {"waist_roll_link", "waist_yaw_link", Vec3(0, 0, 0.02), "1 0 0", -0.5, 0.5, none, none,
+       false},
       {"torso_link", "waist_roll_link", Vec3(0, 0, 0.02), "0 1 0", -0.5, 0.5,
        Vec3(0.08, 0.14, 0.16), Vec3(0, 0, 0.18), true},
       {"head_link", "torso_link", Vec3(0, 0, 0.38), "0 0 1", -1.0, 1.0, Vec3(0.07, 0.07, 0.08),
@@ -58,8 +60,8 @@ std::vector<Link> robot_links() {
          Vec3(0.05, 0.05, 0.15), Vec3(0, 0, -0.17), side > 0},
         {s + "knee_link", s + "hip_yaw_link", Vec3(0, 0, -kThigh), "0 1 0", 0.0, 2.8,
          Vec3(0.045, 0.045, 0.15), Vec3(0, 0, -0.17), side < 0},
-        {s + "ankle_pitch_link", s + "knee_link", Vec3(0, 0, -kShank), "0 1 0", -0.87, 0.52,
-         none, none, false},
+        {s + "ankle_pitch_link", s + "knee_link", Vec3(0, 0, -kShank), "0 1 0", -0.87, 0.52, none,
+         none, false},
         // The foot: its sole is kAnkleHeight below the ankle.
         {s + "ankle_roll_link", s + "ankle_pitch_link", Vec3::Zero(), "1 0 0", -0.26, 0.26,
          Vec3(0.11, 0.05, 0.02), Vec3(0.03, 0, -kAnkleHeight + 0.02), true},
@@ -143,7 +145,8 @@ std::string robot_mjcf(const std::vector<Link>& links) {
        "  </custom>\n"
        "  <asset>\n";
   for (const Link& l : links)
-    if (l.half.x() > 0) x << "    <mesh name=\"" << l.name << "\" file=\"" << l.name << ".stl\"/>\n";
+    if (l.half.x() > 0)
+      x << "    <mesh name=\"" << l.name << "\" file=\"" << l.name << ".stl\"/>\n";
   x << "  </asset>\n  <worldbody>\n"
        "    <geom name=\"floor\" type=\"plane\" size=\"0 0 0.05\"/>\n"
        "    <light pos=\"0 0 3\"/>\n";
@@ -164,7 +167,8 @@ std::string robot_mjcf(const std::vector<Link>& links) {
       x << pad << "  <geom class=\"collision\" mesh=\"" << l.name << "\"/>\n";
     }
     if (l.name.find("ankle_roll") != std::string::npos)
-      x << pad << "  <site name=\"" << l.name << "_sole\" pos=\"0.03 0 " << -kAnkleHeight << "\"/>\n";
+      x << pad << "  <site name=\"" << l.name << "_sole\" pos=\"0.03 0 " << -kAnkleHeight
+        << "\"/>\n";
     for (const Link& c : links)
       if (c.parent == l.name) body(c, depth + 1);
     x << pad << "</body>\n";
@@ -193,8 +197,8 @@ std::string robot_mjcf(const std::vector<Link>& links) {
 // leg backwards, so a leg reaching forwards has a negative hip pitch).
 Eigen::Vector3d leg_angles(double forward, double down) {
   const double d = std::min(std::hypot(forward, down), kThigh + kShank - 1e-6);
-  const double knee = kPi - std::acos((kThigh * kThigh + kShank * kShank - d * d) /
-                                      (2 * kThigh * kShank));
+  const double knee =
+      kPi - std::acos((kThigh * kThigh + kShank * kShank - d * d) / (2 * kThigh * kShank));
   const double alpha = std::acos((kThigh * kThigh + d * d - kShank * kShank) / (2 * kThigh * d));
   const double hip = -(std::atan2(forward, down) + alpha);
   return Eigen::Vector3d(hip, knee, -(hip + knee));
@@ -223,7 +227,9 @@ MotionFrames robot_walk(const Model& model, std::uint64_t seed, bool perturb) {
   const double drift_phase = u(rng);
   std::vector<double> jitter_phase(model.num_dofs());
   for (double& j : jitter_phase) j = u(rng);
-  auto dof = [&](const std::string& body) { return model.body(model.require_body(body)).dof_offset; };
+  auto dof = [&](const std::string& body) {
+    return model.body(model.require_body(body)).dof_offset;
+  };
 
   for (int t = 0; t < T; ++t) {
     const double time = t / kFps;
@@ -264,7 +270,7 @@ MotionFrames robot_walk(const Model& model, std::uint64_t seed, bool perturb) {
   if (perturb) {
     for (int t = 0; t < T; ++t) {
       const double time = t / kFps;
-      p.root_pos(t, 2) -= 0.06;                                             // feet 6 cm deep
+      p.root_pos(t, 2) -= 0.06;                                                 // feet 6 cm deep
       p.root_pos(t, 0) += 0.04 * std::sin(2 * kPi * time / 1.3 + drift_phase);  // stance slides
       for (int d = 0; d < model.num_dofs(); ++d)
         p.joint_dof(t, d) += 0.02 * std::sin(2 * kPi * 1.7 * time + jitter_phase[d]);
@@ -281,7 +287,8 @@ MotionFrames robot_walk(const Model& model, std::uint64_t seed, bool perturb) {
   return motion;
 }
 
-const char* kRobotConfig = R"(# motionopt robot example: the sunk, sliding walk of a hinge-joint robot with
+const char* kRobotConfig =
+    R"(# motionopt robot example: the sunk, sliding walk of a hinge-joint robot with
 # CAD link meshes, on a flat heightfield.
 # motionopt optimize --config robot.yaml --motion robot_walk.pkl --out robot_walk_opt.pkl
 char_model: robot.xml
@@ -299,7 +306,8 @@ exp_name: robot
 seed: 1
 )";
 
-const char* kRobotMeshConfig = R"(# motionopt robot example on the same ground as a mesh (embree backend).
+const char* kRobotMeshConfig =
+    R"(# motionopt robot example on the same ground as a mesh (embree backend).
 # motionopt optimize --config robot_mesh.yaml --motion robot_walk.pkl --out robot_walk_mesh_opt.pkl
 char_model: robot.xml
 num_iters: 800

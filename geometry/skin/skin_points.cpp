@@ -47,7 +47,8 @@ class AccessorReader {
     const size_t element = static_cast<size_t>(components_) * component_bytes_;
     stride_ = view.byteStride > 0 ? view.byteStride : element;
     const size_t begin = view.byteOffset + accessor_->byteOffset;
-    const size_t need = accessor_->count == 0 ? 0 : begin + stride_ * (accessor_->count - 1) + element;
+    const size_t need =
+        accessor_->count == 0 ? 0 : begin + stride_ * (accessor_->count - 1) + element;
     if (need > data.size() || view.byteOffset + view.byteLength > data.size())
       fail("accessor runs past its buffer");
     base_ = data.data() + begin;
@@ -117,7 +118,8 @@ SkinSoup read_skin(const std::string& file, bool y_up) {
       auto attribute = [&](const char* name) {
         const auto it = prim.attributes.find(name);
         if (it == prim.attributes.end())
-          throw std::runtime_error(file + ": " + what + ": no " + name + " (a skinned mesh needs "
+          throw std::runtime_error(file + ": " + what + ": no " + name +
+                                   " (a skinned mesh needs "
                                    "POSITION, JOINTS_0 and WEIGHTS_0)");
         return AccessorReader(gltf, it->second, file, what + " " + name);
       };
@@ -126,12 +128,14 @@ SkinSoup read_skin(const std::string& file, bool y_up) {
       const AccessorReader weights = attribute("WEIGHTS_0");
       if (joints.count() != positions.count() || weights.count() != positions.count() ||
           positions.components() != 3 || joints.components() != 4 || weights.components() != 4)
-        throw std::runtime_error(file + ": " + what + ": POSITION, JOINTS_0 and WEIGHTS_0 differ "
+        throw std::runtime_error(file + ": " + what +
+                                 ": POSITION, JOINTS_0 and WEIGHTS_0 differ "
                                  "in count or are not vec3, vec4, vec4");
       const int first = static_cast<int>(soup.vertices.size());
       for (size_t i = 0; i < positions.count(); ++i) {
         SkinVertex v;
-        const Eigen::Vector3d p(positions.value(i, 0), positions.value(i, 1), positions.value(i, 2));
+        const Eigen::Vector3d p(positions.value(i, 0), positions.value(i, 1),
+                                positions.value(i, 2));
         if (!p.allFinite())
           throw std::runtime_error(file + ": " + what + ": vertex " + std::to_string(i) +
                                    " has a coordinate that is not a finite number");
@@ -151,21 +155,23 @@ SkinSoup read_skin(const std::string& file, bool y_up) {
       std::vector<int> index;
       if (prim.indices >= 0) {
         const AccessorReader indices(gltf, prim.indices, file, what + " indices");
-        for (size_t i = 0; i < indices.count(); ++i) index.push_back(static_cast<int>(indices.value(i, 0)));
+        for (size_t i = 0; i < indices.count(); ++i)
+          index.push_back(static_cast<int>(indices.value(i, 0)));
       } else {
         for (int i = 0; i < n; ++i) index.push_back(i);
       }
       for (size_t i = 0; i + 2 < index.size(); i += 3) {
         for (int c = 0; c < 3; ++c)
           if (index[i + c] < 0 || index[i + c] >= n)
-            throw std::runtime_error(file + ": " + what + ": index " + std::to_string(index[i + c]) +
-                                     " names no vertex");
+            throw std::runtime_error(file + ": " + what + ": index " +
+                                     std::to_string(index[i + c]) + " names no vertex");
         soup.triangles.emplace_back(first + index[i], first + index[i + 1], first + index[i + 2]);
       }
     }
   }
   if (soup.triangles.empty())
-    throw std::runtime_error(file + ": no skinned triangle mesh (no node uses skin 0 with triangles)");
+    throw std::runtime_error(file +
+                             ": no skinned triangle mesh (no node uses skin 0 with triangles)");
   return soup;
 }
 
@@ -202,13 +208,15 @@ std::vector<std::vector<Eigen::Vector3d>> sample_skin_points(const Model& model,
   double total = 0.0;
   for (const Eigen::Vector3i& t : soup.triangles) {
     const Eigen::Vector3d& a = soup.vertices[t[0]].position;
-    total += 0.5 * (soup.vertices[t[1]].position - a).cross(soup.vertices[t[2]].position - a).norm();
+    total +=
+        0.5 * (soup.vertices[t[1]].position - a).cross(soup.vertices[t[2]].position - a).norm();
     cumulative.push_back(total);
   }
   if (!(total > 0.0)) throw std::runtime_error(o.file + ": the skin has no surface area");
   const double wanted = o.points_per_m2 > 0.0 ? std::round(total * o.points_per_m2) : o.num_points;
   if (wanted > 1e7)
-    throw std::runtime_error(o.file + ": " + std::to_string(wanted) + " skin points asked for "
+    throw std::runtime_error(o.file + ": " + std::to_string(wanted) +
+                             " skin points asked for "
                              "(more than 10 million)");
   const int count = std::max(1, static_cast<int>(wanted));
 
@@ -242,8 +250,9 @@ std::vector<std::vector<Eigen::Vector3d>> sample_skin_points(const Model& model,
     if (joint_weight.empty()) continue;  // an unweighted triangle follows no body
     // Dominant joint; ties go to the lower joint index, so the result does not depend on order.
     std::sort(joint_weight.begin(), joint_weight.end());
-    const auto best = std::max_element(joint_weight.begin(), joint_weight.end(),
-                                       [](const auto& a, const auto& b) { return a.second < b.second; });
+    const auto best =
+        std::max_element(joint_weight.begin(), joint_weight.end(),
+                         [](const auto& a, const auto& b) { return a.second < b.second; });
     const int b = joint_body[best->first];
     points[b].push_back(zero.rotation(0, b).conjugate() * (p - zero.position(0, b)));
   }

@@ -9,23 +9,22 @@
 // (x, -z, y). Each point is stored in the frame its body has in that zero pose.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "kinematics/model.h"
 
 namespace motionopt {
 
 struct SkinSamplingOptions {
-  std::string file;                                // .glb or .gltf
+  std::string file;                                  // .glb or .gltf
   std::map<std::string, std::string> joint_to_body;  // skin joint name -> MJCF body name
   bool y_up = true;
-  int num_points = 2048;        // used when points_per_m2 is 0
-  double points_per_m2 = 0.0;   // > 0: round(area x this) points, at least one
+  int num_points = 2048;       // used when points_per_m2 is 0
+  double points_per_m2 = 0.0;  // > 0: round(area x this) points, at least one
   std::uint64_t seed = 0;
 };
 

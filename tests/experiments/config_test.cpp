@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <vector>
 
 #include "experiments/app/usage_error.h"
 
@@ -146,6 +147,36 @@ TEST(ConfigTest, TerrainFarFieldKeysAreReadAndChecked) {
   const auto keys = known_config_keys();
   for (const char* k : {"terrain.far_field", "terrain.far_voxel_size", "terrain.far_exterior_band"})
     EXPECT_NE(std::find(keys.begin(), keys.end(), k), keys.end()) << k;
+}
+
+TEST(ConfigTest, RobotKeysGeomsJointLimitsSolesAndSkin) {
+  const Config d;
+  EXPECT_EQ(d.char_point_samples.geoms, "collision");
+  EXPECT_EQ(d.weights.w_joint_limits, 0.0);
+  EXPECT_EQ(d.body_constraint_sole_radius, 0.02);
+  const Config c = load_config_from_string(
+      "w_joint_limits: 50\nbody_constraint_sole_radius: 0.01\nbody_constraint_sole_height: 0.03\n"
+      "char_point_samples:\n  geoms: all\n  geom_groups: [0, 3]\n  skin: figure.glb\n"
+      "  skin_body_map: {LeftLeg: left_leg, Spine: torso}\n  skin_y_up: false\n",
+      "cfg.yaml");
+  EXPECT_EQ(c.weights.w_joint_limits, 50.0);
+  EXPECT_EQ(c.body_constraint_sole_radius, 0.01);
+  EXPECT_EQ(c.body_constraint_sole_height, 0.03);
+  EXPECT_EQ(c.char_point_samples.geoms, "all");
+  EXPECT_EQ(c.char_point_samples.geom_groups, (std::vector<int>{0, 3}));
+  EXPECT_EQ(c.skin_file, "figure.glb");
+  EXPECT_EQ(c.skin_body_map.at("LeftLeg"), "left_leg");
+  EXPECT_EQ(c.skin_body_map.size(), 2u);
+  EXPECT_FALSE(c.skin_y_up);
+  std::string e = error_of("char_point_samples:\n  geoms: visuals\n");
+  EXPECT_NE(e.find("char_point_samples.geoms"), std::string::npos) << e;
+  EXPECT_NE(e.find("did you mean 'visual'"), std::string::npos) << e;
+  e = error_of("char_point_samples:\n  geom_groups: 3\n");
+  EXPECT_NE(e.find("a list of integers"), std::string::npos) << e;
+  e = error_of("char_point_samples:\n  skin_body_map: [a, b]\n");
+  EXPECT_NE(e.find("a mapping of names to names"), std::string::npos) << e;
+  e = error_of("w_joint_limits: -1\n");
+  EXPECT_NE(e.find("w_joint_limits"), std::string::npos) << e;
 }
 
 TEST(ConfigTest, MissingFileIsUsageError) {

@@ -39,8 +39,8 @@ TEST(RobotExample, HingeRobotWithCadMeshesAndADefectiveWalk) {
   // The clean walk keeps every hinge in range; the example's walk goes past two.
   const MotionFrames clean = load_motion(robot.clean_motion, model).motion;
   EXPECT_EQ(joint_limit_violations(model, params_from_motion(model, clean)).dof_frames, 0);
-  const JointLimitViolations bad =
-      joint_limit_violations(model, params_from_motion(model, load_motion(robot.motion, model).motion));
+  const JointLimitViolations bad = joint_limit_violations(
+      model, params_from_motion(model, load_motion(robot.motion, model).motion));
   EXPECT_GT(bad.worst_rad, 0.1);
 
   // Points from the collision geoms only (half the mesh geoms), every face of the files used.

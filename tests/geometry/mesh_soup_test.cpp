@@ -39,13 +39,13 @@ void expect_error(const std::string& path, const std::string& what) {
 // collinear corners: what CAD exports contain.
 TriangleMesh sloppy_cad_mesh() {
   TriangleMesh m;
-  m.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1},  // fin on edge 0-1
-                {2, 0, 0}, {3, 1, 0}, {3, -1, 0}, {1, 1, 1}, {1, -1, 1},   // bow tie at 5
-                {5, 0, 0}, {6, 0, 0}, {7, 0, 0}};                           // collinear
-  m.triangles = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4},  // complex edge
-                 {5, 6, 7}, {5, 8, 9},             // complex vertex
-                 {1, 2, 0},                        // duplicate of the first
-                 {10, 11, 12}};                    // degenerate
+  m.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0},  {0, -1, 0}, {0, 0, 1},   // fin on edge 0-1
+                {2, 0, 0}, {3, 1, 0}, {3, -1, 0}, {1, 1, 1},  {1, -1, 1},  // bow tie at 5
+                {5, 0, 0}, {6, 0, 0}, {7, 0, 0}};                          // collinear
+  m.triangles = {{0, 1, 2},   {1, 0, 3}, {0, 1, 4},                        // complex edge
+                 {5, 6, 7},   {5, 8, 9},                                   // complex vertex
+                 {1, 2, 0},                                                // duplicate of the first
+                 {10, 11, 12}};                                            // degenerate
   return m;
 }
 
@@ -66,11 +66,11 @@ TEST(MeshSoup, KeepsEveryFaceOfANonManifoldBinaryStlAndCountsTheBadOnes) {
 }
 
 TEST(MeshSoup, ReadsAsciiStlObjPlyAndOffAlike) {
-  const std::string ascii_stl = write_file(
-      "a.stl",
-      "solid part\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n"
-      "   vertex 0 1 0\n  endloop\n endfacet\n facet normal 0 0 1\n outer loop\n"
-      "vertex 1 0 0\nvertex 1 1 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid part\n");
+  const std::string ascii_stl =
+      write_file("a.stl",
+                 "solid part\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n"
+                 "   vertex 0 1 0\n  endloop\n endfacet\n facet normal 0 0 1\n outer loop\n"
+                 "vertex 1 0 0\nvertex 1 1 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid part\n");
   // A quad (fanned into two) and a triangle by negative (relative) indices.
   const std::string obj = write_file(
       "a.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1/1 2/2 3/3 4/4\nv 0 0 1\nf -5 -4 -1\n");
@@ -167,7 +167,8 @@ TEST(MeshSoup, TerrainReaderKeepsOpenMeshQuiet) {
   EXPECT_EQ(testing::internal::GetCapturedStdout(), "");
   EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
   EXPECT_GT(notes.library_lines, 0);
-  EXPECT_NE(notes.first_library_line.find("complex"), std::string::npos) << notes.first_library_line;
+  EXPECT_NE(notes.first_library_line.find("complex"), std::string::npos)
+      << notes.first_library_line;
 }
 
 }  // namespace

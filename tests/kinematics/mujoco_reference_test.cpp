@@ -7,8 +7,8 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <iostream>
 #include <fstream>
+#include <iostream>
 #include <random>
 #include <regex>
 #include <sstream>
@@ -122,7 +122,8 @@ TEST(MujocoReference, ParcHumanoidBodyFramesMatchMjKinematics) {
   std::ifstream in(original);
   std::stringstream text;
   text << in.rdbuf();
-  const std::string cleaned = std::regex_replace(text.str(), std::regex(" material=\"[^\"]*\""), "");
+  const std::string cleaned =
+      std::regex_replace(text.str(), std::regex(" material=\"[^\"]*\""), "");
   const fs::path copy = fs::path(MOTIONOPT_BINARY_DIR) / "mujoco_reference_humanoid.xml";
   std::ofstream(copy) << cleaned;
   const Model model = load_mjcf(original);

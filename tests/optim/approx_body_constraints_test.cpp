@@ -100,7 +100,11 @@ TEST(ApproxConstraintsSoleRule, SolePointsAreTheLowestAtTheMeanPoseWithTargetsOn
     ASSERT_FALSE(c.sole_points.empty());
     ASSERT_EQ(c.sole_points.size(), c.sole_targets.size());
     EXPECT_EQ(c.sole_radius, 0.01);
-    for (const Vec3& y : c.sole_targets) EXPECT_NEAR(sdf.value(y), 0.0, 1e-9);
+    // On the surface, raised by at most the sole height (the point's height in the sole).
+    for (const Vec3& y : c.sole_targets) {
+      EXPECT_GE(sdf.value(y), -1e-9);
+      EXPECT_LE(sdf.value(y), 0.05 + 1e-9);
+    }
   }
   for (const BodyConstraint& c : constraints[hand]) EXPECT_TRUE(c.sole_points.empty());
 

@@ -37,10 +37,10 @@ TEST(JointLimitTerm, SumsSquaredDistancesOutsideHingeRangesOnly) {
   MotionProblem problem(model, source, points, &plane, BodyConstraints(model.num_bodies()),
                         joint_limits_only());
   MotionParams p = MotionParams::zeros(4, model.num_dofs());
-  p.joint_dof(0, foot) = 0.5;   // 0.4 above
-  p.joint_dof(1, foot) = -0.5;  // 0.3 below
-  p.joint_dof(2, foot) = 0.05;  // inside
-  p.joint_dof(3, foot) = 0.1;   // on the bound
+  p.joint_dof(0, foot) = 0.5;                               // 0.4 above
+  p.joint_dof(1, foot) = -0.5;                              // 0.3 below
+  p.joint_dof(2, foot) = 0.05;                              // inside
+  p.joint_dof(3, foot) = 0.1;                               // on the bound
   for (int t = 0; t < 4; ++t) p.joint_dof(t, thigh) = 2.0;  // outside its hinge range: ignored
   const Evaluation e = problem.evaluate(p, nullptr);
   EXPECT_NEAR(e.losses[LossType::kJointLimit], 0.16 + 0.09, 1e-15);

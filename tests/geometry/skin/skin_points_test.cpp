@@ -111,18 +111,20 @@ void write_skin(const std::string& path, const std::vector<Box>& boxes,
   g["asset"] = {{"version", "2.0"}};
   g["buffers"] = {{{"byteLength", buffer.size()},
                    {"uri", "data:application/octet-stream;base64," + base64(buffer)}}};
-  g["bufferViews"] = {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", joints_at}},
-                      {{"buffer", 0}, {"byteOffset", joints_at}, {"byteLength", weights_at - joints_at}},
-                      {{"buffer", 0}, {"byteOffset", weights_at}, {"byteLength", indices_at - weights_at}},
-                      {{"buffer", 0}, {"byteOffset", indices_at}, {"byteLength", buffer.size() - indices_at}}};
-  g["accessors"] = {{{"bufferView", 0}, {"componentType", 5126}, {"count", n}, {"type", "VEC3"}},
-                    {{"bufferView", 1}, {"componentType", 5121}, {"count", n}, {"type", "VEC4"}},
-                    {{"bufferView", 2}, {"componentType", 5126}, {"count", n}, {"type", "VEC4"}},
-                    {{"bufferView", 3}, {"componentType", 5123}, {"count", 3 * t.size()}, {"type", "SCALAR"}}};
-  g["meshes"] = {{{"name", "figure"},
-                  {"primitives",
-                   {{{"attributes", {{"POSITION", 0}, {"JOINTS_0", 1}, {"WEIGHTS_0", 2}}},
-                     {"indices", 3}}}}}}};
+  g["bufferViews"] = {
+      {{"buffer", 0}, {"byteOffset", 0}, {"byteLength", joints_at}},
+      {{"buffer", 0}, {"byteOffset", joints_at}, {"byteLength", weights_at - joints_at}},
+      {{"buffer", 0}, {"byteOffset", weights_at}, {"byteLength", indices_at - weights_at}},
+      {{"buffer", 0}, {"byteOffset", indices_at}, {"byteLength", buffer.size() - indices_at}}};
+  g["accessors"] = {
+      {{"bufferView", 0}, {"componentType", 5126}, {"count", n}, {"type", "VEC3"}},
+      {{"bufferView", 1}, {"componentType", 5121}, {"count", n}, {"type", "VEC4"}},
+      {{"bufferView", 2}, {"componentType", 5126}, {"count", n}, {"type", "VEC4"}},
+      {{"bufferView", 3}, {"componentType", 5123}, {"count", 3 * t.size()}, {"type", "SCALAR"}}};
+  nlohmann::json primitive = {{"attributes", {{"POSITION", 0}, {"JOINTS_0", 1}, {"WEIGHTS_0", 2}}},
+                              {"indices", 3}};
+  nlohmann::json mesh = {{"name", "figure"}, {"primitives", nlohmann::json::array({primitive})}};
+  g["meshes"] = nlohmann::json::array({mesh});
   nlohmann::json nodes = nlohmann::json::array();
   std::vector<int> joints;
   for (const std::string& name : joint_names) {
