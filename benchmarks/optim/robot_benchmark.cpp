@@ -7,6 +7,8 @@
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -75,17 +77,18 @@ void run(benchmark::State& state, const std::string& backend) {
   AdamOptions adam;
   adam.learning_rate = s.config.step_size;
   adam.max_iterations = 1;
+  const auto start = std::chrono::steady_clock::now();
   for (auto _ : state) adam_minimize(objective, adam, x);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() /
+      std::max<double>(1.0, static_cast<double>(state.iterations()));
   const double point_iterations =
       static_cast<double>(problem.num_frames()) * problem.num_points_per_frame();
   state.counters["frames"] = problem.num_frames();
   state.counters["points_per_frame"] = problem.num_points_per_frame();
   state.counters["threads"] = threads;
-  state.counters["ms_per_iter"] = benchmark::Counter(
-      1e-3 * state.iterations(), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.counters["ns_per_point_iter"] =
-      benchmark::Counter(1e-9 * point_iterations * state.iterations(),
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ms_per_iter"] = 1e3 * seconds;
+  state.counters["ns_per_point_iter"] = 1e9 * seconds / point_iterations;
 }
 
 void BM_RobotIteration_Heightfield(benchmark::State& st) { run(st, "heightfield"); }
