@@ -1,7 +1,8 @@
 // Speed on dense mesh-sampled bodies: one optimizer iteration (loss + gradient + Adam step) of
 // the robot example (`motionopt example --robot`: 27 bodies, link meshes sampled at its
 // config's density, 90 frames, sole constraints, joint limits on) on its flat heightfield and
-// on the same ground as a mesh with the embree backend, at 1 and 2 threads.
+// on the same ground as a mesh with the embree backend and with vdb (coarse far field), at 1
+// and 2 threads.
 //   robot_benchmark [--benchmark_filter=Heightfield]
 // Counters: ms per iteration and ns per point-iteration (iteration time / (frames x points)).
 #include <benchmark/benchmark.h>
@@ -57,7 +58,8 @@ RobotSetup& setup(const std::string& backend) {
   s.terrain = backend == "heightfield" ? terrain_from_heightfield(*input.terrain)
                                        : load_terrain_file(s.files.mesh_terrain);
   SdfOptions o;
-  o.backend = backend;
+  o.backend = backend == "vdb-coarse" ? "vdb" : backend;
+  if (backend == "vdb-coarse") o.vdb_far_field = "coarse";
   s.sdf = make_signed_distance(s.terrain, o);
   ApproxBodyConstraintOptions options;
   options.body_points = &s.points;
@@ -93,7 +95,13 @@ void run(benchmark::State& state, const std::string& backend) {
 
 void BM_RobotIteration_Heightfield(benchmark::State& st) { run(st, "heightfield"); }
 void BM_RobotIteration_MeshEmbree(benchmark::State& st) { run(st, "embree"); }
+void BM_RobotIteration_MeshVdbCoarse(benchmark::State& st) { run(st, "vdb-coarse"); }
 BENCHMARK(BM_RobotIteration_Heightfield)
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RobotIteration_MeshVdbCoarse)
     ->Arg(1)
     ->Arg(2)
     ->UseRealTime()
