@@ -136,8 +136,9 @@ void add_batch_command(CLI::App& app) {
                            : std::max(1, static_cast<int>(cores) / std::max(1, flags->jobs));
 
     // Clips of one batch usually share a terrain: its vdb grid (the only backend with a cache)
-    // is built by the first clip and read from the cache by the others (2.4 -> 0.6 s of
-    // loading per clip on the example's mesh; experiments/scripts/batch_throughput.sh).
+    // is built by the first clips and read from the cache by the others (terrain loading per
+    // 254-frame clip on the example's mesh 1.5-2.1 s -> 0.15-0.23 s, against ~30 s of 1000
+    // iterations; experiments/scripts/batch_throughput.sh).
     std::vector<std::string> extra_overrides = {"threads=" + std::to_string(threads_per_clip)};
     if (config.terrain.cache_dir.empty() && !flags->no_grid_cache)
       extra_overrides.push_back(
