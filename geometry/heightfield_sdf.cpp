@@ -124,6 +124,8 @@ void for_each_point(std::size_t count, const Fn& fn) {
 HeightfieldSignedDistance::HeightfieldSignedDistance(const Heightfield& heightfield)
     : hf_(heightfield) {
   hf_.validate("HeightfieldSignedDistance");
+  bound_ = std::make_shared<const HeightfieldDistanceBound>(hf_);
+  set_distance_bound(bound_);
   x0_ = hf_.min_point.x() - 0.5 * hf_.dx;
   y0_ = hf_.min_point.y() - 0.5 * hf_.dx;
   Level base;
@@ -397,12 +399,21 @@ HeightfieldSdfSample HeightfieldSignedDistance::sample_impl(const Eigen::Vector3
 
 HeightfieldSdfSample HeightfieldSignedDistance::sample(const Eigen::Vector3d& p,
                                                        int hint_cell) const {
+  HeightfieldSdfSample s;
+  if (bound_->plain_column(p, &s.value, &s.gradient, &s.cell)) {
+    s.closest = Eigen::Vector3d(p.x(), p.y(), hf_.heights[s.cell]);
+    return s;
+  }
   return sample_in_region(p, full_grid(), hint_cell);
 }
 
 void HeightfieldSignedDistance::query(const Eigen::Vector3d* points, std::size_t count,
                                       double* values, Eigen::Vector3d* gradients) const {
-  query_in_region(full_grid(), points, count, values, gradients);
+  for_each_point(count, [&](std::size_t k) {
+    const HeightfieldSdfSample s = sample(points[k]);
+    values[k] = s.value;
+    if (gradients) gradients[k] = s.gradient;
+  });
 }
 
 void HeightfieldSignedDistance::query_in_region(const HeightfieldCellRect& region,

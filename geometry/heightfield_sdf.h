@@ -10,7 +10,10 @@
 //
 // Search: the 3 x 3 cells around the query first, then a depth-first descent of a max-height
 // (outside) or min-height (inside) pyramid restricted to the disc that can still hold a closer
-// box. Near the surface this costs a handful of box evaluations per point.
+// box. Near the surface this costs a handful of box evaluations per point. Points straight
+// over a column top with nothing higher near (or under one with nothing lower) are answered
+// first, without the search, with the same bits (HeightfieldDistanceBound::plain_column).
+// Its distance bound (SignedDistance::distance_bound) is a HeightfieldDistanceBound.
 #pragma once
 
 #include <Eigen/Core>
@@ -20,6 +23,7 @@
 #include <vector>
 
 #include "geometry/heightfield.h"
+#include "geometry/heightfield_distance_bound.h"
 #include "geometry/signed_distance.h"
 
 namespace motionopt {
@@ -48,6 +52,7 @@ class HeightfieldSignedDistance : public SignedDistance {
              Eigen::Vector3d* gradients) const override;
   std::string name() const override { return "heightfield"; }
   std::size_t memory_bytes() const override;
+  bool exact() const override { return true; }
 
   // One point, everything the search knows. `hint_cell` (a flat cell index, e.g. the `cell`
   // of this point in the previous optimizer iteration; -1 for none) only speeds the search
@@ -57,7 +62,7 @@ class HeightfieldSignedDistance : public SignedDistance {
   // Batch with warm starts: hint_cells[k] is read as a hint and overwritten with the new
   // argmin cell. gradients may be null.
   void query_with_hints(const Eigen::Vector3d* points, std::size_t count, double* values,
-                        Eigen::Vector3d* gradients, int* hint_cells) const;
+                        Eigen::Vector3d* gradients, int* hint_cells) const override;
 
   // min(phi, max_distance), max_distance > 0: exact below max_distance; at or above it the
   // value is max_distance with a zero gradient, cell -1 and closest = p. The search never
@@ -92,6 +97,7 @@ class HeightfieldSignedDistance : public SignedDistance {
                               int own_i, int own_j, int hint_cell, double max_distance) const;
 
   Heightfield hf_;
+  std::shared_ptr<const HeightfieldDistanceBound> bound_;
   double x0_ = 0.0, y0_ = 0.0;  // lower corner of cell (0, 0)
   std::vector<Level> levels_;   // levels_[0] = cells
 };

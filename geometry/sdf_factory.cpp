@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "geometry/cgal/cgal_signed_distance.h"
@@ -10,6 +11,7 @@
 #include "geometry/heightfield_mesh.h"
 #include "geometry/heightfield_sdf.h"
 #include "geometry/mesh_check.h"
+#include "geometry/sampled_distance_bound.h"
 #include "geometry/vdb/vdb_signed_distance.h"
 
 namespace motionopt {
@@ -108,8 +110,9 @@ void check_vdb_size(const Terrain& terrain, const TriangleMesh& mesh, const SdfO
 
 }  // namespace
 
-std::unique_ptr<SignedDistance> make_signed_distance(const Terrain& terrain,
-                                                     const SdfOptions& options) {
+namespace {
+
+std::unique_ptr<SignedDistance> make_backend(const Terrain& terrain, const SdfOptions& options) {
   const std::string& name = options.backend;
   if (!terrain.grid_file.empty()) {
     if (name != "vdb")
@@ -143,6 +146,42 @@ std::unique_ptr<SignedDistance> make_signed_distance(const Terrain& terrain,
     far_field = std::make_shared<VdbSignedDistance>(mesh, coarse_options(options),
                                                     std::move(far_field));
   return std::make_unique<VdbSignedDistance>(mesh, options, std::move(far_field));
+}
+
+// The bound of the solid the backend answers for: the blocky heightfield's own (vdb on a
+// heightfield uses it as its far field), else the backend sampled over its mesh's box (the
+// mesh backends on a heightfield terrain answer for its closed mesh, not the columns).
+std::shared_ptr<const DistanceBound> make_distance_bound(const Terrain& terrain,
+                                                         const SdfOptions& options,
+                                                         const SignedDistance& sdf) {
+  if (terrain.heightfield && options.backend == "vdb")
+    return std::make_shared<HeightfieldDistanceBound>(*terrain.heightfield);
+  // The backend's mesh (terrain_mesh) without checking it again.
+  const TriangleMesh mesh =
+      terrain.mesh.triangles.empty() ? terrain_mesh(terrain, options) : TriangleMesh();
+  const TriangleMesh& solid = terrain.mesh.triangles.empty() ? mesh : terrain.mesh;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (const Eigen::Vector3d& v : solid.vertices) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  SampledDistanceBoundOptions o;
+  // vdb's values are trusted within about a voxel (the coarse far field within its own).
+  if (options.backend == "vdb")
+    o.slack = coarse_far_field(options) ? options.vdb_far_voxel_size : options.voxel_size;
+  return std::make_shared<SampledDistanceBound>(sdf, lo, hi, o);
+}
+
+}  // namespace
+
+std::unique_ptr<SignedDistance> make_signed_distance(const Terrain& terrain,
+                                                     const SdfOptions& options) {
+  std::unique_ptr<SignedDistance> sdf = make_backend(terrain, options);
+  // A backend that brings its own bound keeps it; a cached grid file has no solid box.
+  if (!sdf->distance_bound() && terrain.grid_file.empty())
+    sdf->set_distance_bound(make_distance_bound(terrain, options, *sdf));
+  return sdf;
 }
 
 }  // namespace motionopt

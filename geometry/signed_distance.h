@@ -7,6 +7,8 @@
 
 #include <Eigen/Core>
 
+#include "geometry/distance_bound.h"
+
 namespace motionopt {
 
 class SignedDistance {
@@ -28,6 +30,28 @@ class SignedDistance {
     query(&p, 1, &v, nullptr);
     return v;
   }
+
+  // query() with warm starts: hints[k] (-1: none) is what this backend returned for a point
+  // nearby before; it only speeds the search (values do not depend on it) and is overwritten
+  // with the new hint. Backends without warm starts ignore it.
+  virtual void query_with_hints(const Eigen::Vector3d* points, std::size_t count, double* values,
+                                Eigen::Vector3d* gradients, int* hints) const {
+    (void)hints;
+    query(points, count, values, gradients);
+  }
+  // True when values are the terrain's exact SDF (1-Lipschitz), so that a value computed once
+  // bounds the values nearby.
+  virtual bool exact() const { return false; }
+
+  // Cheap conservative bounds on this terrain's phi for skipping queries
+  // (geometry/distance_bound.h); null when none is known.
+  const DistanceBound* distance_bound() const { return distance_bound_.get(); }
+  void set_distance_bound(std::shared_ptr<const DistanceBound> bound) {
+    distance_bound_ = std::move(bound);
+  }
+
+ private:
+  std::shared_ptr<const DistanceBound> distance_bound_;
 };
 
 }  // namespace motionopt

@@ -8,10 +8,8 @@
 #include <memory>
 #include <stdexcept>
 
-#include "geometry/heightfield_sdf.h"
 #include "optim/body_constraint_term.h"
 #include "optim/contact_term.h"
-#include "optim/height_max_table.h"
 #include "optim/jerk_simple_term.h"
 #include "optim/jerk_term.h"
 #include "optim/joint_limit_term.h"
@@ -56,137 +54,54 @@ TermFunction term_function(LossType type) {
   }
 }
 
-// Where x stands on the heightfield: near a cell border (a neighbour column could matter),
-// off the grid, or over cell (i, j).
-enum class Footing { kBorder, kOffGrid, kCell };
-struct CullGrid {
-  explicit CullGrid(const Heightfield& hf)
-      : x0(hf.min_point.x() - 0.5 * hf.dx),
-        y0(hf.min_point.y() - 0.5 * hf.dx),
-        inv_dx(1.0 / hf.dx),
-        nx(hf.nx),
-        ny(hf.ny),
-        heights(hf.heights.data()) {}
-  double x0, y0, inv_dx;
-  int nx, ny;
-  const double* heights;
-  double height(int i, int j) const { return heights[static_cast<size_t>(i) * ny + j]; }
-};
-
-inline int floor_to_int(double v) {
-  const int i = static_cast<int>(v);
-  return v < i ? i - 1 : i;
-}
-
-inline Footing footing(const CullGrid& g, const Vec3& x, int* i, int* j) {
-  constexpr double kBorder = 1e-6;  // in cells; wide enough for any rounding of the cell index
-  const double gx = (x.x() - g.x0) * g.inv_dx, gy = (x.y() - g.y0) * g.inv_dx;
-  // Non-finite or huge coordinates: let the backend answer (a NaN must reach the loss).
-  if (!(std::abs(gx) < 1e9 && std::abs(gy) < 1e9 && std::isfinite(x.z()))) return Footing::kBorder;
-  const int fi = floor_to_int(gx), fj = floor_to_int(gy);
-  const double rx = gx - fi, ry = gy - fj;
-  if (rx < kBorder || rx > 1.0 - kBorder || ry < kBorder || ry > 1.0 - kBorder)
-    return Footing::kBorder;
-  if (fi < 0 || fj < 0 || fi >= g.nx || fj >= g.ny) return Footing::kOffGrid;
-  *i = fi;
-  *j = fj;
-  return Footing::kCell;
-}
-
-// Highest column among the cells meeting [lo, hi] (x, y), one cell of margin; -inf when none.
-double max_height_in(const CullGrid& g, const HeightMaxTable& table, double xlo, double ylo,
-                     double xhi, double yhi) {
-  return table.max_over(
-      floor_to_int((xlo - g.x0) * g.inv_dx) - 1, floor_to_int((ylo - g.y0) * g.inv_dx) - 1,
-      floor_to_int((xhi - g.x0) * g.inv_dx) + 1, floor_to_int((yhi - g.y0) * g.inv_dx) + 1);
-}
-
-// Marks which points of one body-frame need an exact distance.
-// - Whole body above every column under its bounding sphere (centre c, radius r): no point
-//   can be inside; without a contact label none needs a query.
+// Marks which points of one body-frame need an exact distance, from the terrain's bounds.
+// - Whole body surely outside (ball bound > 0): no point can be inside; without a contact
+//   label none needs a query.
 // - Without a contact label: the points that may be inside (PENETRATION).
-// - With one and a point surely inside: the same (the minimum of max(0, phi) is 0 and its
-//   first index is among those points; all others have phi > 0).
-// - Else CONTACT needs the first argmin of max(0, phi): u = min_i (z_i - h_i) bounds the
-//   minimum from above, and a point with z_i - (highest column within u of the body) > u has
-//   phi_i > u, so it can neither be the argmin nor tie with it.
+// - With one and a point surely not outside: the same (the minimum of max(0, phi) is 0 and
+//   its first index is among those points; all others have phi > 0).
+// - Else CONTACT needs the first argmin of max(0, phi): u = min_i upper_i bounds the minimum
+//   from above, and a point whose lower bound within reach u exceeds u has phi_i > u, so it
+//   can neither be the argmin nor tie with it.
 // `anchor` / `anchor_phi` (may be null): a position per point where the exact phi is known
 // (NaN: unknown); phi being 1-Lipschitz, phi(x) lies within |x - anchor| of it, which
 // tightens the bounds of the CONTACT case (a small margin covers rounding).
-void mark_body_queries(const CullGrid& g, const HeightMaxTable& table, const Vec3& centre,
-                       double radius, const Vec3* x, int n, bool contact, const Vec3* anchor,
-                       const double* anchor_phi, unsigned char* need) {
-  if (!contact &&
-      centre.z() - radius > max_height_in(g, table, centre.x() - radius, centre.y() - radius,
-                                          centre.x() + radius, centre.y() + radius)) {
+// `lower`, `upper`: scratch of n values.
+void mark_body_queries(const DistanceBound& bound, const Vec3& centre, double radius,
+                       const Vec3* x, int n, bool contact, const Vec3* anchor,
+                       const double* anchor_phi, double* lower, double* upper,
+                       unsigned char* need) {
+  if (!contact && bound.ball_lower_bound(centre, radius) > 0.0) {
     std::fill(need, need + n, 0);
     return;
   }
-  bool surely_touching = false, all_over_cells = true;
-  double upper = std::numeric_limits<double>::infinity();
+  bound.point_bounds(x, n, lower, upper);
+  bool surely_touching = false;
+  double u = std::numeric_limits<double>::infinity();
   for (int k = 0; k < n; ++k) {
-    int i = 0, j = 0;
-    const Footing f = footing(g, x[k], &i, &j);
-    const bool in_cell = f == Footing::kCell;
-    const double above = in_cell ? x[k].z() - g.height(i, j) : 0.0;
-    const bool touching = in_cell && above <= 0.0;  // phi <= 0 for sure
-    need[k] = f == Footing::kBorder || touching;
-    surely_touching |= touching;
-    if (!in_cell)
-      all_over_cells = false;
-    else
-      upper = std::min(upper, above);
+    need[k] = !(lower[k] > 0.0);
+    surely_touching |= upper[k] <= 0.0;
+    u = std::min(u, upper[k]);
   }
   if (!contact || surely_touching) return;
-  if (!all_over_cells) {
-    std::fill(need, need + n, 1);
-    return;
-  }
   constexpr double kMargin = 1e-9;
   if (anchor) {
     for (int k = 0; k < n; ++k) {
       if (!std::isnan(anchor_phi[k]))
-        upper = std::min(upper, anchor_phi[k] + (x[k] - anchor[k]).norm() + kMargin);
+        u = std::min(u, anchor_phi[k] + (x[k] - anchor[k]).norm() + kMargin);
     }
   }
-  const double reach = radius + upper;
-  const double h_max = max_height_in(g, table, centre.x() - reach, centre.y() - reach,
-                                     centre.x() + reach, centre.y() + reach);
+  if (!(u < std::numeric_limits<double>::infinity())) {
+    std::fill(need, need + n, 1);
+    return;
+  }
+  bound.lower_bounds_within_reach(centre, radius, u, x, n, lower);
   for (int k = 0; k < n; ++k) {
-    need[k] = x[k].z() - h_max <= upper;
+    need[k] = !(lower[k] > u);
     if (need[k] && anchor && !std::isnan(anchor_phi[k])) {
-      need[k] = anchor_phi[k] - (x[k] - anchor[k]).norm() - kMargin <= upper;
+      need[k] = anchor_phi[k] - (x[k] - anchor[k]).norm() - kMargin <= u;
     }
   }
-}
-
-// The exact blocky SDF where it is plain: x over the interior of cell (i, j) at d = z - h
-// from its top, and every column within |d| (one cell of margin) no higher (d > 0) or no
-// lower (d < 0, window inside the grid: off the grid is air) than h. Then the closest
-// surface point is straight above/below: phi = d, gradient +z, the same bits the
-// heightfield backend computes (sqrt(d * d) == |d|). False when the shortcut does not apply.
-bool plain_column_sdf(const CullGrid& g, const HeightMaxTable& table, const Vec3& x, double* phi,
-                      Vec3* gradient) {
-  int i = 0, j = 0;
-  if (footing(g, x, &i, &j) != Footing::kCell) return false;
-  const double h = g.height(i, j);
-  const double d = x.z() - h;
-  if (d == 0.0) return false;
-  const double r = std::abs(d);
-  const int i0 = floor_to_int((x.x() - r - g.x0) * g.inv_dx) - 1;
-  const int j0 = floor_to_int((x.y() - r - g.y0) * g.inv_dx) - 1;
-  const int i1 = floor_to_int((x.x() + r - g.x0) * g.inv_dx) + 1;
-  const int j1 = floor_to_int((x.y() + r - g.y0) * g.inv_dx) + 1;
-  if (d > 0.0) {
-    if (table.max_over(i0, j0, i1, j1) > h) return false;
-    *phi = d;
-  } else {
-    if (i0 < 0 || j0 < 0 || i1 >= g.nx || j1 >= g.ny) return false;
-    if (table.min_over(i0, j0, i1, j1) < h) return false;
-    *phi = -(h - x.z());
-  }
-  if (gradient) *gradient = Vec3::UnitZ();
-  return true;
 }
 
 bool all_finite(const MotionParams& g) {
@@ -284,10 +199,10 @@ MotionProblem::MotionProblem(const Model& model, const MotionFrames& source,
   set(LossType::kJointLimit, true, weights.w_joint_limits);  // always reported, cheap
   needs_points_ = full && layout_.num_points() > 0;
 
-  if (const auto* hf_sdf = dynamic_cast<const HeightfieldSignedDistance*>(sdf)) {
-    set_culling_heightfield(&hf_sdf->heightfield());
-    hf_sdf_ = hf_sdf;
-    hint_cells_.assign(static_cast<size_t>(T) * layout_.num_points(), -1);
+  set_distance_bound(sdf ? sdf->distance_bound() : nullptr);
+  exact_sdf_ = sdf && sdf->exact();
+  hint_cells_.assign(static_cast<size_t>(T) * layout_.num_points(), -1);
+  if (exact_sdf_) {
     anchor_pos_.assign(hint_cells_.size(), Vec3::Zero());
     anchor_phi_.assign(hint_cells_.size(), std::numeric_limits<double>::quiet_NaN());
   }
@@ -348,8 +263,9 @@ void MotionProblem::query_culled(bool gradients) {
   const bool contact_on = enabled(LossType::kContact);
   const double cull_tic = profiling_ ? now() : 0.0;
   query_mask_.resize(points_.pos.size());
+  bound_lower_.resize(points_.pos.size());
+  bound_upper_.resize(points_.pos.size());
   frame_query_begin_.assign(static_cast<size_t>(T) + 1, 0);
-  const CullGrid grid(*culling_hf_);
   // Mark (per frame), count, prefix-sum in frame order, gather: deterministic.
   for_each_index(T, 10.0 * P, [&](int t) {
     int n = 0;
@@ -357,30 +273,14 @@ void MotionProblem::query_culled(bool gradients) {
       const int first = t * P + layout_.body_offset[b];
       const int count = layout_.count(b);
       if (count == 0) continue;
-      mark_body_queries(
-          grid, *height_table_, states_.position(t, b), body_radius_[b], &points_.pos[first], count,
-          contact_on && source_.contacts[t * B + b] != 0.0, hf_sdf_ ? &anchor_pos_[first] : nullptr,
-          hf_sdf_ ? &anchor_phi_[first] : nullptr, &query_mask_[first]);
+      mark_body_queries(*bound_, states_.position(t, b), body_radius_[b], &points_.pos[first],
+                        count, contact_on && source_.contacts[t * B + b] != 0.0,
+                        exact_sdf_ ? &anchor_pos_[first] : nullptr,
+                        exact_sdf_ ? &anchor_phi_[first] : nullptr, &bound_lower_[first],
+                        &bound_upper_[first], &query_mask_[first]);
       for (int i = first; i < first + count; ++i) {
         if (!query_mask_[i]) points_.phi[i] = std::numeric_limits<double>::infinity();
         n += query_mask_[i];
-      }
-    }
-    frame_query_begin_[t + 1] = n;
-  });
-  // With the exact heightfield backend, plain cases are answered here (same bits as the
-  // backend); the rest go to the SDF.
-  for_each_index(T, 10.0 * P, [&](int t) {
-    int n = 0;
-    for (int i = t * P; i < (t + 1) * P; ++i) {
-      if (!query_mask_[i]) continue;
-      if (hf_sdf_ && plain_column_sdf(grid, *height_table_, points_.pos[i], &points_.phi[i],
-                                      gradients ? &points_.phi_grad[i] : nullptr)) {
-        query_mask_[i] = 0;
-        anchor_pos_[i] = points_.pos[i];
-        anchor_phi_[i] = points_.phi[i];
-      } else {
-        ++n;
       }
     }
     frame_query_begin_[t + 1] = n;
@@ -393,13 +293,13 @@ void MotionProblem::query_culled(bool gradients) {
   query_pos_.resize(total);
   query_phi_.resize(total);
   if (gradients) query_grad_.resize(total);
-  if (hf_sdf_) query_hints_.resize(total);
+  query_hints_.resize(total);
   for_each_index(T, 2.0 * P, [&](int t) {
     int k = frame_query_begin_[t];
     for (int i = t * P; i < (t + 1) * P; ++i) {
       if (!query_mask_[i]) continue;
       query_index_[k] = i;
-      if (hf_sdf_) query_hints_[k] = hint_cells_[i];
+      query_hints_[k] = hint_cells_[i];
       query_pos_[k++] = points_.pos[i];
     }
   });
@@ -409,18 +309,13 @@ void MotionProblem::query_culled(bool gradients) {
   for_each_index(chunks, 1e5, [&](int c) {
     const int first = c * kChunk;
     const int count = std::min(total, first + kChunk) - first;
-    // The hint (last argmin cell) only tightens the search; results do not depend on it.
-    if (hf_sdf_) {
-      hf_sdf_->query_with_hints(query_pos_.data() + first, count, query_phi_.data() + first,
-                                gradients ? query_grad_.data() + first : nullptr,
-                                query_hints_.data() + first);
-    } else {
-      sdf_->query(query_pos_.data() + first, count, query_phi_.data() + first,
-                  gradients ? query_grad_.data() + first : nullptr);
-    }
+    // The hint (the backend's last answer for this point) only speeds the search up.
+    sdf_->query_with_hints(query_pos_.data() + first, count, query_phi_.data() + first,
+                           gradients ? query_grad_.data() + first : nullptr,
+                           query_hints_.data() + first);
     for (int k = first; k < first + count; ++k) {
-      if (hf_sdf_) {
-        hint_cells_[query_index_[k]] = query_hints_[k];
+      hint_cells_[query_index_[k]] = query_hints_[k];
+      if (exact_sdf_) {
         anchor_pos_[query_index_[k]] = query_pos_[k];
         anchor_phi_[query_index_[k]] = query_phi_[k];
       }
@@ -432,10 +327,7 @@ void MotionProblem::query_culled(bool gradients) {
 
 MotionProblem::~MotionProblem() = default;
 
-void MotionProblem::set_culling_heightfield(const Heightfield* heightfield) {
-  culling_hf_ = heightfield;
-  height_table_ = heightfield ? std::make_unique<HeightMaxTable>(*heightfield) : nullptr;
-}
+void MotionProblem::set_distance_bound(const DistanceBound* bound) { bound_ = bound; }
 
 double MotionProblem::now() const {
   if (cpu_clock_) {
@@ -481,7 +373,7 @@ LossValues MotionProblem::evaluate_terms(const MotionParams& params,
     if (profiling_) profile_.world_points += (now() - tic);
     if (profiling_) tic = now();
     if (sdf_gradients) points_.phi_grad.resize(points_.pos.size());
-    if (culling_hf_) {
+    if (bound_) {
       query_culled(sdf_gradients);
     } else {
       const int chunk_frames = std::max(1, 2048 / std::max(1, P));

@@ -10,7 +10,6 @@
 #include <memory>
 #include <string>
 
-#include "geometry/heightfield.h"
 #include "geometry/signed_distance.h"
 #include "kinematics/body_constraint.h"
 #include "kinematics/forward_kinematics.h"
@@ -20,9 +19,6 @@
 #include "optim/term_context.h"
 
 namespace motionopt {
-
-class HeightfieldSignedDistance;
-class HeightMaxTable;
 
 enum class ProblemKind {
   kTerrainContact,  // SPEC terms 1-9 (motion_terrain_contact_loss)
@@ -71,16 +67,15 @@ class MotionProblem {
   bool enabled(LossType type) const { return enabled_[static_cast<int>(type)]; }
   double weight(LossType type) const { return term_weight_[static_cast<int>(type)]; }
 
-  // Query culling: with the terrain's heightfield known (found automatically when the SDF is a
-  // HeightfieldSignedDistance; settable for other backends over the same heightfield), points
-  // of bodies whose contact label is 0 (or all points when CONTACT is off) that lie strictly
-  // above their column are not sent to the SDF: they cannot penetrate and no term reads their
-  // distance. Their world_points().phi is +inf. With the exact heightfield backend, points in
-  // plain spots (straight above/below a column top with no other column near enough) are
-  // answered without the backend, bit for bit as it would. Results are identical with or
-  // without culling for the exact backend; for an approximate backend over the same
-  // heightfield, culling trusts the exact terrain about which points are outside.
-  void set_culling_heightfield(const Heightfield* heightfield);
+  // Query culling: with the terrain's distance bound (geometry/distance_bound.h; by default
+  // the SDF's own, SignedDistance::distance_bound), points of bodies whose contact label is 0
+  // (or all points when CONTACT is off) that are surely outside are not sent to the SDF: they
+  // cannot penetrate and no term reads their distance; of a labelled body only the points
+  // that may hold its first minimum of max(0, phi) are sent. Culled points' world_points().phi
+  // is +inf. Results are identical with or without culling for an exact backend; an
+  // approximate backend is trusted to agree with the bound about which points are outside.
+  // Null turns culling off. The bound must outlive the problem.
+  void set_distance_bound(const DistanceBound* bound);
   // Points sent to the SDF in the last evaluation.
   std::size_t last_query_count() const { return last_query_count_; }
 
@@ -112,9 +107,8 @@ class MotionProblem {
   std::array<bool, kNumLossTypes> enabled_{};
   std::array<double, kNumLossTypes> term_weight_{};
   bool needs_points_ = false;
-  const Heightfield* culling_hf_ = nullptr;
-  std::unique_ptr<HeightMaxTable> height_table_;
-  const HeightfieldSignedDistance* hf_sdf_ = nullptr;  // warm-started queries when set
+  const DistanceBound* bound_ = nullptr;  // culling when set
+  bool exact_sdf_ = false;                 // the SDF's values bound their neighbourhood
   std::size_t last_query_count_ = 0;
 
   // Workspace, sized once.
@@ -127,12 +121,13 @@ class MotionProblem {
   std::vector<int> query_index_;           // compact -> world point index
   std::vector<Vec3> query_pos_, query_grad_;
   std::vector<double> query_phi_;
-  std::vector<int> hint_cells_, query_hints_;
+  std::vector<int> hint_cells_, query_hints_;  // the backend's warm starts, per point
+  std::vector<double> bound_lower_, bound_upper_;  // T * P culling scratch
   std::vector<double> body_radius_;  // B: bound on |local point|
   // Exact backend only: where each point's exact phi was last computed, and that phi (NaN:
   // never). Used only as bounds, so results do not depend on the history.
   std::vector<Vec3> anchor_pos_;
-  std::vector<double> anchor_phi_;  // T * P argmin cells of the last evaluation
+  std::vector<double> anchor_phi_;  // T * P
   MotionParams direct_;
   TermScratch scratch_;
   KinematicsWorkspace fk_workspace_;  // per-thread VJP scratch, allocated by the first call

@@ -136,7 +136,7 @@ void BM_TeaserSdfQuery(benchmark::State& state) {
   Setup& s = setup(58, "heightfield");
   MotionProblem problem(s.c.model, s.motion, s.c.body_points, s.sdf.get(), s.constraints,
                         s.c.weights);
-  problem.set_culling_heightfield(nullptr);
+  problem.set_distance_bound(nullptr);
   problem.evaluate(problem.source().params, nullptr);
   const std::vector<Vec3> pts = problem.world_points().pos;
   std::vector<double> phi(pts.size());

@@ -7,7 +7,9 @@
 #include <iostream>
 #include <memory>
 
+#include "geometry/heightfield_mesh.h"
 #include "geometry/heightfield_sdf.h"
+#include "geometry/procedural_terrain.h"
 #include "geometry/sdf_factory.h"
 #include "geometry/terrain.h"
 #include "optim/adam.h"
@@ -421,7 +423,7 @@ TEST(MotionProblem, QueryCullingOnRandomMotionsOverStepsChangesNothing) {
                          testing::make_test_constraints(model, 30), w);
     MotionProblem full(model, source, testing::make_test_body_points(model), &sdf,
                        testing::make_test_constraints(model, 30), w);
-    full.set_culling_heightfield(nullptr);
+    full.set_distance_bound(nullptr);
     const MotionParams p = testing::perturbed(culled.source().params, 0.05, seed);
     MotionParams g1, g2;
     const LossValues v1 = culled.evaluate(p, &g1).losses;
@@ -443,7 +445,7 @@ TEST(MotionProblem, QueryCullingKeepsAdamRunsBitIdentical) {
     const HeightfieldSignedDistance sdf(c.heightfield);
     MotionProblem culled(c.model, c.input, c.body_points, &sdf, c.constraints, c.weights);
     MotionProblem full(c.model, c.input, c.body_points, &sdf, c.constraints, c.weights);
-    full.set_culling_heightfield(nullptr);
+    full.set_distance_bound(nullptr);
     AdamOptions o;
     o.max_iterations = 60;
     o.learning_rate = 3e-3;
@@ -466,7 +468,7 @@ TEST(MotionProblem, QueryCullingChangesNothingButTheQueryCount) {
     const HeightfieldSignedDistance sdf(c.heightfield);
     MotionProblem culled(c.model, c.input, c.body_points, &sdf, c.constraints, c.weights);
     MotionProblem full(c.model, c.input, c.body_points, &sdf, c.constraints, c.weights);
-    full.set_culling_heightfield(nullptr);
+    full.set_distance_bound(nullptr);
     for (const MotionFrames* at : {&c.input, &c.parc_opt}) {
       const MotionParams p = params_from_motion(c.model, *at);
       MotionParams g1, g2;
@@ -480,6 +482,56 @@ TEST(MotionProblem, QueryCullingChangesNothingButTheQueryCount) {
       EXPECT_LT(culled.last_query_count(), full.last_query_count());
       std::cout << "  " << name << ": " << culled.last_query_count() << " of "
                 << full.last_query_count() << " points queried\n";
+    }
+  }
+}
+
+}  // namespace
+}  // namespace motionopt
+
+namespace motionopt {
+namespace {
+
+// Mesh backends get the sampled bound from the factory: culling must change nothing there
+// either, over steps (the test heightfield as a closed mesh) and under an overhanging ledge.
+TEST(MotionProblem, QueryCullingOnMeshBackendsChangesNothingButTheQueryCount) {
+  const Model model = testing::make_test_model();
+  StructureOptions structure;
+  structure.size_x = 3.0;
+  structure.size_y = 3.0;
+  const std::vector<std::pair<std::string, TriangleMesh>> meshes = {
+      {"steps", heightfield_to_mesh(testing::make_test_heightfield(), 1.0)},
+      {"ledge", overhang_ledge_mesh(structure, 0.6, 0.2)}};
+  for (const auto& [mesh_name, mesh] : meshes) {
+    const Terrain terrain = terrain_from_mesh(mesh);
+    for (const std::string backend : {"embree", "mesh-exact"}) {
+      SdfOptions o;
+      o.backend = backend;
+      const std::unique_ptr<SignedDistance> sdf = make_signed_distance(terrain, o);
+      ASSERT_NE(sdf->distance_bound(), nullptr) << backend;
+      for (unsigned seed = 0; seed < 4; ++seed) {
+        const MotionFrames source =
+            testing::random_motion(model, 20, seed, 0.3 + 0.1 * seed, 0.1);
+        LossWeights w;
+        MotionProblem culled(model, source, testing::make_test_body_points(model), sdf.get(),
+                             testing::make_test_constraints(model, 20), w);
+        MotionProblem full(model, source, testing::make_test_body_points(model), sdf.get(),
+                           testing::make_test_constraints(model, 20), w);
+        full.set_distance_bound(nullptr);
+        const MotionParams p = testing::perturbed(culled.source().params, 0.05, seed);
+        MotionParams g1, g2;
+        const LossValues v1 = culled.evaluate(p, &g1).losses;
+        const LossValues v2 = full.evaluate(p, &g2).losses;
+        const std::string what = mesh_name + " " + backend + " " + std::to_string(seed);
+        for (int i = 0; i < kNumLossTypes; ++i) EXPECT_EQ(v1.values[i], v2.values[i]) << what;
+        EXPECT_TRUE(g1.root_pos == g2.root_pos && g1.root_exp_map == g2.root_exp_map &&
+                    g1.joint_dof == g2.joint_dof)
+            << what;
+        EXPECT_LT(culled.last_query_count(), full.last_query_count()) << what;
+        if (seed == 0)
+          std::cout << "  " << what << ": " << culled.last_query_count() << " of "
+                    << full.last_query_count() << " points queried\n";
+      }
     }
   }
 }

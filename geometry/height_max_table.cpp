@@ -1,4 +1,4 @@
-#include "optim/height_max_table.h"
+#include "geometry/height_max_table.h"
 
 #include <algorithm>
 #include <limits>

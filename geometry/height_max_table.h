@@ -1,6 +1,6 @@
 // Highest (and lowest) column of a heightfield over any rectangle of cells in O(1) blocks: square
-// sparse table, level k holding the max over 2^k x 2^k cells. Built once per terrain; used
-// to cull SDF queries (a point above every column near it cannot be inside the solid).
+// sparse table, level k holding the max over 2^k x 2^k cells. Built once per terrain; the
+// heightfield's distance bound (heightfield_distance_bound.h) reads it.
 #pragma once
 
 #include <vector>
@@ -16,6 +16,8 @@ class HeightMaxTable {
   double max_over(int i0, int j0, int i1, int j1) const;
   // Lowest column over the same (clipped) rectangle; +inf when empty.
   double min_over(int i0, int j0, int i1, int j1) const;
+  // Column (i, j), inside the grid.
+  double height(int i, int j) const { return levels_[0][static_cast<std::size_t>(i) * ny_ + j]; }
 
  private:
   template <bool kMax>

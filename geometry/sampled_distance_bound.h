@@ -1,0 +1,57 @@
+// Bounds on the signed distance of any bounded solid from its own SDF, sampled once on a
+// coarse grid of nodes: phi being 1-Lipschitz, phi(x) lies within |x - n| of phi(n) for the
+// node n nearest to x (clamped to the grid, so this holds everywhere), and outside the box
+// holding the solid phi is at least the distance to that box. For mesh terrains and any other
+// kind without a bound of its own.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <vector>
+
+#include "geometry/distance_bound.h"
+#include "geometry/signed_distance.h"
+
+namespace motionopt {
+
+struct SampledDistanceBoundOptions {
+  double spacing = 0.1;             // metres between nodes; grown to keep max_nodes
+  std::size_t max_nodes = 1 << 20;  // 8 MB of doubles
+  // Metres added to every bound: 0 for an exact SDF (1e-9 m covers rounding anyway); an
+  // approximate backend's error otherwise (its values are then trusted within it).
+  double slack = 0.0;
+};
+
+class SampledDistanceBound : public DistanceBound {
+ public:
+  // Samples `sdf` (not kept) on nodes covering [solid_lo, solid_hi] grown by one spacing;
+  // every point of the solid must lie in that box. Throws std::invalid_argument for an empty
+  // or non-finite box or bad options.
+  SampledDistanceBound(const SignedDistance& sdf, const Eigen::Vector3d& solid_lo,
+                       const Eigen::Vector3d& solid_hi,
+                       const SampledDistanceBoundOptions& options = {});
+
+  double ball_lower_bound(const Eigen::Vector3d& centre, double radius) const override;
+  void point_bounds(const Eigen::Vector3d* x, int n, double* lower, double* upper) const override;
+  // Reach does not tighten a sampled bound: the point bounds.
+  void lower_bounds_within_reach(const Eigen::Vector3d& centre, double radius, double reach,
+                                 const Eigen::Vector3d* x, int n, double* lower) const override;
+
+  double spacing() const { return spacing_; }
+  std::size_t num_nodes() const { return phi_.size(); }
+  std::size_t memory_bytes() const { return phi_.size() * sizeof(double); }
+
+ private:
+  // phi at the node nearest to x and the distance to it; false for a non-finite x.
+  bool nearest(const Eigen::Vector3d& x, double* phi, double* distance) const;
+  double outside_box(const Eigen::Vector3d& x) const;  // distance to the solid's box
+  // Lower bound on phi over the ball (x, radius) from phi at a node d from x.
+  double lower_bound_at(const Eigen::Vector3d& x, double phi, double d, double radius) const;
+
+  Eigen::Vector3d solid_lo_, solid_hi_, origin_;
+  double spacing_ = 0.0, inv_spacing_ = 0.0, slack_ = 0.0;
+  int n_[3] = {0, 0, 0};
+  std::vector<double> phi_;  // node (i, j, k) at (i * n_[1] + j) * n_[2] + k
+};
+
+}  // namespace motionopt
