@@ -44,25 +44,52 @@ MotionFrames optimize(MotionProblem& problem, const MotionFrames& source,
   OptimizationLogger logger(lo);
 
   MotionObjective objective(problem);
-  AdamOptions adam;
-  adam.max_iterations = options.num_iters;
-  adam.learning_rate = options.step_size;
-  adam.callback = [&](const AdamIterationSummary& it) {
-    if (logger.due(it.iteration))
-      logger.log(it.iteration, it.elapsed_seconds, objective.last().losses, logged);
-    return true;
-  };
   std::vector<double> x;
   pack_params(problem.source().params, x);
   OptimizationReport local;
   OptimizationReport& r = report ? *report : local;
-  r.adam = adam_minimize(objective, adam, x);
+  if (options.optimizer == Optimizer::kLbfgs) {
+    LbfgsOptions lbfgs;
+    lbfgs.max_iterations = options.num_iters;
+    MotionParams logged_params;
+    lbfgs.callback = [&](const LbfgsIterationSummary& it) {
+      if (it.cost <= options.stop_at_total) return false;
+      if (!logger.due(it.iteration)) return true;
+      // The line search may have evaluated past the accepted iterate: log the accepted one.
+      LossValues losses = objective.last().losses;
+      if (losses.total() != it.cost) {
+        unpack_params(it.x, problem.num_frames(), problem.model().num_dofs(), logged_params);
+        losses = problem.evaluate(logged_params, nullptr).losses;
+      }
+      logger.log(it.iteration, it.elapsed_seconds, losses, logged);
+      return true;
+    };
+    r.lbfgs = lbfgs_minimize(objective, lbfgs, x);
+    r.iterations = r.lbfgs.iterations;
+    r.evaluations = r.lbfgs.evaluations;
+    r.error = r.lbfgs.termination == LbfgsTermination::kNumericalFailure ? r.lbfgs.message
+                                                                          : std::string();
+  } else {
+    AdamOptions adam;
+    adam.max_iterations = options.num_iters;
+    adam.learning_rate = options.step_size;
+    adam.callback = [&](const AdamIterationSummary& it) {
+      if (logger.due(it.iteration))
+        logger.log(it.iteration, it.elapsed_seconds, objective.last().losses, logged);
+      return it.cost > options.stop_at_total;
+    };
+    r.adam = adam_minimize(objective, adam, x);
+    r.iterations = r.adam.iterations;
+    r.evaluations = r.adam.termination == AdamTermination::kNumericalFailure
+                        ? r.adam.iterations + 1
+                        : r.adam.iterations;
+    r.error =
+        r.adam.termination == AdamTermination::kNumericalFailure ? r.adam.message : std::string();
+  }
   unpack_params(x.data(), problem.num_frames(), problem.model().num_dofs(), r.params);
   const Evaluation final_eval = problem.evaluate(r.params, nullptr);
   r.final_losses = final_eval.losses;
   r.initial_losses = problem.evaluate(problem.source().params, nullptr).losses;
-  r.error =
-      r.adam.termination == AdamTermination::kNumericalFailure ? r.adam.message : std::string();
   logger.finish(r.ok() ? std::string()
                        : (options.exp_name.empty() ? "" : options.exp_name + ": ") +
                              "stopped: " + r.error + "; returning the last finite iterate");

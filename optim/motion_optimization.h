@@ -2,6 +2,7 @@
 // the loss functions and the Adam drivers. Weights and options use PARC's keys.
 #pragma once
 
+#include <limits>
 #include <string>
 
 #include "geometry/signed_distance.h"
@@ -9,6 +10,7 @@
 #include "kinematics/motion.h"
 #include "optim/adam.h"
 #include "optim/body_point_layout.h"
+#include "optim/lbfgs.h"
 #include "optim/loss_type.h"
 #include "optim/loss_weights.h"
 
@@ -37,9 +39,18 @@ LossResult simplified_motion_loss(const MotionParams& target, const MotionFrames
                                   const Model& char_model, const LossWeights& weights,
                                   MotionParams* gradient = nullptr);
 
+enum class Optimizer {
+  kAdam,   // PyTorch's Adam, PARC's optimizer (the default)
+  kLbfgs,  // L-BFGS with a Wolfe line search (optim/lbfgs.h); step_size is not used
+};
+
 struct OptimizationOptions {
-  int num_iters = 200;
+  Optimizer optimizer = Optimizer::kAdam;
+  int num_iters = 200;  // Adam steps, or accepted L-BFGS steps (see OptimizationReport)
   double step_size = 1e-3;
+  // Stop as soon as an accepted iterate's TOTAL is at most this (time-to-quality runs);
+  // -inf: never.
+  double stop_at_total = -std::numeric_limits<double>::infinity();
   LossWeights weights;
   std::string exp_name;    // names the run in logs
   bool use_wandb = false;  // see optimization_logger.h
@@ -49,7 +60,10 @@ struct OptimizationOptions {
 };
 
 struct OptimizationReport {
-  AdamSummary adam;
+  AdamSummary adam;    // when optimizer == kAdam
+  LbfgsSummary lbfgs;  // when optimizer == kLbfgs
+  int iterations = 0;   // steps taken by the optimizer that ran
+  int evaluations = 0;  // loss + gradient evaluations (Adam: one per step)
   LossValues initial_losses;  // at the source
   LossValues final_losses;    // at the returned motion
   MotionParams params;        // the returned motion's params
@@ -57,7 +71,7 @@ struct OptimizationReport {
   bool ok() const { return error.empty(); }
 };
 
-// Adam from the source for num_iters steps at step_size; returns the optimized frames with the
+// The optimizer from the source for num_iters steps (Adam at step_size); returns the optimized frames with the
 // source's contacts, fps and loop mode. On a NaN/Inf the run stops, the error (naming the
 // term) goes to stderr and `report`, and the last finite iterate is returned.
 MotionFrames motion_contact_optimization(const MotionFrames& src_motion_frames,

@@ -158,6 +158,8 @@ const std::vector<Field>& fields() {
                              "projection", "closest", "parc"),
       MOTIONOPT_FIELD_MIN(double, "body_constraint_sole_height", body_constraint_sole_height, 0.0),
       MOTIONOPT_FIELD_MIN(double, "body_constraint_sole_radius", body_constraint_sole_radius, 0.0),
+      MOTIONOPT_FIELD_ONE_OF("optimizer", optimizer, "optimizer", "adam", "lbfgs"),
+      MOTIONOPT_FIELD(double, "stop_at_total", stop_at_total),
       MOTIONOPT_FIELD_MIN(int, "char_point_samples.sphere_num_subdivisions",
                           char_point_samples.sphere_num_subdivisions, 0),
       MOTIONOPT_FIELD_MIN(int, "char_point_samples.box_num_slices",

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <map>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,10 @@ struct Config {
   // sphere nor a box (optim/approx_body_constraints.h), metres.
   double body_constraint_sole_height = 0.02;
   double body_constraint_sole_radius = 0.02;
+  // Ours: "adam" (PARC's, the default) or "lbfgs" (optim/lbfgs.h; num_iters counts its steps).
+  std::string optimizer = "adam";
+  // Ours: stop once TOTAL is at most this (for time-to-quality measurements); absent: never.
+  double stop_at_total = -std::numeric_limits<double>::infinity();
   PointSamplingOptions char_point_samples;
   // Ours: body points from a skinned glTF character instead of the geoms
   // (geometry/skin/skin_points.h): char_point_samples.skin, .skin_body_map (skin joint ->

@@ -147,7 +147,9 @@ OptimizeReport run_optimize(const OptimizeRequest& request) {
   if (!request.simplified) describe_constraint_rules(model, constraints, body_points, report);
 
   OptimizationOptions options;
+  options.optimizer = config.optimizer == "lbfgs" ? Optimizer::kLbfgs : Optimizer::kAdam;
   options.num_iters = config.num_iters;
+  options.stop_at_total = config.stop_at_total;
   options.step_size = config.step_size;
   options.weights = config.weights;
   options.exp_name = config.exp_name.empty() ? fs::path(report.motion_path).stem().string()
@@ -165,7 +167,9 @@ OptimizeReport run_optimize(const OptimizeRequest& request) {
           : motion_contact_optimization(source, body_points, *sdf.sdf, model, options,
                                         constraints, &result);
   report.seconds = seconds_since(mark);
-  report.iterations = result.adam.iterations;
+  report.optimizer = config.optimizer;
+  report.iterations = result.iterations;
+  report.evaluations = result.evaluations;
   report.seconds_per_iter = report.iterations > 0 ? report.seconds / report.iterations : 0.0;
   report.before = result.initial_losses;
   report.after = result.final_losses;
@@ -206,7 +210,9 @@ nlohmann::json to_json(const OptimizeReport& r) {
       {"terrain", r.terrain_source},
       {"before", losses_to_json(r.before, r.terms)},
       {"after", losses_to_json(r.after, r.terms)},
+      {"optimizer", r.optimizer},
       {"iterations", r.iterations},
+      {"evaluations", r.evaluations},
       {"seconds", r.seconds},
       {"seconds_per_iter", r.seconds_per_iter},
       {"timings",

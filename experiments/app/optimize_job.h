@@ -36,7 +36,9 @@ struct OptimizeReport {
   ContactMetrics metrics_before, metrics_after;  // not for simplified runs
   JointLimitCoverage joint_limit_coverage;
   JointLimitViolations joint_limits_before, joint_limits_after;  // every run, whatever the weight
+  std::string optimizer = "adam";
   int iterations = 0;
+  int evaluations = 0;  // loss + gradient evaluations (L-BFGS: line-search trials too)
   double seconds = 0.0, seconds_per_iter = 0.0;  // the optimizer's loop
   // Wall time of the other phases, to weigh loading against optimizing (summary "timings").
   double character_seconds = 0.0;  // MJCF and body points

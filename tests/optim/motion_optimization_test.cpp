@@ -45,6 +45,39 @@ TEST_P(ParcOptimization, ReachesPARCsLoss) {
 
 INSTANTIATE_TEST_SUITE_P(Cases, ParcOptimization, ::testing::Values("teaser", "sfu"));
 
+class ParcOptimizationLbfgs : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ParcOptimizationLbfgs, ReachesPARCsLoss) {
+  const testing::ParcCase c = testing::load_parc_case(GetParam());
+  const HeightfieldSignedDistance sdf(c.heightfield);
+  OptimizationOptions o;
+  o.optimizer = Optimizer::kLbfgs;
+  o.num_iters = static_cast<int>(c.yaml.at("num_iters"));
+  o.weights = c.weights;
+  o.print_progress = false;
+  OptimizationReport report;
+  const MotionFrames result =
+      motion_contact_optimization(c.input, c.body_points, sdf, c.model, o, c.constraints, &report);
+  ASSERT_TRUE(report.ok()) << report.error;
+  const double parc_total = c.reference["losses_opt"]["TOTAL"].get<double>();
+  std::cout << "  " << c.name << ": L-BFGS TOTAL " << report.initial_losses.total() << " -> "
+            << report.final_losses.total() << " after " << report.iterations << " steps, "
+            << report.evaluations << " evaluations; PARC " << parc_total << " after "
+            << o.num_iters << " Adam steps\n";
+  EXPECT_LE(report.final_losses.total(), 1.01 * parc_total);
+  EXPECT_GE(report.evaluations, report.iterations);
+  EXPECT_EQ(report.evaluations, report.lbfgs.evaluations);
+  const LossResult again =
+      motion_terrain_contact_loss(params_from_motion(c.model, result), c.input, c.body_points, sdf,
+                                  c.model, c.weights, c.constraints);
+  EXPECT_NEAR(again.total, report.final_losses.total(), 1e-6 * again.total);
+}
+
+// Only SFU: on TEASER L-BFGS stays above 1.01 x PARC's TOTAL (74.85 after 3000 steps and
+// 3872 evaluations against PARC's 74.05 after 200 Adam steps; the kinks of CONTACT's argmin
+// and the clamps hold it), so it is no option there yet.
+INSTANTIATE_TEST_SUITE_P(Cases, ParcOptimizationLbfgs, ::testing::Values("sfu"));
+
 TEST(MotionContactOptimization, WritesOneJsonLinePerLoggedIteration) {
   const Model model = testing::make_test_model();
   const Heightfield hf = testing::make_test_heightfield();
@@ -130,6 +163,29 @@ TEST(MotionContactOptimization, NaNStopsTheRunNamingTheTermAndReturnsTheLastFini
   EXPECT_NE(report.error.find("PENETRATION_LOSS"), std::string::npos) << report.error;
   EXPECT_LT(report.adam.iterations, o.num_iters);
   EXPECT_TRUE(std::isfinite(report.final_losses.total()));
+  for (const Vec3& p : out.root_pos) EXPECT_TRUE(p.allFinite());
+}
+
+TEST(MotionContactOptimization, LbfgsStopsAtANaNInItsLineSearchNamingTheTerm) {
+  const Model model = testing::make_test_model();
+  MotionFrames source = testing::random_motion(model, 8, 3, /*height=*/-0.5, /*noise=*/0.0);
+  // Line-search trials overshoot upwards through z = 0.2, where the SDF is NaN.
+  CeilingNanSdf sdf(0.2);
+  OptimizationOptions o;
+  o.optimizer = Optimizer::kLbfgs;
+  o.num_iters = 5000;
+  o.weights = LossWeights::none();
+  o.weights.w_penetration = 1;
+  o.print_progress = false;
+  OptimizationReport report;
+  const MotionFrames out = motion_contact_optimization(
+      source, testing::make_test_body_points(model), sdf, model, o, {}, &report);
+  ASSERT_FALSE(report.ok());
+  EXPECT_EQ(report.lbfgs.termination, LbfgsTermination::kNumericalFailure);
+  EXPECT_NE(report.error.find("PENETRATION_LOSS"), std::string::npos) << report.error;
+  EXPECT_LT(report.iterations, o.num_iters);
+  EXPECT_TRUE(std::isfinite(report.final_losses.total()));
+  EXPECT_LE(report.final_losses.total(), report.initial_losses.total());
   for (const Vec3& p : out.root_pos) EXPECT_TRUE(p.allFinite());
 }
 
