@@ -7,7 +7,8 @@ namespace {
 constexpr const char* kNames[kNumLossTypes] = {
     "ROOT_POS_LOSS",    "ROOT_ROT_LOSS",    "JOINT_ROT_LOSS", "SMOOTHNESS_LOSS",
     "PENETRATION_LOSS", "CONTACT_LOSS",     "SLIDING_LOSS",   "BODY_CONSTRAINT_LOSS",
-    "JERK_LOSS",        "JERK_SIMPLE_LOSS", "JOINT_LIMIT_LOSS", "TOTAL"};
+    "JERK_LOSS",        "JERK_SIMPLE_LOSS", "JOINT_LIMIT_LOSS", "PLANT_LOSS",
+    "TOTAL"};
 }  // namespace
 
 const char* loss_type_name(LossType type) {

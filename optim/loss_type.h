@@ -9,7 +9,8 @@ namespace motionopt {
 
 // Same order and names as PARC's LossType (ROOT_POS_LOSS = 0 ... JERK_LOSS = 8), then ours:
 // kJerkSimple (simplified optimization's squared jerk), kJointLimit (hinge ranges,
-// joint_limit_term.h) and kTotal (the weighted sum).
+// joint_limit_term.h), kPlant (contact_model: plant, plant_term.h) and kTotal (the weighted
+// sum).
 enum class LossType {
   kRootPos = 0,
   kRootRot,
@@ -22,11 +23,13 @@ enum class LossType {
   kJerk,
   kJerkSimple,
   kJointLimit,
+  kPlant,
   kTotal,
 };
-inline constexpr int kNumLossTypes = 12;
+inline constexpr int kNumLossTypes = 13;
 
-// "ROOT_POS_LOSS", ..., "JERK_LOSS", "JERK_SIMPLE_LOSS", "JOINT_LIMIT_LOSS", "TOTAL".
+// "ROOT_POS_LOSS", ..., "JERK_LOSS", "JERK_SIMPLE_LOSS", "JOINT_LIMIT_LOSS", "PLANT_LOSS",
+// "TOTAL".
 const char* loss_type_name(LossType type);
 // Inverse of loss_type_name; throws std::invalid_argument listing the known names.
 LossType loss_type_from_name(const std::string& name);

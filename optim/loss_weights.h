@@ -18,6 +18,7 @@ struct LossWeights {
   double w_jerk = 1.0;
   double w_joint_limits = 0.0;  // ours (JOINT_LIMIT); 0 keeps PARC's totals
   double max_jerk = 1000.0;  // J in m/s^3; threshold J * dt^3
+  double w_plant = 1000.0;   // PLANT, read only with contact_model: plant
 
   // All term weights zero (handy to switch on one term).
   static LossWeights none();

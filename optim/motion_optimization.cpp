@@ -17,7 +17,7 @@ LossResult to_result(const MotionProblem& problem, const Evaluation& e) {
     const LossType t = static_cast<LossType>(i);
     const bool defined =
         problem.kind() == ProblemKind::kTerrainContact
-            ? t != LossType::kJerkSimple
+            ? t != LossType::kJerkSimple && (t != LossType::kPlant || problem.enabled(t))
             : (t == LossType::kRootPos || t == LossType::kRootRot || t == LossType::kJointRot ||
                t == LossType::kJerkSimple || t == LossType::kJointLimit || t == LossType::kTotal);
     if (defined) r.losses[t] = e.losses[t];
@@ -30,8 +30,10 @@ MotionFrames optimize(MotionProblem& problem, const MotionFrames& source,
   std::vector<LossType> logged;
   for (int i = 0; i < kNumLossTypes - 1; ++i) {
     const LossType t = static_cast<LossType>(i);
-    const bool defined = problem.kind() == ProblemKind::kTerrainContact ? t != LossType::kJerkSimple
-                                                                        : problem.enabled(t);
+    const bool defined = problem.kind() == ProblemKind::kTerrainContact
+                             ? t != LossType::kJerkSimple &&
+                                   (t != LossType::kPlant || problem.enabled(t))
+                             : problem.enabled(t);
     if (defined) logged.push_back(t);
   }
   LoggerOptions lo;
@@ -75,8 +77,10 @@ LossResult motion_terrain_contact_loss(const MotionParams& target, const MotionF
                                        const BodyPoints& body_points, const SignedDistance& terrain,
                                        const Model& char_model, const LossWeights& weights,
                                        const BodyConstraints& body_constraints,
-                                       MotionParams* gradient) {
-  MotionProblem problem(char_model, source, body_points, &terrain, body_constraints, weights);
+                                       MotionParams* gradient,
+                                       const ContactModelOptions& contact) {
+  MotionProblem problem(char_model, source, body_points, &terrain, body_constraints, weights,
+                        ProblemKind::kTerrainContact, contact);
   return to_result(problem, problem.evaluate(target, gradient));
 }
 
@@ -102,7 +106,7 @@ MotionFrames motion_contact_optimization(const MotionFrames& src_motion_frames,
                                          const BodyConstraints& body_constraints,
                                          OptimizationReport* report) {
   MotionProblem problem(char_model, src_motion_frames, body_points, &terrain, body_constraints,
-                        options.weights);
+                        options.weights, ProblemKind::kTerrainContact, options.contact);
   return optimize(problem, src_motion_frames, options, report);
 }
 

@@ -9,6 +9,7 @@
 #include "kinematics/motion.h"
 #include "optim/adam.h"
 #include "optim/body_point_layout.h"
+#include "optim/contact_model.h"
 #include "optim/loss_type.h"
 #include "optim/loss_weights.h"
 
@@ -21,11 +22,13 @@ struct LossResult {
 
 // SPEC terms 1-9 of `target` against `source` (its params, FK and contacts), gradient of
 // TOTAL into `gradient` when not null. Throws std::runtime_error on a non-finite result.
+// `contact`: PARC's contact model by default (see contact_model.h).
 LossResult motion_terrain_contact_loss(const MotionParams& target, const MotionFrames& source,
                                        const BodyPoints& body_points, const SignedDistance& terrain,
                                        const Model& char_model, const LossWeights& weights,
                                        const BodyConstraints& body_constraints,
-                                       MotionParams* gradient = nullptr);
+                                       MotionParams* gradient = nullptr,
+                                       const ContactModelOptions& contact = {});
 // PARC's localized variant only restricts its brute-force SDF to a patch under the character
 // for speed; with an exact SDF backend it is the same function.
 LossResult motion_terrain_contact_loss_localized(
@@ -41,6 +44,7 @@ struct OptimizationOptions {
   int num_iters = 200;
   double step_size = 1e-3;
   LossWeights weights;
+  ContactModelOptions contact;  // PARC's by default
   std::string exp_name;    // names the run in logs
   bool use_wandb = false;  // see optimization_logger.h
   std::string log_file;    // JSON lines; empty: none

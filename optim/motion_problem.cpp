@@ -18,6 +18,7 @@
 #include "optim/joint_rot_term.h"
 #include "optim/parallel_frames.h"
 #include "optim/penetration_term.h"
+#include "optim/plant_term.h"
 #include "optim/root_pos_term.h"
 #include "optim/root_rot_term.h"
 #include "optim/sliding_term.h"
@@ -51,6 +52,8 @@ TermFunction term_function(LossType type) {
       return jerk_simple_term;
     case LossType::kJointLimit:
       return joint_limit_term;
+    case LossType::kPlant:
+      return plant_term;
     default:
       return nullptr;
   }
@@ -225,10 +228,13 @@ std::vector<std::vector<double>> align_contacts_to_bodies(const Model& model,
 MotionProblem::MotionProblem(const Model& model, const MotionFrames& source,
                              const BodyPoints& body_points, const SignedDistance* sdf,
                              const BodyConstraints& body_constraints, const LossWeights& weights,
-                             ProblemKind kind)
-    : model_(model), sdf_(sdf), weights_(weights), kind_(kind) {
+                             ProblemKind kind, const ContactModelOptions& contact)
+    : model_(model), sdf_(sdf), weights_(weights), kind_(kind), contact_(contact) {
   validate_motion(model, source, "source motion");
   if (const std::string why = weights.invalid_reason(); !why.empty()) {
+    throw std::invalid_argument(why);
+  }
+  if (const std::string why = contact.invalid_reason(); !why.empty()) {
     throw std::invalid_argument(why);
   }
   if (kind == ProblemKind::kTerrainContact && sdf == nullptr) {
@@ -258,8 +264,10 @@ MotionProblem::MotionProblem(const Model& model, const MotionFrames& source,
     for (int b = 0; b < B; ++b) source_.contacts[t * B + b] = contacts[t][b];
   }
 
+  const bool plant = kind == ProblemKind::kTerrainContact && contact.model == ContactModel::kPlant;
   layout_ = kind == ProblemKind::kTerrainContact ? make_body_point_layout(body_points, B)
                                                  : make_body_point_layout(BodyPoints(B), B);
+  if (plant) source_.plant = make_plant_data(source_.contacts, source_.states, layout_, sdf, contact);
   if (kind == ProblemKind::kTerrainContact) {
     constraints_ = resolve_body_constraints(model, body_constraints, layout_, T);
   } else {
@@ -277,11 +285,12 @@ MotionProblem::MotionProblem(const Model& model, const MotionFrames& source,
   set(LossType::kSmoothness, full, weights.w_smoothness);
   set(LossType::kPenetration, full, weights.w_penetration);
   set(LossType::kContact, full && weights.w_contact != 0.0, weights.w_contact);
-  set(LossType::kSliding, full && weights.w_sliding != 0.0, weights.w_sliding);
+  set(LossType::kSliding, full && !plant && weights.w_sliding != 0.0, weights.w_sliding);
   set(LossType::kBodyConstraint, full, weights.w_body_constraints);
   set(LossType::kJerk, full, weights.w_jerk);
   set(LossType::kJerkSimple, !full, weights.w_jerk);
   set(LossType::kJointLimit, true, weights.w_joint_limits);  // always reported, cheap
+  set(LossType::kPlant, plant && weights.w_plant != 0.0, weights.w_plant);
   needs_points_ = full && layout_.num_points() > 0;
 
   if (const auto* hf_sdf = dynamic_cast<const HeightfieldSignedDistance*>(sdf)) {

@@ -15,6 +15,7 @@
 #include "kinematics/body_constraint.h"
 #include "kinematics/forward_kinematics.h"
 #include "kinematics/motion.h"
+#include "optim/contact_model.h"
 #include "optim/loss_type.h"
 #include "optim/loss_weights.h"
 #include "optim/term_context.h"
@@ -47,10 +48,12 @@ class MotionProblem {
  public:
   // `source`: the input motion (contacts T x B, or per contact body: see
   // align_contacts_to_bodies). `body_points`: one body-local list per body. `sdf` may be
-  // null only for kSimplified. All references must outlive the problem.
+  // null only for kSimplified. All references must outlive the problem. `contact`: with
+  // ContactModel::kPlant, SLIDING is off and PLANT is on (at w_plant; kTerrainContact only).
   MotionProblem(const Model& model, const MotionFrames& source, const BodyPoints& body_points,
                 const SignedDistance* sdf, const BodyConstraints& body_constraints,
-                const LossWeights& weights, ProblemKind kind = ProblemKind::kTerrainContact);
+                const LossWeights& weights, ProblemKind kind = ProblemKind::kTerrainContact,
+                const ContactModelOptions& contact = {});
   ~MotionProblem();
   MotionProblem(const MotionProblem&) = delete;
   MotionProblem& operator=(const MotionProblem&) = delete;
@@ -63,11 +66,13 @@ class MotionProblem {
   const SourceMotion& source() const { return source_; }
   const LossWeights& weights() const { return weights_; }
   ProblemKind kind() const { return kind_; }
+  const ContactModelOptions& contact_model() const { return contact_; }
   int num_frames() const { return source_.params.num_frames(); }
   int num_points_per_frame() const { return layout_.num_points(); }
   const BodyStates& states() const { return states_; }  // FK of the last evaluation
   const WorldPoints& world_points() const { return points_; }
-  // True when the term is computed (CONTACT and SLIDING are skipped at weight 0, as PARC).
+  // True when the term is computed (CONTACT and SLIDING are skipped at weight 0, as PARC;
+  // PLANT only with the plant contact model).
   bool enabled(LossType type) const { return enabled_[static_cast<int>(type)]; }
   double weight(LossType type) const { return term_weight_[static_cast<int>(type)]; }
 
@@ -106,6 +111,7 @@ class MotionProblem {
   const SignedDistance* sdf_;
   LossWeights weights_;
   ProblemKind kind_;
+  ContactModelOptions contact_;
   SourceMotion source_;
   BodyPointLayout layout_;
   ResolvedConstraints constraints_;

@@ -16,6 +16,15 @@
 
 namespace motionopt {
 
+// PLANT's fixed data (contact_model: plant), built once from the source (optim/plant_term.h).
+// Empty vectors: PLANT is 0.
+struct PlantData {
+  std::vector<double> pair_weight;   // (T-1) * B: m_tb of the step target
+  std::vector<double> frame_weight;  // T * B: m_tb of the anchor target
+  std::vector<Vec3> anchor;          // T * P: anchor target, the point's anchor in frame t's run
+  double huber_scale = 0.03;
+};
+
 // The source motion, fixed for a whole optimization (PARC rebuilds it from the params, so
 // do we: source rotations are the params' rotations, not the file's quaternions).
 struct SourceMotion {
@@ -24,6 +33,7 @@ struct SourceMotion {
   std::vector<Vec3> body_vel;        // (T-1) * B: p^_{t+1,b} - p^_tb
   std::vector<double> body_rot_vel;  // (T-1) * B: angle(R^_tb, R^_{t+1,b})
   std::vector<double> contacts;      // T * B, c_tb (zeros when the motion has no labels)
+  PlantData plant;                   // empty unless contact_model plant
   double fps = 30.0;
 };
 

@@ -60,6 +60,15 @@ struct Config {
   std::map<std::string, std::string> skin_body_map;
   bool skin_y_up = true;
   int skin_num_points = 2048;
+  // Ours: "parc" (SLIDING keeps the source's contact velocities) or "plant" (PLANT holds
+  // contact points still during each contact run; optim/contact_model.h), PLANT's ramp in and
+  // out of a run, and the cleanup of flickering labels (optim/contact_label_cleanup.h).
+  std::string contact_model = "parc";
+  int plant_blend_frames = 2;
+  std::string plant_target = "anchor";  // anchor | step
+  double plant_huber_scale = 0.03;     // m
+  int contact_gap_fill = 0;  // fill label gaps of at most this many frames
+  int min_contact_run = 1;   // then drop contact runs shorter than this
   // Ours.
   TerrainConfig terrain;
   std::string body_points_file;       // JSON list per body of body-local [x, y, z]

@@ -2,6 +2,8 @@
 
 #include "experiments/app/character_input.h"
 #include "experiments/app/clip_input.h"
+#include "experiments/app/contact_options.h"
+#include "experiments/app/motion_metrics.h"
 #include "experiments/app/optimize_job.h"
 #include "experiments/app/terrain_input.h"
 #include "experiments/app/usage_error.h"
@@ -36,6 +38,8 @@ nlohmann::json run_eval(const EvalRequest& request) {
   const std::string source_path =
       request.source_path.empty() ? request.target_path : request.source_path;
   MotionFile source = request.source_path.empty() ? target : load_motion(source_path, model);
+  // The source's labels as optimize would use them (contact_gap_fill, min_contact_run).
+  clean_motion_contacts(config, source.motion);
   if (target.motion.num_frames() != source.motion.num_frames())
     throw UsageError("eval: the target has " + std::to_string(target.motion.num_frames()) +
                      " frames, the source " + std::to_string(source.motion.num_frames()) +
@@ -58,10 +62,12 @@ nlohmann::json run_eval(const EvalRequest& request) {
   const MotionParams params = params_from_motion(model, target.motion);
   const LossResult result =
       motion_terrain_contact_loss(params, source.motion, body_points, *sdf.sdf, model, config.weights,
-                                  constraints, request.grad_path.empty() ? nullptr : &gradient);
+                                  constraints, request.grad_path.empty() ? nullptr : &gradient,
+                                  contact_model_options(config));
   nlohmann::json out = nlohmann::json::object();
   for (const auto& [type, value] : result.losses) out[loss_type_name(type)] = value;
   out[loss_type_name(LossType::kTotal)] = result.total;
+  out["metrics"] = to_json(contact_metrics(model, target.motion, body_points, *sdf.sdf));
 
   if (!request.grad_path.empty()) {
     const nlohmann::json grad = {{"root_pos", rows(gradient.root_pos)},

@@ -21,8 +21,9 @@ struct EvalRequest {
   std::string grad_path;          // write {root_pos, root_rot_expmap, joint_dof}; empty: none
 };
 
-// {"ROOT_POS_LOSS": ..., ..., "JERK_LOSS": ..., "TOTAL": ...}. Throws UsageError for what
-// the user must fix.
+// {"ROOT_POS_LOSS": ..., ..., "JERK_LOSS": ..., "TOTAL": ..., "metrics": {...}} (metrics of
+// the target in metres, as in optimize's summary). Throws UsageError for what the user must
+// fix.
 nlohmann::json run_eval(const EvalRequest& request);
 
 }  // namespace motionopt

@@ -9,6 +9,7 @@
 
 #include "experiments/app/character_input.h"
 #include "experiments/app/clip_input.h"
+#include "experiments/app/contact_options.h"
 #include "experiments/app/terrain_input.h"
 #include "experiments/app/usage_error.h"
 #include "io/atomic_file.h"
@@ -28,14 +29,17 @@ double seconds_since(std::chrono::steady_clock::time_point& mark) {
   return seconds;
 }
 
-std::vector<LossType> reported_terms(bool simplified) {
+std::vector<LossType> reported_terms(bool simplified, bool plant) {
   if (simplified)
     return {LossType::kRootPos, LossType::kRootRot, LossType::kJointRot, LossType::kJerkSimple,
             LossType::kJointLimit};
-  return {LossType::kRootPos,     LossType::kRootRot,  LossType::kJointRot,
-          LossType::kSmoothness,  LossType::kPenetration, LossType::kContact,
-          LossType::kSliding,     LossType::kBodyConstraint, LossType::kJerk,
-          LossType::kJointLimit};
+  std::vector<LossType> terms = {LossType::kRootPos,     LossType::kRootRot,
+                                 LossType::kJointRot,    LossType::kSmoothness,
+                                 LossType::kPenetration, LossType::kContact,
+                                 LossType::kSliding,     LossType::kBodyConstraint,
+                                 LossType::kJerk,        LossType::kJointLimit};
+  if (plant) terms.push_back(LossType::kPlant);
+  return terms;
 }
 
 std::string required_path(const std::string& flag_value, const std::string& config_value,
@@ -116,6 +120,11 @@ OptimizeReport run_optimize(const OptimizeRequest& request) {
   const BodyPoints body_points = character_body_points(model, config);
   report.character_seconds = seconds_since(mark);
   MotionFile input = load_motion(report.motion_path, model);
+  // Before anything reads the labels (recomputed body constraints, CONTACT, PLANT).
+  report.contact_cleanup = clean_motion_contacts(config, input.motion);
+  report.contact_cleanup_json = to_json(
+      report.contact_cleanup, model,
+      input.motion.contacts.empty() ? 0 : static_cast<int>(input.motion.contacts[0].size()));
   report.motion_seconds = seconds_since(mark);
 
   // Terrain: --terrain, then terrain.file, then the motion file's own heightfield.
@@ -150,12 +159,15 @@ OptimizeReport run_optimize(const OptimizeRequest& request) {
   options.num_iters = config.num_iters;
   options.step_size = config.step_size;
   options.weights = config.weights;
+  options.contact = contact_model_options(config);
+  report.contact_model = config.contact_model;
   options.exp_name = config.exp_name.empty() ? fs::path(report.motion_path).stem().string()
                                              : config.exp_name;
   options.use_wandb = config.use_wandb;
   options.log_file = config.log_file;
   options.print_progress = request.progress;
-  report.terms = reported_terms(request.simplified);
+  report.terms = reported_terms(
+      request.simplified, !request.simplified && options.contact.model == ContactModel::kPlant);
 
   OptimizationReport result;
   mark = std::chrono::steady_clock::now();
@@ -225,7 +237,9 @@ nlohmann::json to_json(const OptimizeReport& r) {
        {{"source", r.constraints_source},
         {"count", r.num_constraints},
         {"by_body", r.constraint_bodies},
-        {"no_rule", r.unruled_constraint_bodies}}}};
+        {"no_rule", r.unruled_constraint_bodies}}},
+      {"contact_model", r.contact_model},
+      {"contact_labels", r.contact_cleanup_json}};
   auto limits = [](const JointLimitViolations& v) {
     nlohmann::json out = {{"dof_frames", v.dof_frames}, {"worst_rad", v.worst_rad}};
     if (v.dof_frames > 0) out["worst"] = {{"body", v.worst_body}, {"frame", v.worst_frame}};

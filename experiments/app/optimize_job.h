@@ -10,6 +10,7 @@
 #include "experiments/app/config.h"
 #include "experiments/app/motion_metrics.h"
 #include "optim/joint_limit_term.h"
+#include "optim/contact_label_cleanup.h"
 #include "optim/loss_type.h"
 
 namespace motionopt {
@@ -51,6 +52,9 @@ struct OptimizeReport {
   int num_constraints = 0;
   nlohmann::json constraint_bodies = nlohmann::json::object();  // name -> {rule, count}
   std::vector<std::string> unruled_constraint_bodies;           // constraints no rule reads
+  std::string contact_model = "parc";
+  ContactCleanupReport contact_cleanup;  // flickering labels filled or dropped
+  nlohmann::json contact_cleanup_json;   // the same, bodies named
   std::string error;             // a numerical failure (the result is the last finite iterate)
 };
 

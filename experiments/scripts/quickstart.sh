@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Quick start: build motionopt if needed, generate the bundled example if absent, optimize the
 # perturbed stairs walk on its heightfield and print every term before and after, plus
-# penetration depth, foot sliding and contact distance in metres.
+# penetration depth, foot sliding, skating and contact distance in metres.
 #   experiments/scripts/quickstart.sh            (heightfield terrain, a second or so)
 #   experiments/scripts/quickstart.sh overhang   (mesh terrain with a roof slab, vdb backend)
 #   experiments/scripts/quickstart.sh robot      (hinge robot with CAD meshes and joint limits)
@@ -63,7 +63,7 @@ b, a = s["before"], s["after"]
 print(f"\n{'term':<24}{'before':>14}{'after':>14}")
 order = ["ROOT_POS_LOSS", "ROOT_ROT_LOSS", "JOINT_ROT_LOSS", "SMOOTHNESS_LOSS",
          "PENETRATION_LOSS", "CONTACT_LOSS", "SLIDING_LOSS", "BODY_CONSTRAINT_LOSS",
-         "JERK_LOSS", "JERK_SIMPLE_LOSS", "JOINT_LIMIT_LOSS", "TOTAL"]
+         "JERK_LOSS", "JERK_SIMPLE_LOSS", "JOINT_LIMIT_LOSS", "PLANT_LOSS", "TOTAL"]
 for name in sorted(b, key=lambda n: order.index(n) if n in order else len(order)):
     print(f"{name:<24}{b[name]:>14.6g}{a[name]:>14.6g}")
 mb, ma = s["metrics_before"], s["metrics_after"]
@@ -74,6 +74,18 @@ rows = [("max penetration (m)", "max_penetration_m"),
 print()
 for label, key in rows:
     print(f"{label:<24}{mb[key]:>14.4f}{ma[key]:>14.4f}")
+# Skating (README, "Skating metrics"): by the labels, then by height alone.
+skate = [("skate distance (m)", "skate", "distance_m", ".4f"),
+         ("skate ratio", "skate", "ratio", ".2%"),
+         ("worst skate (m/s)", "skate", "max_speed_m_per_s", ".4f"),
+         ("skate by height (m)", "skate_by_height", "distance_m", ".4f")]
+for label, group, key, fmt in skate:
+    if group in mb:
+        print(f"{label:<24}{mb[group][key]:>14{fmt}}{ma[group][key]:>14{fmt}}")
+if "contact_model" in s:
+    labels = s.get("contact_labels", {})
+    print(f"\ncontact model: {s['contact_model']}; labels: {labels.get('gaps_filled', 0)} gaps "
+          f"filled, {labels.get('runs_dropped', 0)} runs dropped\n")
 jl = s["joint_limits"]
 print(f"{'joint-limit dof-frames':<24}{jl['before']['dof_frames']:>14d}{jl['after']['dof_frames']:>14d}")
 print(f"{'worst past limit (rad)':<24}{jl['before']['worst_rad']:>14.4f}{jl['after']['worst_rad']:>14.4f}")

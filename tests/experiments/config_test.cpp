@@ -179,6 +179,28 @@ TEST(ConfigTest, RobotKeysGeomsJointLimitsSolesAndSkin) {
   EXPECT_NE(e.find("w_joint_limits"), std::string::npos) << e;
 }
 
+TEST(ConfigTest, ContactModelKeysAreReadAndChecked) {
+  EXPECT_EQ(Config{}.contact_model, "parc");  // PARC's model unless asked
+  const Config c = load_config_from_string(
+      "contact_model: plant\nw_plant: 500\nplant_target: step\nplant_blend_frames: 3\n"
+      "plant_huber_scale: 0.01\ncontact_gap_fill: 1\nmin_contact_run: 2\n",
+      "cfg.yaml");
+  EXPECT_EQ(c.contact_model, "plant");
+  EXPECT_DOUBLE_EQ(c.weights.w_plant, 500.0);
+  EXPECT_EQ(c.plant_target, "step");
+  EXPECT_EQ(c.plant_blend_frames, 3);
+  EXPECT_DOUBLE_EQ(c.plant_huber_scale, 0.01);
+  EXPECT_EQ(c.contact_gap_fill, 1);
+  EXPECT_EQ(c.min_contact_run, 2);
+  std::string e = error_of("contact_model: plnt\n");
+  EXPECT_NE(e.find("expected parc or plant"), std::string::npos) << e;
+  EXPECT_NE(e.find("did you mean 'plant'"), std::string::npos) << e;
+  e = error_of("min_contact_run: 0\n");
+  EXPECT_NE(e.find("min_contact_run"), std::string::npos) << e;
+  e = error_of("w_plant: -1\n");
+  EXPECT_NE(e.find("w_plant"), std::string::npos) << e;
+}
+
 TEST(ConfigTest, MissingFileIsUsageError) {
   EXPECT_THROW(load_config("/nonexistent/cfg.yaml"), UsageError);
 }
