@@ -29,6 +29,14 @@ w_sliding: 1000.0
 w_body_constraints: 500.0
 w_jerk: 1.0
 max_jerk: 1000.0
+# Feet held still while labelled in contact (PARC's own model, which keeps the input's
+# skating: contact_model: parc); flickering labels steadied first.
+contact_model: plant
+plant_target: anchor
+w_plant: 30000.0
+plant_blend_frames: 2
+contact_gap_fill: 1
+min_contact_run: 2
 frame_stride: 1
 auto_compute_body_constraints: true
 char_point_samples:
