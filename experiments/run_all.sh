@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Rebuilds the experiment programs and runs all four into
+# Rebuilds the experiment programs and runs all of them into
 # experiments/results/<date>-<git-rev>/<program>/, then writes manifest.json and the plots.
 #
 #   experiments/run_all.sh [--quick] [--build-dir DIR] [--out DIR] [--only a,b] [-- ARGS...]
@@ -8,13 +8,13 @@
 # --build-dir  CMake build folder (default: <repo>/build); configured when missing.
 # --out        result folder (default: experiments/results/<UTC date>-<short rev>[-dirty]).
 # --only       comma-separated subset of the programs.
-# ARGS after -- go to every program. nonheightfield_terrain, parc_parity and
+# ARGS after -- go to every program. nonheightfield_terrain, parc_parity, footskate and
 # scaling take --threads N; compare_sdf_backends always measures 1 and 2 threads, so pair
 # --threads with --only.
 set -euo pipefail
 
 root=$(cd "$(dirname "$0")/.." && pwd)
-programs=(compare_sdf_backends nonheightfield_terrain parc_parity scaling)
+programs=(compare_sdf_backends nonheightfield_terrain parc_parity scaling footskate)
 quick=""
 build="$root/build"
 out=""

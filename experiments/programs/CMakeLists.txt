@@ -58,4 +58,12 @@ foreach(program nonheightfield_terrain scaling)
   endif()
 endforeach()
 
+# footskate runs `motionopt optimize`'s library call with the configs in experiments/configs.
+motionopt_experiment(footskate
+  SOURCES footskate.cpp experiment_motions.cpp sample_points.cpp
+  LIBS ${MOTION_LIBS})
+if(TARGET footskate)
+  target_compile_definitions(footskate PRIVATE MOTIONOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
+
 # Their tests live in tests/experiments/programs/ (added by tests/experiments/CMakeLists.txt).

@@ -8,6 +8,7 @@ Writes into RESULTS_DIR/plots/:
   scaling_time_vs_frames.png      seconds per iteration against frames, per backend
   scaling_time_vs_terrain.png     seconds per iteration against terrain size, per backend
   nonheightfield_penetration.png  penetration depth per frame before and after, per backend
+  footskate_foot_speed.png        per-frame foot speed of the example, before, parc and plant
 Skips a plot whose program has no results, and skips everything (exit 0, with a message)
 when matplotlib is missing: use Debian's /usr/bin/python3, which has it.
 """
@@ -172,6 +173,39 @@ def plot_penetration(plt, results_dir, out_dir):
     return path
 
 
+def plot_foot_speed(plt, results_dir, out_dir):
+    data = rows(load(results_dir, "footskate"), "foot_speed")
+    if not data:
+        return None
+    feet = list(dict.fromkeys(r["foot"] for r in data))
+    fig, axes = plt.subplots(len(feet), 1, figsize=(12, 3.2 * len(feet)), squeeze=False)
+    for row, foot in enumerate(feet):
+        ax = axes[row][0]
+        pts = sorted([r for r in data if r["foot"] == foot], key=lambda r: number(r["frame"]))
+        frames = [number(r["frame"]) for r in pts]
+        # Shade the frame pairs labelled in contact: there the speed should be 0.
+        for r in pts:
+            if number(r["in_contact"]) > 0:
+                f = number(r["frame"])
+                ax.axvspan(f, f + 1, color="0.9", lw=0)
+        ax.plot(frames, [number(r["source"]) for r in pts], "k--", lw=1, label="before (input)")
+        ax.plot(frames, [number(r["parc"]) for r in pts], color="C1", label="after, parc")
+        ax.plot(frames, [number(r["plant"]) for r in pts], color="C0", label="after, plant")
+        ax.set_yscale("symlog", linthresh=0.01)
+        ax.set_title(f"{foot}: horizontal speed of its contact points (grey: labelled contact)",
+                     fontsize=10)
+        ax.set_xlabel("frame")
+        ax.set_ylabel("m/s")
+        ax.grid(True, alpha=0.3)
+        if row == 0:
+            ax.legend(fontsize=8)
+    fig.tight_layout()
+    path = os.path.join(out_dir, "footskate_foot_speed.png")
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
 def main():
     if len(sys.argv) != 2:
         print(__doc__)
@@ -188,7 +222,7 @@ def main():
     out_dir = os.path.join(results_dir, "plots")
     os.makedirs(out_dir, exist_ok=True)
     made = []
-    for plot in (plot_sdf, plot_scaling, plot_penetration):
+    for plot in (plot_sdf, plot_scaling, plot_penetration, plot_foot_speed):
         result = plot(plt, results_dir, out_dir)
         made += result if isinstance(result, list) else [result]
     made = [m for m in made if m]

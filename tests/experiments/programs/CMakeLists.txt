@@ -39,6 +39,7 @@ set(suite_compare_sdf_backends CompareSdfBackends)
 set(suite_nonheightfield_terrain NonheightfieldTerrain)
 set(suite_parc_parity ParcParity)
 set(suite_scaling Scaling)
+set(suite_footskate Footskate)
 foreach(program ${programs})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${program}_test.cpp AND DEFINED suite_${program})
     add_test(NAME experiments.${program}

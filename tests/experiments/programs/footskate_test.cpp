@@ -1,0 +1,65 @@
+// End-to-end: footskate --quick, then checks on what it wrote.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+
+#include "tests/experiments/programs/program_runner.h"
+
+namespace motionopt::experiments {
+namespace {
+
+class Footskate : public testing::QuickRun<Footskate> {
+ public:
+  static constexpr const char* kProgram = "footskate";
+  static constexpr const char* kExe = FOOTSKATE_EXE;
+
+ protected:
+  static std::map<std::pair<std::string, std::string>, std::map<std::string, nlohmann::json>>
+  by_run() {
+    std::map<std::pair<std::string, std::string>, std::map<std::string, nlohmann::json>> m;
+    for (const auto& r : testing::table_rows(*results_, "runs"))
+      m[{r.at("case"), r.at("contact_model")}] = r;
+    return m;
+  }
+};
+
+TEST_F(Footskate, RunsAndWritesEveryFile) {
+  ASSERT_EQ(exit_code_, 0) << testing::log_of(*out_);
+  testing::expect_files(*out_, {"results.json", "results.md", "runs.csv", "foot_speed.csv"});
+  const auto runs = by_run();
+  for (const char* c : {"example", "example-flicker", "parc-sfu", "parc-teaser"})
+    for (const char* m : {"parc", "plant"}) EXPECT_TRUE(runs.count({c, m})) << c << " " << m;
+  EXPECT_TRUE(runs.count({"example-flicker", "plant-raw-labels"}));
+  testing::expect_all_finite(*results_, "foot_speed", {"source", "parc", "plant"});
+  testing::expect_all_finite(*results_, "runs",
+                             {"skate_distance_before_m", "skate_distance_after_m",
+                              "skate_ratio_after", "max_penetration_after_m", "jerk_after"});
+}
+
+// Even at the quick run's 40 iterations plant skates less than parc everywhere.
+TEST_F(Footskate, PlantSkatesLessThanParc) {
+  const auto runs = by_run();
+  for (const char* c : {"example", "parc-sfu", "parc-teaser"}) {
+    const double parc = runs.at({c, "parc"}).at("skate_distance_after_m");
+    const double plant = runs.at({c, "plant"}).at("skate_distance_after_m");
+    EXPECT_LT(plant, 0.5 * parc) << c;
+  }
+}
+
+// The flickering labels: steadied (gaps filled, short runs dropped) only in the plant run.
+TEST_F(Footskate, FlickerIsReportedAndSteadied) {
+  const auto runs = by_run();
+  const auto& plant = runs.at({"example-flicker", "plant"});
+  EXPECT_GT(plant.at("label_gaps_filled").get<int>(), 0);
+  EXPECT_GT(plant.at("label_runs_dropped").get<int>(), 0);
+  EXPECT_EQ(runs.at({"example-flicker", "parc"}).at("label_gaps_filled").get<int>(), 0);
+  EXPECT_LE(plant.at("foot_jump_vs_steady_labels_m").get<double>(), 0.01);
+  EXPECT_GT(runs.at({"example-flicker", "plant-raw-labels"})
+                .at("foot_jump_vs_steady_labels_m")
+                .get<double>(),
+            0.01);
+}
+
+}  // namespace
+}  // namespace motionopt::experiments
