@@ -2,7 +2,8 @@
 # Builds the io libFuzzer targets with clang under ASan + UBSan and runs them from the seed
 # corpus in io/fuzz/corpus: the pickle reader for FUZZ_SECONDS (default 60), then the motion
 # file parsers for FUZZ_MOTION_SECONDS (default 30; 0 skips), then the MJCF loader from
-# io/fuzz/mjcf_corpus for FUZZ_MJCF_SECONDS (default 30; 0 skips). New inputs go to a scratch
+# io/fuzz/mjcf_corpus for FUZZ_MJCF_SECONDS (default 30; 0 skips), then the MJCF scene reader
+# from io/fuzz/scene_corpus for FUZZ_SCENE_SECONDS (default 20; 0 skips). New inputs go to a scratch
 # folder, never into the repository; crash inputs are written to FUZZ_ARTIFACTS. The mutation
 # seed is fixed (FUZZ_SEED, default 1) so a CI run is repeatable; long local campaigns should
 # vary it (FUZZ_SEED=0 lets libFuzzer pick one).
@@ -13,12 +14,14 @@ build=${FUZZ_BUILD_DIR:-$root/build-fuzz}
 seconds=${FUZZ_SECONDS:-60}
 motion_seconds=${FUZZ_MOTION_SECONDS:-30}
 mjcf_seconds=${FUZZ_MJCF_SECONDS:-30}
+scene_seconds=${FUZZ_SCENE_SECONDS:-20}
 artifacts=${FUZZ_ARTIFACTS:-$build/fuzz-artifacts}
 seed=${FUZZ_SEED:-1}
 
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DMOTIONOPT_BUILD_FUZZERS=ON -DMOTIONOPT_BUILD_TESTS=OFF -DMOTIONOPT_BUILD_BENCHMARKS=OFF
-cmake --build "$build" --target motionopt_pickle_fuzzer motionopt_motion_file_fuzzer motionopt_mjcf_fuzzer -j2
+cmake --build "$build" --target motionopt_pickle_fuzzer motionopt_motion_file_fuzzer motionopt_mjcf_fuzzer \
+  motionopt_scene_fuzzer -j2
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -39,4 +42,7 @@ if [ "$motion_seconds" -gt 0 ]; then
 fi
 if [ "$mjcf_seconds" -gt 0 ]; then
   run motionopt_mjcf_fuzzer "$mjcf_seconds" "$root/io/fuzz/mjcf_corpus" -dict="$root/io/fuzz/mjcf.dict"
+fi
+if [ "$scene_seconds" -gt 0 ]; then
+  run motionopt_scene_fuzzer "$scene_seconds" "$root/io/fuzz/scene_corpus" -dict="$root/io/fuzz/mjcf.dict"
 fi

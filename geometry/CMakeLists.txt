@@ -6,7 +6,7 @@ motionopt_library(motionopt_geometry SOURCES ${GEOMETRY_SOURCES}
   PUBLIC_LIBS Eigen3::Eigen TBB::tbb motionopt_kinematics
   PRIVATE_LIBS OpenMeshCore)
 
-foreach(backend vdb embree cgal)
+foreach(backend vdb embree cgal scene)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${backend}/CMakeLists.txt)
     add_subdirectory(${backend})
   endif()

@@ -51,3 +51,22 @@ target_include_directories(motionopt_mesh_file_fuzzer PRIVATE ${PROJECT_SOURCE_D
 target_compile_options(motionopt_mesh_file_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
 target_link_options(motionopt_mesh_file_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
 target_link_libraries(motionopt_mesh_file_fuzzer PRIVATE Eigen3::Eigen OpenMeshCore motionopt_warnings)
+
+# The MJCF scene reader (geometry/scene) with the few geometry and kinematics sources it
+# needs; meshes and PNGs resolve against a folder that does not exist.
+find_package(PNG REQUIRED)
+add_executable(motionopt_scene_fuzzer mjcf_scene_fuzzer.cpp
+  ${PROJECT_SOURCE_DIR}/geometry/scene/mjcf_scene.cpp
+  ${PROJECT_SOURCE_DIR}/geometry/scene/png_gray.cpp
+  ${PROJECT_SOURCE_DIR}/geometry/solid.cpp
+  ${PROJECT_SOURCE_DIR}/geometry/primitive_distance.cpp
+  ${PROJECT_SOURCE_DIR}/geometry/ellipsoid_distance.cpp
+  ${PROJECT_SOURCE_DIR}/geometry/mesh_io.cpp
+  ${PROJECT_SOURCE_DIR}/geometry/mesh_file_precheck.cpp
+  ${PROJECT_SOURCE_DIR}/kinematics/mjcf_attributes.cpp
+  ${PROJECT_SOURCE_DIR}/kinematics/rotation.cpp)
+target_include_directories(motionopt_scene_fuzzer PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_options(motionopt_scene_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
+target_link_options(motionopt_scene_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
+target_link_libraries(motionopt_scene_fuzzer PRIVATE Eigen3::Eigen pugixml::pugixml PNG::PNG
+  OpenMeshCore motionopt_warnings)

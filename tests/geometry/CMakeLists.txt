@@ -6,3 +6,8 @@ motionopt_test(motionopt_geometry_tests SOURCES ${GEOMETRY_TEST_SOURCES}
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/backends/CMakeLists.txt)
   add_subdirectory(backends)
 endif()
+
+# The MJCF scene reader (pugixml, libpng) and its generated level.
+if(TARGET motionopt_geometry_scene)
+  add_subdirectory(scene)
+endif()
