@@ -10,6 +10,7 @@
 #include "geometry/heightfield_mesh.h"
 #include "geometry/heightfield_sdf.h"
 #include "geometry/mesh_check.h"
+#include "geometry/primitives_signed_distance.h"
 #include "geometry/vdb/vdb_signed_distance.h"
 
 namespace motionopt {
@@ -125,10 +126,18 @@ std::unique_ptr<SignedDistance> make_signed_distance(const Terrain& terrain,
                                   "triangle mesh; use \"vdb\", \"embree\" or \"mesh-exact\"");
     return std::make_unique<HeightfieldSignedDistance>(*terrain.heightfield);
   }
+  if (name == "primitives") {
+    if (terrain.solids.empty())
+      throw std::invalid_argument(where(terrain, options) +
+                                  ": needs a scene terrain (an MJCF file of plane, box, sphere, "
+                                  "capsule, cylinder and ellipsoid geoms); this terrain is a " +
+                                  (terrain.heightfield ? "heightfield" : "triangle mesh"));
+    return std::make_unique<PrimitivesSignedDistance>(terrain.solids, terrain_name(terrain));
+  }
   if (name != "vdb" && name != "mesh-exact" && name != "embree")
     throw std::invalid_argument(where(terrain, options) +
                                 ": unknown backend; expected one of \"heightfield\", \"vdb\", "
-                                "\"mesh-exact\", \"embree\"");
+                                "\"mesh-exact\", \"embree\", \"primitives\"");
   const TriangleMesh mesh = terrain_mesh(terrain, options);
   if (name == "embree") return std::make_unique<EmbreeSignedDistance>(mesh);
   if (name == "mesh-exact") return std::make_unique<CgalSignedDistance>(mesh);

@@ -10,7 +10,9 @@
 namespace motionopt {
 
 struct SdfOptions {
-  std::string backend = "heightfield";  // "heightfield", "vdb", "mesh-exact", "embree"
+  // "heightfield", "vdb", "mesh-exact", "embree", "primitives" (scene terrains of analytic
+  // solids only: geometry/primitives_signed_distance.h)
+  std::string backend = "heightfield";
   // vdb defaults keep a whole PARC terrain (40 m square) near 0.3 GB; the exact far field
   // answers beyond the band, so contact reach does not depend on the band width.
   double voxel_size = 0.05;             // vdb: metres

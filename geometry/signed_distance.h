@@ -18,7 +18,8 @@ class SignedDistance {
   // NaN or infinite coordinate gets NaN value and gradient.
   virtual void query(const Eigen::Vector3d* points, std::size_t count, double* values,
                      Eigen::Vector3d* gradients) const = 0;
-  // Backend name as used in configs: "heightfield", "vdb", "mesh-exact", "embree".
+  // Backend name as used in configs: "heightfield", "vdb", "mesh-exact", "embree",
+  // "primitives".
   virtual std::string name() const = 0;
   // Bytes held by the backend's acceleration structures (for benchmarks).
   virtual std::size_t memory_bytes() const = 0;

@@ -5,6 +5,7 @@
 
 #include "geometry/heightfield_mesh.h"
 #include "geometry/mesh_check.h"
+#include "geometry/solid_tessellation.h"
 
 namespace motionopt {
 
@@ -35,6 +36,17 @@ Terrain terrain_from_mesh(TriangleMesh mesh) {
   t.mesh = std::move(mesh);
   t.mesh.source = source;
   t.source = source;
+  return t;
+}
+
+Terrain terrain_from_solids(std::vector<Solid> solids, std::string source) {
+  if (solids.empty())
+    throw std::invalid_argument(source + ": the scene has no static solid geoms to make a terrain of");
+  Terrain t;
+  t.mesh = tessellate_solids(solids);
+  t.mesh.source = source + " (tessellated)";
+  t.solids = std::move(solids);
+  t.source = std::move(source);
   return t;
 }
 

@@ -13,7 +13,7 @@ configure_file(example_assets.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/example_assets.
 list(APPEND APP_SOURCES ${CMAKE_CURRENT_BINARY_DIR}/example_assets.cpp)
 
 set(APP_LIBS)
-foreach(lib motionopt_kinematics motionopt_geometry motionopt_sdf motionopt_io motionopt_optim)
+foreach(lib motionopt_kinematics motionopt_geometry motionopt_geometry_scene motionopt_sdf motionopt_io motionopt_optim)
   if(TARGET ${lib})
     list(APPEND APP_LIBS ${lib})
   endif()

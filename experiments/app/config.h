@@ -17,7 +17,9 @@ namespace motionopt {
 
 struct TerrainConfig {
   std::string file;                 // overrides the input file's own terrain_data
-  std::string backend = "auto";     // auto: heightfield for heightfields, vdb for meshes
+  // auto: heightfield for heightfields, vdb for meshes, primitives for MJCF scenes of
+  // primitives only (vdb when they hold meshes or hfields)
+  std::string backend = "auto";
   double voxel_size = 0.02;         // metres (vdb)
   double exterior_band = 1.0;       // metres (vdb)
   double interior_band = 0.3;       // metres (vdb)
@@ -30,6 +32,8 @@ struct TerrainConfig {
   // An open mesh terrain (a sheet with one rim) gets walls and a floor 1 m below its lowest
   // vertex before a mesh backend signs it (geometry/terrain_sheet_closure.h).
   bool close_open_mesh = false;
+  // An MJCF scene terrain keeps its visual-only geoms (contype = conaffinity = 0) too.
+  bool include_visual_geoms = false;
 };
 
 struct Config {

@@ -44,7 +44,8 @@ nlohmann::json run_eval(const EvalRequest& request) {
   const BodyPoints body_points = character_body_points(model, config);
 
   const Terrain terrain = require_clip_terrain(terrain_path_of(request.terrain_path, config),
-                                               source.terrain, source_path);
+                                               source.terrain, source_path,
+                                               config.terrain.include_visual_geoms);
   const TerrainSdf sdf = make_terrain_sdf(terrain, config.terrain);
 
   ConstraintSource constraint_source;

@@ -4,6 +4,7 @@
 
 #include "experiments/app/example_assets.h"
 #include "experiments/app/example_scene.h"
+#include "experiments/app/example_scene_terrain.h"
 #include "geometry/mesh_io.h"
 #include "io/atomic_file.h"
 #include "io/motion_file.h"
@@ -103,6 +104,11 @@ ExampleOutputs generate_example(const std::string& folder, std::uint64_t seed) {
   write_file_atomically(out.config, kExampleConfig);
   out.overhang_config = path("example_overhang.yaml");
   write_file_atomically(out.overhang_config, kOverhangConfig);
+
+  out.scene_terrain = path("scene_terrain.xml");
+  write_file_atomically(out.scene_terrain, example_scene_terrain_xml());
+  out.scene_config = path("example_scene.yaml");
+  write_file_atomically(out.scene_config, example_scene_config());
 
   std::string manifest = "# Three perturbed variants of the walk: motionopt batch --manifest manifest.yaml\nmotions:\n";
   for (std::uint64_t k = 1; k <= 3; ++k) {

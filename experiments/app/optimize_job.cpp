@@ -98,7 +98,8 @@ OptimizeReport run_optimize(const OptimizeRequest& request) {
   Terrain terrain;
   TerrainSdf sdf;
   if (!request.simplified) {
-    terrain = require_clip_terrain(terrain_path, input.terrain, report.motion_path);
+    terrain = require_clip_terrain(terrain_path, input.terrain, report.motion_path,
+                                   config.terrain.include_visual_geoms);
     sdf = make_terrain_sdf(terrain, config.terrain);
     report.terrain_source = terrain.source;
     report.backend = sdf.backend;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <iostream>
 #include <optional>
 #include <stdexcept>
 #include <utility>
@@ -11,6 +12,8 @@
 #include "geometry/heightfield_mesh.h"
 #include "geometry/mesh_check.h"
 #include "geometry/mesh_io.h"
+#include "geometry/primitive_distance.h"
+#include "geometry/scene/mjcf_scene.h"
 #include "geometry/sdf_factory.h"
 #include "geometry/terrain_sheet_closure.h"
 #include "io/terrain_file.h"
@@ -56,7 +59,7 @@ Terrain terrain_from_heightfield(const Heightfield& heightfield, const std::stri
   return terrain;
 }
 
-Terrain load_terrain_file(const std::string& path) {
+Terrain load_terrain_file(const std::string& path, bool include_visual_geoms) {
   require_readable_file(path, "terrain");
   const std::string ext = lower_extension(path);
   if (ext == ".pkl" || ext == ".json")
@@ -67,6 +70,17 @@ Terrain load_terrain_file(const std::string& path) {
     terrain.source = path;
     return terrain;
   }
+  if (ext == ".xml") {
+    SceneOptions options;
+    options.include_visual_geoms = include_visual_geoms;
+    Scene scene = read_mjcf_scene(path, options);
+    if (!scene.ignored.empty()) std::cerr << "motionopt: note: terrain: " << path << ": " << scene.ignored << "\n";
+    try {
+      return terrain_from_solids(std::move(scene.solids), path);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(e.what());
+    }
+  }
   if (ext == ".vdb") {
     Terrain terrain;
     terrain.grid_file = path;
@@ -74,13 +88,13 @@ Terrain load_terrain_file(const std::string& path) {
     return terrain;
   }
   throw UsageError("terrain: " + path +
-                   ": unknown extension (expected .pkl, .json, .obj, .ply, .stl, .off or .vdb)");
+                   ": unknown extension (expected .pkl, .json, .obj, .ply, .stl, .off, .xml or .vdb)");
 }
 
 std::optional<Terrain> clip_terrain(const std::string& terrain_path,
                                     const std::optional<Heightfield>& motion_terrain,
-                                    const std::string& motion_path) {
-  if (!terrain_path.empty()) return load_terrain_file(terrain_path);
+                                    const std::string& motion_path, bool include_visual_geoms) {
+  if (!terrain_path.empty()) return load_terrain_file(terrain_path, include_visual_geoms);
   if (motion_terrain)
     return terrain_from_heightfield(*motion_terrain, motion_path + " (terrain_data)");
   return std::nullopt;
@@ -88,8 +102,9 @@ std::optional<Terrain> clip_terrain(const std::string& terrain_path,
 
 Terrain require_clip_terrain(const std::string& terrain_path,
                              const std::optional<Heightfield>& motion_terrain,
-                             const std::string& motion_path) {
-  std::optional<Terrain> terrain = clip_terrain(terrain_path, motion_terrain, motion_path);
+                             const std::string& motion_path, bool include_visual_geoms) {
+  std::optional<Terrain> terrain =
+      clip_terrain(terrain_path, motion_terrain, motion_path, include_visual_geoms);
   if (!terrain)
     throw UsageError("terrain: " + motion_path +
                      " holds no terrain_data; give --terrain (or terrain.file in a config)");
@@ -111,7 +126,12 @@ TerrainSdf make_terrain_sdf(const Terrain& terrain, const TerrainConfig& config)
   SdfOptions options;
   options.backend = config.backend;
   // A grid terrain: only vdb reads it (the factory names other backends as an error).
-  if (options.backend == "auto") options.backend = terrain.heightfield ? "heightfield" : "vdb";
+  if (options.backend == "auto") {
+    const bool analytic = !terrain.solids.empty() &&
+                          std::all_of(terrain.solids.begin(), terrain.solids.end(),
+                                      [](const Solid& s) { return is_analytic(s.type); });
+    options.backend = terrain.heightfield ? "heightfield" : analytic ? "primitives" : "vdb";
+  }
   options.voxel_size = config.voxel_size;
   options.exterior_band = config.exterior_band;
   options.interior_band = config.interior_band;

@@ -1,5 +1,6 @@
 // --terrain everywhere: a PARC ms pickle or JSON motion file (its terrain_data heightfield),
-// a triangle mesh (.obj .ply .stl .off) or a cached .vdb grid; and the SDF backend for it.
+// a triangle mesh (.obj .ply .stl .off), an MJCF scene (.xml: its static geoms,
+// geometry/scene/mjcf_scene.h) or a cached .vdb grid; and the SDF backend for it.
 #pragma once
 
 #include <memory>
@@ -26,17 +27,20 @@ Terrain terrain_from_heightfield(const Heightfield& heightfield, const std::stri
 // read_terrain_data, so --terrain X gives the heightfield X gives as a motion file. A .vdb file (a grid the vdb backend cached)
 // gives a terrain with only grid_file set: no mesh, no heightfield, its SDF the grid's (band
 // value beyond the band); the grid is read by make_terrain_sdf.
-Terrain load_terrain_file(const std::string& path);
+// An .xml scene keeps its visual-only geoms when include_visual_geoms; what it ignored is
+// noted on stderr in one line.
+Terrain load_terrain_file(const std::string& path, bool include_visual_geoms = false);
 
 // The terrain of a clip: the file `terrain_path` when not empty, else the motion file's own
 // terrain_data (source "<motion_path> (terrain_data)"); nullopt when there is neither.
 std::optional<Terrain> clip_terrain(const std::string& terrain_path,
                                     const std::optional<Heightfield>& motion_terrain,
-                                    const std::string& motion_path);
+                                    const std::string& motion_path,
+                                    bool include_visual_geoms = false);
 // Same, but throws UsageError naming the motion file when there is neither.
 Terrain require_clip_terrain(const std::string& terrain_path,
                              const std::optional<Heightfield>& motion_terrain,
-                             const std::string& motion_path);
+                             const std::string& motion_path, bool include_visual_geoms = false);
 // --terrain when given, else the config's terrain.file (resolved), else empty.
 std::string terrain_path_of(const std::string& flag_path, const Config& config);
 
@@ -47,7 +51,8 @@ struct TerrainSdf {
   std::unique_ptr<SignedDistance> sdf;
   std::string backend;  // the backend actually used ("auto" resolved)
 };
-// "auto": the exact heightfield SDF for heightfields, vdb for meshes and .vdb grids.
+// "auto": the exact heightfield SDF for heightfields, vdb for meshes and .vdb grids,
+// primitives for scenes of analytic solids only (vdb for scenes with meshes or hfields).
 TerrainSdf make_terrain_sdf(const Terrain& terrain, const TerrainConfig& config);
 
 }  // namespace motionopt

@@ -44,12 +44,12 @@ void add_sdf_command(CLI::App& app) {
       "sdf", "Signed distance to the terrain (negative inside) and its gradient at points: "
              "{\"value\": [...], \"gradient\": [[x, y, z], ...]}");
   command->add_option("--terrain,-t", flags->terrain_path,
-                      "Terrain: ms .pkl/.json, mesh (.obj .ply .stl .off) or .vdb")
+                      "Terrain: ms .pkl/.json, mesh (.obj .ply .stl .off), MJCF scene (.xml) or .vdb")
       ->required()
       ->check(CLI::ExistingFile);
   command->add_option("--backend", flags->terrain.backend,
-                      "auto, heightfield, vdb, mesh-exact or embree")
-      ->check(CLI::IsMember({"auto", "heightfield", "vdb", "mesh-exact", "embree"}))
+                      "auto, heightfield, vdb, mesh-exact, embree or primitives")
+      ->check(CLI::IsMember({"auto", "heightfield", "vdb", "mesh-exact", "embree", "primitives"}))
       ->capture_default_str();
   command->add_option("--voxel-size", flags->terrain.voxel_size,
                       "vdb voxel size (metres; a .vdb terrain keeps its own)")
@@ -63,7 +63,8 @@ void add_sdf_command(CLI::App& app) {
   command->add_option("--out,-o", flags->out_path, "Output JSON")->required();
   command->callback([flags]() {
     const std::vector<Eigen::Vector3d> points = read_query_points(flags->points_path);
-    const Terrain terrain = load_terrain_file(flags->terrain_path);
+    const Terrain terrain =
+        load_terrain_file(flags->terrain_path, flags->terrain.include_visual_geoms);
     const TerrainSdf sdf = make_terrain_sdf(terrain, flags->terrain);
     std::vector<double> values(points.size());
     std::vector<Eigen::Vector3d> gradients(points.size());

@@ -4,6 +4,8 @@
 # penetration depth, foot sliding and contact distance in metres.
 #   experiments/scripts/quickstart.sh            (heightfield terrain, a second or so)
 #   experiments/scripts/quickstart.sh overhang   (mesh terrain with a roof slab, vdb backend)
+#   experiments/scripts/quickstart.sh scene      (MJCF scene terrain, primitives backend; a
+#                                                 second argument picks another backend)
 # Environment: MOTIONOPT_BUILD_DIR (default: build), MOTIONOPT_JOBS (default: 2).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
@@ -22,7 +24,7 @@ if [ ! -x "$exe" ]; then
   ninja -C "$build" -j "${MOTIONOPT_JOBS:-2}" motionopt
 fi
 
-if [ ! -f "$example/walk_stairs.pkl" ]; then
+if [ ! -f "$example/walk_stairs.pkl" ] || { [ "${1:-}" = "scene" ] && [ ! -f "$example/scene_terrain.xml" ]; }; then
   echo "== generating the example in $example"
   "$exe" example --out-dir "$example" >/dev/null
 fi
@@ -33,13 +35,19 @@ if [ "${1:-}" = "overhang" ]; then
   config=$example/example_overhang.yaml
   out=$example/walk_overhang_opt.pkl
 fi
+backend_args=()
+if [ "${1:-}" = "scene" ]; then
+  config=$example/example_scene.yaml
+  out=$example/walk_scene_opt.pkl
+  if [ -n "${2:-}" ]; then backend_args=(--set "terrain.backend=$2"); fi
+fi
 summary=${out%.pkl}.summary.json
 log=${out%.pkl}.log.jsonl
 report=$example/report.html
 
 echo "== motionopt optimize --config $(basename "$config") --motion walk_stairs.pkl"
 "$exe" optimize --config "$config" --motion "$example/walk_stairs.pkl" --out "$out" \
-                --summary "$summary" --set "log_file=$log" --quiet
+                --summary "$summary" --set "log_file=$log" "${backend_args[@]}" --quiet
 
 python3 - "$summary" <<'PY'
 import json, sys

@@ -217,3 +217,40 @@ TEST(SubcommandsTest, ExampleIsDeterministicForItsSeed) {
 
 }  // namespace
 }  // namespace motionopt
+
+// The example's MJCF scene terrain on every backend (the body positions are outside the
+// terrain, where all agree to the tessellation's sag), and a bad scene: one error naming
+// the file and the element, nothing written.
+TEST(SubcommandsTest, SdfOnTheExampleSceneTerrain) {
+  const fs::path dir = test_dir();
+  ASSERT_EQ(run_cli({"example", "--out-dir", (dir / "ex").string()}).exit_code, 0);
+  const fs::path ex = dir / "ex";
+  ASSERT_EQ(run_cli({"fk", "--char", (ex / "humanoid_example.xml").string(), "--motion",
+                     (ex / "walk_stairs.pkl").string(), "--out", (dir / "fk.json").string()})
+                .exit_code,
+            0);
+  std::ofstream(dir / "q.json") << read_json(dir / "fk.json")["body_pos"][100].dump();
+  const std::string scene = (ex / "scene_terrain.xml").string();
+  auto sdf = [&](const std::string& backend) {
+    const fs::path out = dir / ("s_" + backend + ".json");
+    const CliResult r = run_cli({"sdf", "--terrain", scene, "--backend", backend, "--points",
+                                 (dir / "q.json").string(), "--out", out.string()});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return read_json(out);
+  };
+  const nlohmann::json primitives = sdf("primitives");
+  EXPECT_EQ(primitives["backend"], "primitives");
+  EXPECT_LT(max_abs_diff(primitives["value"], sdf("mesh-exact")["value"]), 1e-3);
+  EXPECT_LT(max_abs_diff(primitives["value"], sdf("embree")["value"]), 1e-3);
+  EXPECT_EQ(sdf("auto")["backend"], "primitives");
+
+  std::ofstream(dir / "bad.xml") << "<mujoco><asset><mesh name='rock' file='gone.stl'/></asset>"
+                                    "<worldbody><geom type='mesh' mesh='rock'/></worldbody></mujoco>";
+  const fs::path out = dir / "bad_out.json";
+  const CliResult r = run_cli({"sdf", "--terrain", (dir / "bad.xml").string(), "--points",
+                               (dir / "q.json").string(), "--out", out.string()});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("bad.xml: mesh asset 'rock': attribute 'file'"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err_lines().size(), 1u) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}

@@ -21,3 +21,8 @@ if(TARGET motionopt_sdf)
     LIBS motionopt_sdf motionopt_geometry_vdb motionopt_geometry_embree motionopt_geometry_cgal
          motionopt_io)
 endif()
+if(TARGET motionopt_sdf AND TARGET motionopt_geometry_scene)
+  # The generated MJCF level on every backend.
+  motionopt_test(motionopt_scene_level_tests SOURCES ${BACKEND_TEST_DIR}/scene_level_test.cpp
+    LIBS motionopt_sdf motionopt_geometry_scene motionopt_geometry_vdb)
+endif()

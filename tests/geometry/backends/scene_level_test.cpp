@@ -1,0 +1,240 @@
+// The generated level (geometry/scene/generated_level.h) through the scene reader and the
+// factory: every backend named below gets the sign right at 100,000 random points farther
+// than 1 mm from every solid's surface, against the generator's own solids; outside, the
+// primitives backend equals the analytic union and vdb is within one voxel of it.
+// Scene vdb grids are cached by content: a changed PNG gives another grid.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <random>
+
+#include "geometry/primitive_distance.h"
+#include "geometry/scene/generated_level.h"
+#include "geometry/scene/mjcf_scene.h"
+#include "geometry/scene/png_gray.h"
+#include "geometry/sdf_factory.h"
+#include "geometry/solid_tessellation.h"
+#include "geometry/vdb/vdb_signed_distance.h"
+
+namespace motionopt {
+namespace {
+
+using Eigen::Vector3d;
+
+constexpr int kPoints = 100000;
+constexpr double kMargin = 1e-3;
+
+std::string temp_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("motionopt_level_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+// Closest point on triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).
+Vector3d closest_on_triangle(const Vector3d& p, const Vector3d& a, const Vector3d& b,
+                             const Vector3d& c) {
+  const Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
+  const Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+  const double denom = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+// The truth for one solid: analytic where it can be; for an hfield or a (convex) mesh, the
+// exact distance to its triangles, signed by an exact inside test.
+class TruthSolid {
+ public:
+  explicit TruthSolid(const Solid& s) : solid_(s) {
+    if (is_analytic(s.type)) return;
+    mesh_ = tessellate_solids({s});
+    lo_ = hi_ = mesh_.vertices[0];
+    for (const Vector3d& v : mesh_.vertices) {
+      lo_ = lo_.cwiseMin(v);
+      hi_ = hi_.cwiseMax(v);
+    }
+  }
+  // Signed distance; beyond 1 cm of an hfield or mesh's box only "outside, far" (1 m).
+  double distance(const Vector3d& p) const {
+    if (is_analytic(solid_.type)) return solid_signed_distance(solid_, p, nullptr);
+    if ((p.array() < lo_.array() - 0.01).any() || (p.array() > hi_.array() + 0.01).any())
+      return 1.0;
+    double d = 1e300;
+    for (const Eigen::Vector3i& t : mesh_.triangles)
+      d = std::min(d, (p - closest_on_triangle(p, mesh_.vertices[t[0]], mesh_.vertices[t[1]],
+                                               mesh_.vertices[t[2]]))
+                          .norm());
+    return inside(p) ? -d : d;
+  }
+
+ private:
+  bool inside(const Vector3d& p) const {
+    const Vector3d q = solid_.to_local(p);
+    if (solid_.type == SolidType::kMesh) {  // convex: behind every face
+      for (const Eigen::Vector3i& t : solid_.mesh->triangles) {
+        const Vector3d& a = solid_.mesh->vertices[t[0]];
+        const Vector3d n = (solid_.mesh->vertices[t[1]] - a).cross(solid_.mesh->vertices[t[2]] - a);
+        if (n.dot(q - a) >= 0) return false;
+      }
+      return true;
+    }
+    // hfield: above the base, below MuJoCo's triangulated surface.
+    const SolidHeightfield& hf = *solid_.heightfield;
+    const Eigen::Vector4d& s = solid_.size;
+    if (std::abs(q[0]) >= s[0] || std::abs(q[1]) >= s[1] || q[2] <= -s[3]) return false;
+    const double fx = (q[0] + s[0]) / (2 * s[0]) * (hf.ncol - 1);
+    const double fy = (q[1] + s[1]) / (2 * s[1]) * (hf.nrow - 1);
+    const int c = std::min(static_cast<int>(fx), hf.ncol - 2);
+    const int r = std::min(static_cast<int>(fy), hf.nrow - 2);
+    const double u = fx - c, v = fy - r;
+    const double h00 = hf.at(r, c), h11 = hf.at(r + 1, c + 1);
+    // Below the diagonal (u >= v): triangle (r,c) (r,c+1) (r+1,c+1); above: (r,c) (r+1,c+1)
+    // (r+1,c).
+    const double h = u >= v ? h00 + u * (hf.at(r, c + 1) - h00) + v * (h11 - hf.at(r, c + 1))
+                            : h00 + v * (hf.at(r + 1, c) - h00) + u * (h11 - hf.at(r + 1, c));
+    return q[2] < h * s[2];
+  }
+
+  Solid solid_;
+  TriangleMesh mesh_;
+  Vector3d lo_, hi_;
+};
+
+struct Sample {
+  std::vector<Vector3d> points;
+  std::vector<double> truth;  // signed distance to the union (exact outside)
+};
+
+// Random points in the level's box, kept when farther than kMargin from every surface.
+Sample sample_level(const std::vector<Solid>& solids) {
+  std::vector<TruthSolid> truth(solids.begin(), solids.end());
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> x(-6.0, 6.0), z(-0.3, 1.5);
+  Sample s;
+  while (static_cast<int>(s.points.size()) < kPoints) {
+    const Vector3d p(x(rng), x(rng), z(rng));
+    double best = 1e300, nearest = 1e300;
+    for (const TruthSolid& t : truth) {
+      const double d = t.distance(p);
+      best = std::min(best, d);
+      nearest = std::min(nearest, std::abs(d));
+    }
+    if (nearest <= kMargin) continue;
+    s.points.push_back(p);
+    s.truth.push_back(best);
+  }
+  return s;
+}
+
+struct Errors {
+  int sign = 0, inside = 0;
+  double max_outside_error = 0.0;
+};
+
+Errors compare(const SignedDistance& sdf, const Sample& s) {
+  std::vector<double> values(s.points.size());
+  sdf.query(s.points.data(), s.points.size(), values.data(), nullptr);
+  Errors e;
+  for (size_t i = 0; i < values.size(); ++i) {
+    e.inside += s.truth[i] < 0;
+    if ((values[i] < 0) != (s.truth[i] < 0)) {
+      if (e.sign < 8 || std::getenv("MOTIONOPT_DEBUG_LEVEL"))
+        std::cout << "sign " << s.points[i].transpose() << " truth " << s.truth[i] << " got "
+                  << values[i] << "\n";
+      ++e.sign;
+    }
+    if (s.truth[i] > 0 && std::abs(values[i] - s.truth[i]) > 0.06 && e.sign < 1000)
+      std::cout << "far " << s.points[i].transpose() << " truth " << s.truth[i] << " got "
+                << values[i] << "\n";
+    if (s.truth[i] > 0)
+      e.max_outside_error = std::max(e.max_outside_error, std::abs(values[i] - s.truth[i]));
+  }
+  return e;
+}
+
+Terrain level_terrain(const GeneratedLevel& level) {
+  Scene scene = read_mjcf_scene(level.xml_path);
+  return terrain_from_solids(std::move(scene.solids), level.xml_path);
+}
+
+TEST(SceneLevel, PrimitivesExactAgainstTheAnalyticUnion) {
+  const std::string dir = temp_dir("primitives");
+  LevelOptions o;
+  o.hfield_and_mesh = false;
+  const GeneratedLevel level = write_generated_level(dir, o);
+  SdfOptions options;
+  options.backend = "primitives";
+  const auto sdf = make_signed_distance(level_terrain(level), options);
+  const Sample sample = sample_level(level.solids);
+  const Errors e = compare(*sdf, sample);
+  EXPECT_GT(e.inside, kPoints / 20);  // the level is not empty space
+  EXPECT_EQ(e.sign, 0);
+  EXPECT_LE(e.max_outside_error, 1e-9);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SceneLevel, VdbSignsRightAndWithinAVoxelOutside) {
+  const std::string dir = temp_dir("vdb");
+  const GeneratedLevel level = write_generated_level(dir);
+  SdfOptions options;
+  options.backend = "vdb";
+  options.voxel_size = 0.05;
+  options.exterior_band = 0.2;
+  options.interior_band = 0.5;  // deeper than any point sampled below the floor
+  const auto sdf = make_signed_distance(level_terrain(level), options);
+  const Sample sample = sample_level(level.solids);
+  const Errors e = compare(*sdf, sample);
+  EXPECT_GT(e.inside, kPoints / 20);
+  EXPECT_EQ(e.sign, 0);
+  // One voxel, plus the tessellation's sag on the curved solids.
+  EXPECT_LE(e.max_outside_error, options.voxel_size + TessellationOptions().max_sag);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SceneLevel, VdbGridsCachedByContent) {
+  const std::string dir = temp_dir("cache");
+  const GeneratedLevel level = write_generated_level(dir);
+  SdfOptions options;
+  options.backend = "vdb";
+  options.voxel_size = 0.1;
+  options.exterior_band = 0.3;
+  options.interior_band = 0.3;
+  options.cache_dir = dir + "/cache";
+  auto grid = [&] {
+    auto sdf = make_signed_distance(level_terrain(level), options);
+    const auto* vdb = dynamic_cast<const VdbSignedDistance*>(sdf.get());
+    EXPECT_NE(vdb, nullptr);
+    return std::make_pair(vdb->loaded_from_cache(), vdb->cache_file());
+  };
+  const auto first = grid();
+  EXPECT_FALSE(first.first);
+  const auto second = grid();
+  EXPECT_TRUE(second.first);
+  EXPECT_EQ(second.second, first.second);
+  // One pixel of the hfield's PNG changed: another grid.
+  const std::string png = dir + "/assets/level_hfield.png";
+  GrayImage image = read_gray_png(png);
+  image.pixels[5] = static_cast<std::uint8_t>(image.pixels[5] ^ 0x10);
+  write_gray_png(image, png);
+  const auto third = grid();
+  EXPECT_FALSE(third.first);
+  EXPECT_NE(third.second, first.second);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace motionopt
