@@ -12,3 +12,8 @@ if(TARGET motionopt_geometry_skin)
   motionopt_test(motionopt_geometry_skin_tests SOURCES skin/skin_points_test.cpp
     LIBS motionopt_geometry_skin nlohmann_json::nlohmann_json)
 endif()
+
+# The MJCF scene reader (pugixml, libpng) and its generated level.
+if(TARGET motionopt_geometry_scene)
+  add_subdirectory(scene)
+endif()
