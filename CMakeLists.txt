@@ -45,6 +45,7 @@ add_subdirectory(io)
 add_subdirectory(geometry)
 add_subdirectory(optim)
 add_subdirectory(experiments)
+add_subdirectory(python)
 
 if(MOTIONOPT_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -50,7 +50,8 @@ MotionFrames optimize(MotionProblem& problem, const MotionFrames& source,
   adam.callback = [&](const AdamIterationSummary& it) {
     if (logger.due(it.iteration))
       logger.log(it.iteration, it.elapsed_seconds, objective.last().losses, logged);
-    return true;
+    return !options.on_iteration ||
+           options.on_iteration(it.iteration, it.elapsed_seconds, objective.last().losses);
   };
   std::vector<double> x;
   pack_params(problem.source().params, x);

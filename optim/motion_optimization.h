@@ -2,6 +2,7 @@
 // the loss functions and the Adam drivers. Weights and options use PARC's keys.
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include "geometry/signed_distance.h"
@@ -46,6 +47,11 @@ struct OptimizationOptions {
   std::string log_file;    // JSON lines; empty: none
   bool print_progress = true;
   int log_every = 25;
+  // Called after every evaluation (0-based iteration, seconds so far, the iterate's terms) on
+  // the calling thread; returning false stops the run (AdamTermination::kUserStop) and the
+  // last iterate is returned. Lets a caller show progress or honour an interrupt.
+  std::function<bool(int iteration, double elapsed_seconds, const LossValues& losses)>
+      on_iteration;
 };
 
 struct OptimizationReport {

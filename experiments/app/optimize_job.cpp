@@ -19,15 +19,6 @@
 namespace motionopt {
 namespace fs = std::filesystem;
 
-namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point& mark) {
-  const auto now = std::chrono::steady_clock::now();
-  const double seconds = std::chrono::duration<double>(now - mark).count();
-  mark = now;
-  return seconds;
-}
-
 std::vector<LossType> reported_terms(bool simplified) {
   if (simplified)
     return {LossType::kRootPos, LossType::kRootRot, LossType::kJointRot, LossType::kJerkSimple,
@@ -36,6 +27,15 @@ std::vector<LossType> reported_terms(bool simplified) {
           LossType::kSmoothness,  LossType::kPenetration, LossType::kContact,
           LossType::kSliding,     LossType::kBodyConstraint, LossType::kJerk,
           LossType::kJointLimit};
+}
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point& mark) {
+  const auto now = std::chrono::steady_clock::now();
+  const double seconds = std::chrono::duration<double>(now - mark).count();
+  mark = now;
+  return seconds;
 }
 
 std::string required_path(const std::string& flag_value, const std::string& config_value,

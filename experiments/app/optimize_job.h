@@ -54,6 +54,10 @@ struct OptimizeReport {
   std::string error;             // a numerical failure (the result is the last finite iterate)
 };
 
+// The terms a run reports (and logs), in LossType order: 1-9, or 1-3 and JERK_SIMPLE; then
+// JOINT_LIMIT.
+std::vector<LossType> reported_terms(bool simplified);
+
 // Throws UsageError for what the user must fix; std::runtime_error for failures.
 OptimizeReport run_optimize(const OptimizeRequest& request);
 
