@@ -95,6 +95,30 @@ TEST(SimplifiedMotionOptimization, LowersItsLossAndKeepsContacts) {
   EXPECT_DOUBLE_EQ(r.total, report.final_losses.total());
 }
 
+TEST(SimplifiedMotionOptimization, OnIterationSeesEveryEvaluationAndCanStop) {
+  const Model model = testing::make_test_model();
+  const MotionFrames source = testing::random_motion(model, 12, 5);
+  OptimizationOptions o;
+  o.num_iters = 50;
+  o.step_size = 0.01;
+  o.print_progress = false;
+  std::vector<int> seen;
+  std::vector<double> totals;
+  o.on_iteration = [&](int iteration, double, const LossValues& losses) {
+    seen.push_back(iteration);
+    totals.push_back(losses.total());
+    return iteration < 3;
+  };
+  OptimizationReport report;
+  simplified_motion_optimization(source, model, o, &report);
+  EXPECT_EQ(seen, (std::vector<int>{0, 1, 2, 3}));
+  EXPECT_EQ(report.adam.termination, AdamTermination::kUserStop);
+  EXPECT_TRUE(report.ok());
+  EXPECT_DOUBLE_EQ(totals.front(), report.initial_losses.total());
+  // Stopped after evaluating iterate 3 and before stepping: that iterate is returned.
+  EXPECT_DOUBLE_EQ(totals.back(), report.final_losses.total());
+}
+
 // Finite everywhere except above z = `ceiling`, where it answers NaN.
 class CeilingNanSdf : public SignedDistance {
  public:
