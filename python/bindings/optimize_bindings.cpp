@@ -73,7 +73,7 @@ Clip prepare_clip(const Model& model, py::handle motion, py::handle terrain, py:
     ConstraintSource source;
     py::gil_scoped_release release;
     clip.constraints = choose_body_constraints(clip.config, "", clip.input, model,
-                                               *clip.terrain->terrain, &source);
+                                               *clip.terrain->terrain, &source, &clip.body_points);
     clip.constraints_source = constraint_source_name(source);
   } else {
     clip.constraints = read_body_constraints(body_constraints);
@@ -298,6 +298,8 @@ void bind_optimize(py::module_& m) {
         const ApproxBodyConstraintOptions options =
             constraint_options_for(projection, "projection");
         require_terrain_mesh(*t->terrain, "constraints (projecting contacts onto it)");
+        if (input.motion.contacts.empty())
+          throw std::invalid_argument("motion: " + input.source + " has no contact labels");
         BodyConstraints out;
         {
           py::gil_scoped_release release;

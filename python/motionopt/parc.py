@@ -254,13 +254,13 @@ def _weights(**weights):
 
 
 def _parc_losses(losses):
-    """Our term names -> PARC's LossType keys (JERK_SIMPLE_LOSS is PARC's simplified JERK)."""
+    """Our term names -> PARC's LossType keys (JERK_SIMPLE_LOSS is PARC's simplified JERK);
+    terms PARC does not have (JOINT_LIMIT_LOSS, off at PARC's weights) are left out."""
     out = {}
     for name, value in losses.items():
-        if name == "TOTAL":
-            continue
         key = "JERK_LOSS" if name == "JERK_SIMPLE_LOSS" else name
-        out[LossType[key]] = value
+        if key in LossType.__members__:
+            out[LossType[key]] = value
     return out
 
 

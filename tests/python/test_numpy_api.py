@@ -87,7 +87,8 @@ def test_evaluate_params_and_simplified(humanoid):
     by_params = motionopt.evaluate(humanoid, p, source=clip)
     assert by_params == motionopt.evaluate(humanoid, clip)
     simple = motionopt.evaluate(humanoid, clip, simplified=True)
-    assert set(simple) == {"ROOT_POS_LOSS", "ROOT_ROT_LOSS", "JOINT_ROT_LOSS", "JERK_SIMPLE_LOSS", "TOTAL"}
+    assert set(simple) == {"ROOT_POS_LOSS", "ROOT_ROT_LOSS", "JOINT_ROT_LOSS", "JERK_SIMPLE_LOSS",
+                           "JOINT_LIMIT_LOSS", "TOTAL"}
     shifted = (p[0] + 0.01, p[1], p[2])
     assert motionopt.evaluate(humanoid, shifted, source=clip, simplified=True)["ROOT_POS_LOSS"] > 0
 
