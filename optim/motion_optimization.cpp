@@ -56,15 +56,17 @@ MotionFrames optimize(MotionProblem& problem, const MotionFrames& source,
     MotionParams logged_params;
     lbfgs.callback = [&](const LbfgsIterationSummary& it) {
       if (it.cost <= options.stop_at_total) return false;
-      if (!logger.due(it.iteration)) return true;
-      // The line search may have evaluated past the accepted iterate: log the accepted one.
+      const bool log_due = logger.due(it.iteration);
+      if (!log_due && !options.on_iteration) return true;
+      // The line search may have evaluated past the accepted iterate: report the accepted one.
       LossValues losses = objective.last().losses;
       if (losses.total() != it.cost) {
         unpack_params(it.x, problem.num_frames(), problem.model().num_dofs(), logged_params);
         losses = problem.evaluate(logged_params, nullptr).losses;
       }
-      logger.log(it.iteration, it.elapsed_seconds, losses, logged);
-      return true;
+      if (log_due) logger.log(it.iteration, it.elapsed_seconds, losses, logged);
+      return !options.on_iteration ||
+             options.on_iteration(it.iteration, it.elapsed_seconds, losses);
     };
     r.lbfgs = lbfgs_minimize(objective, lbfgs, x);
     r.iterations = r.lbfgs.iterations;
@@ -78,7 +80,9 @@ MotionFrames optimize(MotionProblem& problem, const MotionFrames& source,
     adam.callback = [&](const AdamIterationSummary& it) {
       if (logger.due(it.iteration))
         logger.log(it.iteration, it.elapsed_seconds, objective.last().losses, logged);
-      return it.cost > options.stop_at_total;
+      if (!(it.cost > options.stop_at_total)) return false;
+      return !options.on_iteration ||
+             options.on_iteration(it.iteration, it.elapsed_seconds, objective.last().losses);
     };
     r.adam = adam_minimize(objective, adam, x);
     r.iterations = r.adam.iterations;

@@ -20,15 +20,6 @@
 namespace motionopt {
 namespace fs = std::filesystem;
 
-namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point& mark) {
-  const auto now = std::chrono::steady_clock::now();
-  const double seconds = std::chrono::duration<double>(now - mark).count();
-  mark = now;
-  return seconds;
-}
-
 std::vector<LossType> reported_terms(bool simplified, bool plant) {
   if (simplified)
     return {LossType::kRootPos, LossType::kRootRot, LossType::kJointRot, LossType::kJerkSimple,
@@ -40,6 +31,15 @@ std::vector<LossType> reported_terms(bool simplified, bool plant) {
                                  LossType::kJerk,        LossType::kJointLimit};
   if (plant) terms.push_back(LossType::kPlant);
   return terms;
+}
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point& mark) {
+  const auto now = std::chrono::steady_clock::now();
+  const double seconds = std::chrono::duration<double>(now - mark).count();
+  mark = now;
+  return seconds;
 }
 
 std::string required_path(const std::string& flag_value, const std::string& config_value,
