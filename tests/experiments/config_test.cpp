@@ -76,7 +76,7 @@ TEST(ConfigTest, RangeAndBackendChecks) {
   const std::string e = error_of("terrain: {backend: vbd}\n");
   EXPECT_NE(e.find("unknown backend 'vbd'"), std::string::npos) << e;
   EXPECT_NE(e.find("did you mean 'vdb'"), std::string::npos) << e;
-  EXPECT_NE(e.find("(expected auto, heightfield, vdb, mesh-exact or embree"), std::string::npos)
+  EXPECT_NE(e.find("(expected auto, heightfield, vdb, mesh-exact, embree or primitives"), std::string::npos)
       << e;
   const std::string p = error_of("body_constraint_projection: prac\n");
   EXPECT_NE(p.find("body_constraint_projection: unknown projection 'prac' (expected closest or "

@@ -36,6 +36,7 @@ def test_eval_terms_and_gradient_equal_cli_bit_for_bit(case, humanoid, tmp_path)
                              "--grad", str(grad_file)))
     clip = motionopt.read_motion(motion, humanoid)
     ours, grad = motionopt.evaluate(humanoid, clip, gradient=True, **weights)
+    cli.pop("metrics")  # eval's skating metrics (issue 13) are not terms
     assert set(ours) == set(cli)
     for term, value in cli.items():
         assert ours[term] == value, (name, term, ours[term], value)
