@@ -69,11 +69,12 @@ Terrain load_terrain_file(const std::string& path, bool include_visual_geoms) {
     MeshLoadNotes notes;
     terrain.mesh = load_mesh(path, &notes);
     terrain.source = path;
-    // OpenMesh's lines are captured; the user gets one of ours.
+    // OpenMesh's lines are captured; the user gets one of ours, in our words.
     if (notes.library_lines > 0)
-      std::cerr << "motionopt: note: terrain " << path << ": the mesh reader reported "
-                << notes.library_lines << " problem line(s), first: " << notes.first_library_line
-                << "\n";
+      std::cerr << "motionopt: note: terrain " << path
+                << ": some faces could not be joined to their neighbours (non-manifold vertices "
+                   "or edges; "
+                << notes.library_lines << " reader message(s)) and are left out of the terrain\n";
     return terrain;
   }
   if (ext == ".xml") {
