@@ -26,6 +26,9 @@ constexpr int kMaxNesting = 1000;
 constexpr int kMaxIncludes = 1000;
 // hfield samples held at most (an elevation list or nrow x ncol without data).
 constexpr long long kMaxHeightfieldSamples = 16ll << 20;
+// Coordinates and sizes beyond this are refused: each is finite on its own, but poses composed
+// down a body tree, or squared in a distance, would overflow to inf (and then NaN).
+constexpr double kMaxExtent = 1e9;  // metres
 
 std::string in_quotes(const std::string& s) { return "'" + s + "'"; }
 
@@ -529,6 +532,11 @@ class SceneReader {
     if (solid.type != SolidType::kHeightfield)
       solid.size = Eigen::Vector4d(size[0], size[1], size[2], 0.0);
     const Frame world = frame.then(pos, rot);
+    if (!(world.pos.cwiseAbs().maxCoeff() <= kMaxExtent))
+      fail(node, element, fromto ? "fromto" : "pos",
+           "the geom's position in the world (its bodies' and its own) is beyond 1e9 m");
+    if (!(solid.size.cwiseAbs().maxCoeff() <= kMaxExtent))
+      fail(node, element, fromto ? "fromto" : "size", "sizes beyond 1e9 m");
     solid.pos = world.pos;
     solid.rot = world.rot;
     scene_.solids.push_back(std::move(solid));

@@ -136,6 +136,13 @@ TEST(MjcfScene, BadInputIsOneErrorNamingFileElementAndAttribute) {
                {"fit.xml", "geom 'g'", "attribute 'mesh'", "fitting"});
   expect_error(scene("class.xml", scene_with("", "<geom name='g' class='nope' size='1'/>")),
                {"class.xml", "geom 'g'", "attribute 'class'", "'nope'"});
+  // Each number is finite, but the composed pose (or a fromto length) would overflow.
+  expect_error(scene("far.xml", scene_with("", "<body pos='1e308 0 0'><geom name='g' size='1' "
+                                               "pos='1e308 0 0'/></body>")),
+               {"far.xml", "geom 'g'", "attribute 'pos'", "1e9 m"});
+  expect_error(scene("long.xml", scene_with("", "<geom name='g' type='capsule' size='1' "
+                                                "fromto='-1e308 0 0 1e308 0 0'/>")),
+               {"long.xml", "geom 'g'", "attribute 'fromto'", "1e9 m"});
   // Errors inside an included file name that file.
   write(dir + "/part.xml", "<mujoco><geom name='inner' type='sphere' size='-1'/></mujoco>");
   expect_error(
