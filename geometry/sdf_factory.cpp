@@ -26,15 +26,20 @@ std::string where(const Terrain& terrain, const SdfOptions& options) {
          terrain_name(terrain) + "')";
 }
 
-// The closed mesh the mesh backends work on: the terrain's own, else the heightfield's.
+// The mesh the mesh backends work on: the terrain's own, else the heightfield's. Embree and
+// mesh-exact sign any mesh by winding number; vdb's grid is signed by OpenVDB's flood fill
+// and needs it closed.
 TriangleMesh terrain_mesh(const Terrain& terrain, const SdfOptions& options) {
   if (!terrain.mesh.triangles.empty()) {
-    const MeshReport report = check_mesh(terrain.mesh);
-    if (!report.watertight())
-      throw std::invalid_argument(
-          where(terrain, options) +
-          ": needs a closed, edge-manifold, outward-oriented mesh to sign distances; got " +
-          report.summary() + ". Use backend \"heightfield\" for heightfield terrains.");
+    if (options.backend == "vdb") {
+      const MeshReport report = check_mesh(terrain.mesh);
+      if (report.boundary_edges > 0)
+        throw std::invalid_argument(
+            where(terrain, options) +
+            ": needs a closed mesh (OpenVDB signs its grid by flood fill); got " +
+            report.summary() +
+            ". \"embree\" and \"mesh-exact\" sign open meshes by winding number.");
+    }
     return terrain.mesh;
   }
   if (!terrain.heightfield)
@@ -135,14 +140,20 @@ std::unique_ptr<SignedDistance> make_signed_distance(const Terrain& terrain,
   check_vdb_far_field(terrain, options);
   check_vdb_size(terrain, mesh, options);
   std::shared_ptr<const SignedDistance> far_field;
-  if (terrain.heightfield)  // exact for the terrain as defined (unbounded columns)
+  // The grid is built from the union surface: faces inside another component get no band
+  // (fewer voxels) and give no false depths inside overlaps.
+  const TriangleMesh* grid_mesh = &mesh;
+  if (terrain.heightfield) {  // exact for the terrain as defined (unbounded columns)
     far_field = std::make_shared<HeightfieldSignedDistance>(*terrain.heightfield);
-  else
-    far_field = std::make_shared<EmbreeSignedDistance>(mesh);
+  } else {
+    auto embree = std::make_shared<EmbreeSignedDistance>(mesh);
+    grid_mesh = &embree->solid().surface;
+    far_field = embree;
+  }
   if (coarse_far_field(options))
-    far_field = std::make_shared<VdbSignedDistance>(mesh, coarse_options(options),
-                                                    std::move(far_field));
-  return std::make_unique<VdbSignedDistance>(mesh, options, std::move(far_field));
+    far_field = std::make_shared<VdbSignedDistance>(*grid_mesh, coarse_options(options),
+                                                    far_field);
+  return std::make_unique<VdbSignedDistance>(*grid_mesh, options, std::move(far_field));
 }
 
 }  // namespace motionopt

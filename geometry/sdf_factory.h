@@ -13,12 +13,12 @@ struct SdfOptions {
   std::string backend = "heightfield";  // "heightfield", "vdb", "mesh-exact", "embree"
   // vdb defaults keep a whole PARC terrain (40 m square) near 0.3 GB; the exact far field
   // answers beyond the band, so contact reach does not depend on the band width.
-  double voxel_size = 0.05;             // vdb: metres
+  double voxel_size = 0.05;  // vdb: metres
   // vdb: grid band (metres) above / below the surface; beyond it (less a voxel) an exact far
   // field answers, so thin bands (0.1 m) suffice and keep the grid small.
   double exterior_band = 0.2;
   double interior_band = 0.15;
-  std::string cache_dir;                // vdb: where .vdb grids are cached; empty: no cache
+  std::string cache_dir;  // vdb: where .vdb grids are cached; empty: no cache
   // vdb: what answers beyond the band. "exact": the exact far field straight away (its cost
   // grows with the mesh: Embree's tree gets deeper). "coarse": first a second level set of the
   // same mesh at vdb_far_voxel_size, vdb_far_exterior_band above the surface and 3 coarse
@@ -48,7 +48,8 @@ struct SdfOptions {
 };
 
 // Throws std::invalid_argument when the backend is unknown or cannot take this terrain
-// (e.g. "heightfield" for a mesh terrain, a mesh backend for an open mesh), naming both.
+// (e.g. "heightfield" for a mesh terrain, "vdb" for an open mesh), naming both. "embree" and
+// "mesh-exact" take any mesh (geometry/solid_mesh.h says how they read it).
 // "vdb" answers beyond its band with an exact far field: the heightfield SDF for heightfield
 // terrains, Embree for meshes (geometry/vdb/vdb_signed_distance.h); with vdb_far_field
 // "coarse" a coarse VdbSignedDistance of the same mesh comes in between (its own far field is

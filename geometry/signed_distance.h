@@ -22,6 +22,9 @@ class SignedDistance {
   virtual std::string name() const = 0;
   // Bytes held by the backend's acceleration structures (for benchmarks).
   virtual std::size_t memory_bytes() const = 0;
+  // How the backend read its input, when worth saying (a mesh's open parts, flipped
+  // components, faces inside others: geometry/solid_mesh.h); one line, empty otherwise.
+  virtual std::string report() const { return {}; }
 
   double value(const Eigen::Vector3d& p) const {
     double v;

@@ -70,7 +70,9 @@ void add_sdf_command(CLI::App& app) {
     sdf.sdf->query(points.data(), points.size(), values.data(), gradients.data());
     nlohmann::json gradient = nlohmann::json::array();
     for (const auto& g : gradients) gradient.push_back({g.x(), g.y(), g.z()});
-    const nlohmann::json out = {{"backend", sdf.backend}, {"value", values}, {"gradient", gradient}};
+    nlohmann::json out = {{"backend", sdf.backend}, {"value", values}, {"gradient", gradient}};
+    // How a mesh terrain was read (open parts, flipped or overlapping components).
+    if (!sdf.sdf->report().empty()) out["terrain_report"] = sdf.sdf->report();
     refuse_overwriting_input(flags->out_path, {flags->terrain_path, flags->points_path}, false);
     write_file_atomically(flags->out_path, out.dump() + "\n");
   });

@@ -43,6 +43,12 @@ motionopt_experiment(compare_sdf_backends
   LIBS motionopt_sdf motionopt_geometry motionopt_io
   HEADERS ${TERRAIN_HEADERS})
 
+# The mesh backends on a level of overlapping solids against the exact union (issue 11).
+motionopt_experiment(overlapping_solids
+  SOURCES overlapping_solids.cpp
+  LIBS motionopt_sdf motionopt_geometry
+  HEADERS tests/common/overlapping_solids.h)
+
 # experiment_motions reads PARC cases through io and the app's config loader.
 set(MOTION_LIBS motionopt_app motionopt_io motionopt_optim motionopt_geometry motionopt_kinematics)
 motionopt_experiment(parc_parity

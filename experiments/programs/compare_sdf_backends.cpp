@@ -31,6 +31,7 @@
 #include "experiments/programs/experiment_terrains.h"
 #include "experiments/programs/sample_points.h"
 #include "geometry/sdf_factory.h"
+#include "tests/common/overlapping_solids.h"
 
 namespace motionopt::experiments {
 namespace {
@@ -175,6 +176,11 @@ std::vector<NamedTerrain> terrains_for(const Options& o) {
   for (const auto& name : overhang_terrain_names()) {
     if (!o.quick || name == "tunnel") add(overhang_terrain(name));
   }
+  // ~100 overlapping rotated boxes and prisms, stairs touching face to face, a 12 m floor:
+  // the mesh backends' union surface and the vdb grid's build time and memory (issue 11).
+  if (!o.quick)
+    add({"overlap-scene", "mesh",
+         mesh_terrain(testing::overlapping_solids_scene().mesh, "overlapping solids scene")});
   return all;
 }
 

@@ -1,17 +1,11 @@
 #include "geometry/cgal/cgal_signed_distance.h"
 
-#include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
-#include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
-#include <CGAL/Side_of_triangle_mesh.h>
-#include <CGAL/Surface_mesh.h>
-#include <CGAL/boost/graph/helpers.h>
 
 #include <Eigen/Geometry>
-#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -22,84 +16,50 @@ namespace {
 
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = Kernel::Point_3;
-using Mesh = CGAL::Surface_mesh<Point>;
-using Side = CGAL::Side_of_triangle_mesh<Mesh, Kernel>;
-using Tree = Side::AABB_tree;
-namespace PMP = CGAL::Polygon_mesh_processing;
-
-std::string where(const TriangleMesh& mesh) {
-  return "mesh-exact (CGAL) on mesh '" + mesh.source + "'";
-}
-
-// Returns false when the soup does not form a closed manifold mesh.
-bool soup_to_closed_mesh(std::vector<Point> points, std::vector<std::array<std::size_t, 3>> soup,
-                         Mesh& out, std::string& why) {
-  if (!PMP::is_polygon_soup_a_polygon_mesh(soup)) {
-    why = "its triangles do not form a manifold, consistently oriented polygon mesh";
-    return false;
-  }
-  out.clear();
-  PMP::polygon_soup_to_polygon_mesh(points, soup, out);
-  std::size_t border = 0;
-  for (auto h : out.halfedges())
-    if (out.is_border(h)) ++border;
-  if (border > 0) {
-    why = std::to_string(border) + " border edges (open surface)";
-    return false;
-  }
-  return true;
-}
+using Triangle = Kernel::Triangle_3;
+using Triangles = std::vector<Triangle>;
+using Primitive = CGAL::AABB_triangle_primitive<Kernel, Triangles::const_iterator>;
+using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
 
 }  // namespace
 
 struct CgalSignedDistance::Impl {
-  Mesh mesh;
+  SolidMesh solid;
+  Triangles triangles;                   // the union surface's non-degenerate triangles
+  std::vector<Eigen::Vector3d> normals;  // unit, outward, per triangle
   std::unique_ptr<Tree> tree;
-  std::unique_ptr<Side> side;
 };
 
 CgalSignedDistance::CgalSignedDistance(const TriangleMesh& input)
     : impl_(std::make_unique<Impl>()) {
-  if (input.vertices.empty() || input.triangles.empty())
-    throw std::invalid_argument(where(input) + ": vertices and triangles must not be empty");
-  std::vector<Point> points;
-  points.reserve(input.vertices.size());
-  for (const Eigen::Vector3d& v : input.vertices) points.emplace_back(v.x(), v.y(), v.z());
-  std::vector<std::array<std::size_t, 3>> soup;
-  soup.reserve(input.triangles.size());
-  for (const Eigen::Vector3i& t : input.triangles) {
-    for (int k = 0; k < 3; ++k)
-      if (t[k] < 0 || static_cast<std::size_t>(t[k]) >= points.size())
-        throw std::invalid_argument(where(input) + ": a triangle indexes vertex " +
-                                    std::to_string(t[k]) + " of " + std::to_string(points.size()));
-    soup.push_back({static_cast<std::size_t>(t[0]), static_cast<std::size_t>(t[1]),
-                    static_cast<std::size_t>(t[2])});
+  Impl& m = *impl_;
+  m.solid = make_solid_mesh(input);
+  const TriangleMesh& surface = m.solid.surface;
+  for (const Eigen::Vector3i& t : surface.triangles) {
+    const Eigen::Vector3d& a = surface.vertices[t[0]];
+    const Eigen::Vector3d& b = surface.vertices[t[1]];
+    const Eigen::Vector3d& c = surface.vertices[t[2]];
+    const Eigen::Vector3d n = (b - a).cross(c - a);
+    if (!(n.norm() > 0.0)) continue;  // CGAL's closest point needs a proper triangle
+    m.triangles.emplace_back(Point(a.x(), a.y(), a.z()), Point(b.x(), b.y(), b.z()),
+                             Point(c.x(), c.y(), c.z()));
+    m.normals.push_back(n.normalized());
   }
-  std::string why;
-  if (!soup_to_closed_mesh(points, soup, impl_->mesh, why)) {
-    // Unwelded duplicates are a common reason for an open mesh: weld once and retry.
-    PMP::merge_duplicate_points_in_polygon_soup(points, soup);
-    std::string why_welded;
-    if (!soup_to_closed_mesh(points, soup, impl_->mesh, why_welded))
-      throw std::invalid_argument(where(input) +
-                                  ": expected a closed triangle mesh (the sign "
-                                  "comes from Side_of_triangle_mesh), got " +
-                                  why + "; after welding identical vertices: " + why_welded);
-  }
-  Mesh& m = impl_->mesh;
-  impl_->tree = std::make_unique<Tree>(faces(m).first, faces(m).second, m);
-  impl_->tree->build();
-  impl_->tree->accelerate_distance_queries();
+  if (m.triangles.empty())
+    throw std::invalid_argument("mesh-exact (CGAL) on mesh '" + input.source +
+                                "': every triangle is degenerate");
+  m.tree = std::make_unique<Tree>(m.triangles.begin(), m.triangles.end());
+  m.tree->build();
+  m.tree->accelerate_distance_queries();
   // Build the lazy KD-tree now, before any concurrent query.
-  impl_->tree->closest_point(Point(0, 0, 0));
-  impl_->side = std::make_unique<Side>(*impl_->tree);
+  m.tree->closest_point(Point(0, 0, 0));
 }
 
 CgalSignedDistance::~CgalSignedDistance() = default;
 
 void CgalSignedDistance::query(const Eigen::Vector3d* points, std::size_t count, double* values,
                                Eigen::Vector3d* gradients) const {
-  const Mesh& m = impl_->mesh;
+  const Impl& m = *impl_;
   for (std::size_t i = 0; i < count; ++i) {
     const Eigen::Vector3d& p = points[i];
     if (!p.allFinite()) {  // CGAL's exact predicates trap (SIGFPE) on NaN
@@ -107,35 +67,26 @@ void CgalSignedDistance::query(const Eigen::Vector3d* points, std::size_t count,
       if (gradients) gradients[i].setConstant(values[i]);
       continue;
     }
-    const Point q(p.x(), p.y(), p.z());
-    const auto [c, face] = impl_->tree->closest_point_and_primitive(q);
-    const Eigen::Vector3d closest(c.x(), c.y(), c.z());
-    const Eigen::Vector3d w = p - closest;
+    const auto [c, primitive] = m.tree->closest_point_and_primitive(Point(p.x(), p.y(), p.z()));
+    const Eigen::Vector3d w = p - Eigen::Vector3d(c.x(), c.y(), c.z());
     const double distance = w.norm();
-    const CGAL::Bounded_side side = (*impl_->side)(q);
-    const double sign = side == CGAL::ON_BOUNDED_SIDE ? -1.0 : 1.0;
-    values[i] = side == CGAL::ON_BOUNDARY ? 0.0 : sign * distance;
+    const double sign = m.solid.winding->inside(p) ? -1.0 : 1.0;
+    values[i] = distance > 0.0 ? sign * distance : 0.0;
     if (!gradients) continue;
-    if (distance > 1e-12 && side != CGAL::ON_BOUNDARY) {
-      gradients[i] = sign * w / distance;
-    } else {
-      Eigen::Vector3d v[3];
-      int k = 0;
-      for (auto vd : vertices_around_face(m.halfedge(face), m)) {
-        const Point& pt = m.point(vd);
-        v[k++] = Eigen::Vector3d(pt.x(), pt.y(), pt.z());
-      }
-      gradients[i] = (v[1] - v[0]).cross(v[2] - v[0]).normalized();
-    }
+    gradients[i] = distance > 1e-12 ? Eigen::Vector3d(sign * w / distance)
+                                    : m.normals[primitive - m.triangles.begin()];
   }
 }
 
 std::size_t CgalSignedDistance::memory_bytes() const {
-  // Surface_mesh: a point and a halfedge per vertex, 2 halfedges per edge, a face record;
-  // the AABB tree about 150 B per primitive with the KD-tree (CGAL's documentation).
-  const Mesh& m = impl_->mesh;
-  return m.number_of_vertices() * (sizeof(Point) + 8) + m.number_of_halfedges() * 16 +
-         m.number_of_faces() * (8 + 150);
+  // Triangles, normals, the AABB tree about 150 B per primitive with the KD-tree (CGAL's
+  // documentation), and the winding-number tree.
+  const Impl& m = *impl_;
+  return m.triangles.size() * (sizeof(Triangle) + sizeof(Eigen::Vector3d) + 150) +
+         m.solid.winding->memory_bytes();
 }
+
+std::string CgalSignedDistance::report() const { return impl_->solid.report.summary(); }
+const SolidMesh& CgalSignedDistance::solid() const { return impl_->solid; }
 
 }  // namespace motionopt

@@ -1,16 +1,17 @@
-// Exact signed distance to a closed triangle mesh: Embree closest point (refined in
-// double) signed by the angle-weighted pseudo-normal of the closest feature (Baerentzen &
-// Aanaes 2005). Edges shared by more than two triangles (blocky meshes touching along an
-// edge) are signed by the two triangles bounding the angular sector that holds the query.
-// The sign is only meaningful for a closed, consistently oriented (CCW from outside) mesh.
-// Gradient: s * (p - c) / |p - c|, exact off the surface and the medial axis; on the
-// surface the feature's normal.
+// Exact signed distance to the solid a triangle mesh stands for (geometry/solid_mesh.h):
+// Embree closest point (refined in double) on the solid's boundary (the union surface:
+// faces inside another component are not surface), signed by the generalized winding number
+// (inside when w > 0.5). Overlapping components, touching faces, self-intersections,
+// duplicated faces, holes and open terrain sheets need no closing; report() says what the
+// mesh held. Gradient: s * (p - c) / |p - c|, exact off the surface and the medial axis;
+// on the surface the face's outward normal.
 #pragma once
 
 #include <memory>
 #include <string>
 
 #include "geometry/signed_distance.h"
+#include "geometry/solid_mesh.h"
 #include "geometry/triangle_mesh.h"
 
 namespace motionopt {
@@ -19,6 +20,8 @@ class EmbreeMeshQuery;
 
 class EmbreeSignedDistance : public SignedDistance {
  public:
+  // Throws std::invalid_argument naming the mesh for an empty mesh, an invalid index or a
+  // non-finite vertex.
   explicit EmbreeSignedDistance(const TriangleMesh& mesh);
   ~EmbreeSignedDistance() override;
 
@@ -26,11 +29,14 @@ class EmbreeSignedDistance : public SignedDistance {
              Eigen::Vector3d* gradients) const override;
   std::string name() const override { return "embree"; }
   std::size_t memory_bytes() const override;
+  std::string report() const override { return solid_.report.summary(); }
+  // The solid it signs: its union surface is what the vdb grid is built from.
+  const SolidMesh& solid() const { return solid_; }
 
  private:
-  struct Normals;
-  std::unique_ptr<EmbreeMeshQuery> mesh_query_;
-  std::unique_ptr<Normals> normals_;
+  SolidMesh solid_;
+  std::unique_ptr<EmbreeMeshQuery> mesh_query_;  // over solid_.surface
+  std::vector<Eigen::Vector3d> face_normals_;    // unit, outward, per surface triangle
 };
 
 }  // namespace motionopt

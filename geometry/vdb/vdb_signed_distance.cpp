@@ -340,6 +340,9 @@ void VdbSignedDistance::query(const Eigen::Vector3d* points, std::size_t count, 
 std::size_t VdbSignedDistance::memory_bytes() const {
   return grid_memory_bytes() + (impl_->far_field ? impl_->far_field->memory_bytes() : 0);
 }
+std::string VdbSignedDistance::report() const {
+  return impl_->far_field ? impl_->far_field->report() : std::string();
+}
 std::size_t VdbSignedDistance::grid_memory_bytes() const {
   return static_cast<std::size_t>(impl_->grid->memUsage());
 }

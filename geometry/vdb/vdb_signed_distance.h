@@ -42,6 +42,7 @@ class VdbSignedDistance : public SignedDistance {
   std::string name() const override { return "vdb"; }
   // Grid plus far field.
   std::size_t memory_bytes() const override;
+  std::string report() const override;  // the far field's (how it read the mesh)
 
   // A grid file the cache wrote, on its own: no mesh, no far field. Inside the trusted band it
   // answers exactly as the backend that wrote it; beyond the band, deep inside or outside the

@@ -36,16 +36,17 @@ void write_sheet_obj(const fs::path& path) {
 }
 
 // terrain.close_open_mesh: every mesh backend signs the closed sheet alike; without it the
-// error says how to close it.
+// winding-number backends sign the open sheet the same (solid below), and vdb's error says
+// how to close it.
 TEST(TerrainInputTest, AnOpenSheetIsClosedOnRequest) {
   const fs::path dir = test_dir();
   write_sheet_obj(dir / "sheet.obj");
   const Terrain sheet = load_terrain_file((dir / "sheet.obj").string());
   TerrainConfig config;
-  config.backend = "embree";
+  config.backend = "vdb";
   try {
     make_terrain_sdf(sheet, config);
-    FAIL() << "an open sheet was accepted";
+    FAIL() << "vdb accepted an open sheet";
   } catch (const UsageError& e) {
     EXPECT_NE(std::string(e.what()).find("terrain.close_open_mesh: true"), std::string::npos)
         << e.what();
@@ -56,8 +57,9 @@ TEST(TerrainInputTest, AnOpenSheetIsClosedOnRequest) {
   // mesh holds float32 vertices, hence 1e-6 for the exact backends.
   std::vector<double> expected;
   for (const Eigen::Vector3d& p : points) expected.push_back((p.z() - 0.1 * p.x()) / std::sqrt(1.01));
-  for (const std::string backend : {"embree", "mesh-exact", "vdb"}) {
-    config.backend = backend;
+  for (const std::string backend : {"embree", "mesh-exact", "vdb", "open embree", "open mesh-exact"}) {
+    config.close_open_mesh = backend.rfind("open ", 0) != 0;
+    config.backend = config.close_open_mesh ? backend : backend.substr(5);
     const auto sdf = make_terrain_sdf(sheet, config).sdf;
     for (size_t k = 0; k < points.size(); ++k) {
       double value = 0.0;

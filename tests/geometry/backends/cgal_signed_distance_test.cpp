@@ -45,19 +45,18 @@ TEST(CgalSignedDistance, GradientMatchesCentralDifferences) {
   EXPECT_GT(checked, 240);
 }
 
-TEST(CgalSignedDistance, RejectsAnOpenMeshNamingIt) {
+// An open box (no lid) is no longer refused: the winding number signs it, the solid cut
+// near the missing lid's plane; report() names the open component.
+TEST(CgalSignedDistance, SignsAnOpenMeshByWindingNumber) {
   TriangleMesh open = testing::box_mesh(kLo, kHi);
   open.source = "open box";
   open.triangles.pop_back();
   open.triangles.pop_back();  // no lid
-  try {
-    CgalSignedDistance sdf(open);
-    FAIL() << "expected an exception";
-  } catch (const std::invalid_argument& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("open box"), std::string::npos) << what;
-    EXPECT_NE(what.find("closed"), std::string::npos) << what;
-  }
+  const CgalSignedDistance sdf(open);
+  EXPECT_EQ(sdf.solid().report.open_components, 1u) << sdf.report();
+  const Eigen::Vector3d inside = 0.5 * (kLo + kHi) - Eigen::Vector3d(0, 0, 0.25 * (kHi - kLo).z());
+  EXPECT_LT(sdf.value(inside), 0.0);
+  EXPECT_GT(sdf.value(kLo - Eigen::Vector3d::Constant(0.1)), 0.0);
 }
 
 TEST(CgalSignedDistance, WeldsDuplicatedVertices) {

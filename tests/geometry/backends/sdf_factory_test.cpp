@@ -90,13 +90,13 @@ TEST(MakeSignedDistance, RejectsABackendThatCannotTakeTheTerrain) {
   EXPECT_NE(what.find("heightfield"), std::string::npos) << what;
   EXPECT_NE(what.find("test box terrain"), std::string::npos) << what;
 
+  // An open mesh: vdb's flood-filled grid needs it closed; the winding-number backends take it.
   Terrain open = box_terrain();
   open.mesh.triangles.pop_back();
-  for (const std::string name : {"vdb", "mesh-exact", "embree"}) {
-    what = error_of(open, backend(name));
-    EXPECT_NE(what.find(name), std::string::npos) << what;
-    EXPECT_NE(what.find("closed"), std::string::npos) << what;
-  }
+  what = error_of(open, backend("vdb"));
+  EXPECT_NE(what.find("vdb"), std::string::npos) << what;
+  EXPECT_NE(what.find("closed"), std::string::npos) << what;
+  for (const std::string name : {"mesh-exact", "embree"}) EXPECT_EQ(error_of(open, backend(name)), "");
   what = error_of(box_terrain(), backend("octree"));
   EXPECT_NE(what.find("octree"), std::string::npos) << what;
   EXPECT_NE(what.find("embree"), std::string::npos) << what;  // lists the valid names
