@@ -10,6 +10,7 @@
 #include <cstring>
 #include <limits>
 #include <map>
+#include <memory>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
@@ -24,7 +25,7 @@ using Piece = std::array<Vec, 3>;
 
 constexpr std::size_t kMaxPiecesPerFace = 16384;
 // A piece crossed by more than three faces is halved (4 triangles) at most this often.
-constexpr int kMaxHalvings = 5;
+constexpr int kMaxHalvings = 8;
 
 std::string where(const TriangleMesh& mesh) { return "solid of mesh '" + mesh.source + "'"; }
 
@@ -301,12 +302,14 @@ SolidMesh make_solid_mesh(const TriangleMesh& input) {
     }
   std::sort(uses.begin(), uses.end());
   std::vector<std::array<int, 2>> rim;
+  std::vector<int> non_manifold_edges;  // a (welded) vertex of each edge not used once each way
   for (std::size_t begin = 0; begin < uses.size();) {
     std::size_t end = begin;
     int count = 0;
     while (end < uses.size() && uses[end].first == uses[begin].first) count += uses[end++].second;
     const int lo = static_cast<int>(uses[begin].first >> 32);
     const int hi = static_cast<int>(uses[begin].first & 0xffffffffu);
+    if (end - begin != 2 || count != 0) non_manifold_edges.push_back(lo);
     for (int c = 0; c < std::abs(count); ++c)
       rim.push_back(count > 0 ? std::array<int, 2>{lo, hi} : std::array<int, 2>{hi, lo});
     begin = end;
@@ -316,6 +319,8 @@ SolidMesh make_solid_mesh(const TriangleMesh& input) {
   for (int t = 0; t < nt; ++t)
     for (int k = 0; k < 3; ++k) vertex_component[wid(t, k)] = component[t];
   for (const auto& e : rim) open[vertex_component[e[0]]] = 1;
+  std::vector<char> manifold(nc, 1);
+  for (int v : non_manifold_edges) manifold[vertex_component[v]] = 0;
   report.open_components = static_cast<std::size_t>(std::count(open.begin(), open.end(), 1));
 
   // Closed components oriented inward are flipped.
@@ -378,7 +383,9 @@ SolidMesh make_solid_mesh(const TriangleMesh& input) {
   // face outward).
   struct Result {
     std::vector<Piece> pieces, kept;
+    std::vector<Piece> unjudged;  // left uncut at the split cap: kept, but not trusted
     bool whole = false, capped = false;
+    bool self_cut = false;  // a face of its own component crosses it
   };
   std::vector<Result> results(nt);
   tbb::parallel_for(0, nt, [&](int t) {
@@ -405,10 +412,13 @@ SolidMesh make_solid_mesh(const TriangleMesh& input) {
           if (!boxes[o].intersects(box)) continue;
           const std::size_t before = planes.size();
           cutting_planes(piece, faces[o], tol, planes);
+          if (planes.size() > before && component[o] == component[t]) r.self_cut = true;
           if (planes.size() > before && ++crossing > 3) break;
         }
       } else {
         r.capped = true;
+        r.unjudged.push_back(piece);
+        continue;
       }
       if (planes.empty()) {
         r.pieces.push_back(piece);
@@ -428,7 +438,7 @@ SolidMesh make_solid_mesh(const TriangleMesh& input) {
     }
   });
   bool any_split = false;
-  for (const Result& r : results) any_split |= r.pieces.size() > 1;
+  for (const Result& r : results) any_split |= r.pieces.size() + r.unjudged.size() > 1;
   // One closed, edge-manifold component that no face crosses bounds its solid face by face.
   report.judged =
       nc > 1 || report.open_components > 0 || report.topology.non_manifold_edges > 0 || any_split;
@@ -436,19 +446,67 @@ SolidMesh make_solid_mesh(const TriangleMesh& input) {
     surface = mesh;
     surface.source = mesh.source + " (union surface)";
     report.surface_triangles = surface.triangles.size();
+    out.judged_faces.assign(surface.triangles.size(), 1);
     return out;
   }
+  // Where every component is closed, the winding number is a sum of per-component ones, each
+  // 0 outside its component's box; a closed, edge-manifold component that no face of its own
+  // crosses adds exactly 0 in front of its face and 1 behind. So a piece needs only the
+  // components whose box holds it, the face's own one excepted: near its own fine faces the
+  // whole tree would open leaf after leaf. (Open components spread fractional winding
+  // everywhere: then every piece is judged by the whole tree.)
+  std::vector<char> self_crossing(nc, 0);
+  for (int t = 0; t < nt; ++t) self_crossing[component[t]] |= results[t].self_cut;
+  std::vector<Eigen::AlignedBox3d> component_box(nc);
+  std::vector<std::unique_ptr<WindingNumber>> component_winding;
+  if (report.open_components == 0) {
+    std::vector<TriangleMesh> parts(nc);
+    std::vector<int> local(mesh.vertices.size(), -1);  // vertex index within its part
+    for (int t = 0; t < nt; ++t) {
+      TriangleMesh& part = parts[component[t]];
+      Eigen::Vector3i tri;
+      for (int k = 0; k < 3; ++k) {
+        int& v = local[mesh.triangles[t][k]];
+        if (v < 0) {
+          v = static_cast<int>(part.vertices.size());
+          part.vertices.push_back(mesh.vertices[mesh.triangles[t][k]]);
+        }
+        tri[k] = v;
+      }
+      part.triangles.push_back(tri);
+      component_box[component[t]].extend(boxes[t]);
+    }
+    for (TriangleMesh& part : parts) part.source = mesh.source;
+    component_winding.resize(nc);
+    tbb::parallel_for(0, nc, [&](int c) {
+      component_winding[c] = std::make_unique<WindingNumber>(parts[c]);
+      parts[c] = TriangleMesh();
+    });
+  }
+  auto by_components = [&](int t) {
+    return !component_winding.empty() && manifold[component[t]] && !self_crossing[component[t]];
+  };
+  // Winding number at x of every component but `own`, those whose box holds x only.
+  auto others_winding = [&](const Vec& x, int own) {
+    double sum = 0.0;
+    for (int c = 0; c < nc; ++c)
+      if (c != own && component_box[c].contains(x)) sum += (*component_winding[c])(x);
+    return sum;
+  };
   const WindingNumber& w = *out.winding;
   tbb::parallel_for(0, nt, [&](int t) {
     Result& r = results[t];
     if (r.pieces.empty()) return;
     const Piece& face = faces[t];
     const Vec normal = (face[1] - face[0]).cross(face[2] - face[0]).normalized();
-    const bool split = r.pieces.size() > 1;
+    const bool split = r.pieces.size() + r.unjudged.size() > 1;
     for (const Piece& piece : r.pieces) {
       const Vec centroid = (piece[0] + piece[1] + piece[2]) / 3.0;
-      const bool front = w.inside(centroid + hair * normal);
-      const bool back = w.inside(centroid - hair * normal);
+      const bool own = by_components(t);
+      const bool front = own ? others_winding(centroid + hair * normal, component[t]) > 0.5
+                             : w.inside(centroid + hair * normal);
+      const bool back = own ? others_winding(centroid - hair * normal, component[t]) + 1.0 > 0.5
+                            : w.inside(centroid - hair * normal);
       if (front == back) continue;
       if (!split && !front) r.whole = true;  // the face as it is
       r.kept.push_back(front ? Piece{piece[0], piece[2], piece[1]} : piece);
@@ -464,13 +522,19 @@ SolidMesh make_solid_mesh(const TriangleMesh& input) {
     if (r.capped) ++report.capped_triangles;
     if (r.whole) {
       surface.triangles.push_back(mesh.triangles[t]);
+      out.judged_faces.push_back(1);
       continue;
     }
-    for (const Piece& piece : r.kept) {
+    auto add = [&](const Piece& piece, char judged) {
       const int base = static_cast<int>(surface.vertices.size());
       for (const Vec& v : piece) surface.vertices.push_back(v);
       surface.triangles.emplace_back(base, base + 1, base + 2);
-    }
+      out.judged_faces.push_back(judged);
+    };
+    for (const Piece& piece : r.kept) add(piece, 1);
+    // Kept whatever lies beside them: a surface face wrongly dropped would leave a hole in the
+    // boundary; one wrongly kept only makes depths shallower, and the sign never reads it.
+    for (const Piece& piece : r.unjudged) add(piece, 0);
   }
   report.surface_triangles = surface.triangles.size();
   if (surface.triangles.empty())

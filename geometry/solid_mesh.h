@@ -17,9 +17,9 @@
 //   touching faces of stairs) or air on both sides are dropped, so depths inside overlaps
 //   are distances to the union's boundary. A face crossed by other faces is first cut
 //   exactly along the other's plane (or, where they are coplanar, along its edges; a piece
-//   crossed by more than three is halved first, up to 5 times, so that cuts stay local), then each
+//   crossed by more than three is halved first, up to 8 times, so that cuts stay local), then each
 //   piece is judged by w a hair (1e-6 of the mesh size) in front of and behind its centroid. Pieces
-//   are at most 16384 per face (beyond, the rest is kept uncut and counted). A mesh of one
+//   are at most 16384 per face (beyond, the rest is kept uncut, unjudged, and counted). A mesh of one
 //   closed, edge-manifold component that no face crosses is not judged: all its faces are
 //   surface.
 // Outside the solid, distances to the union surface equal distances to all faces, exactly.
@@ -28,6 +28,7 @@
 #include <cstddef>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "geometry/mesh_check.h"
 #include "geometry/triangle_mesh.h"
@@ -51,6 +52,10 @@ struct SolidMesh {
   TriangleMesh oriented;                         // the input with inward closed components flipped
   TriangleMesh surface;                          // the union's boundary, faces oriented outward
   std::shared_ptr<const WindingNumber> winding;  // of `oriented` with its rim curtains
+  // Per surface triangle: 1 where it was judged to have solid behind and air in front (the
+  // side it faces then signs points whose closest point lies inside it), 0 for pieces left
+  // uncut at the split cap.
+  std::vector<char> judged_faces;
   SolidMeshReport report;
 };
 

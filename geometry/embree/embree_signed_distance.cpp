@@ -55,7 +55,15 @@ void EmbreeSignedDistance::query(const Eigen::Vector3d* points, std::size_t coun
     }
     previous_triangle = c.triangle;
     const double distance = std::sqrt(c.squared_distance);
-    const double sign = solid_.winding->inside(p) ? -1.0 : 1.0;
+    // A closest point inside a face of the union surface: nothing of the surface lies
+    // between p and it, so p is on the side of that face it sees (the face has solid behind
+    // it and air in front). At edges and vertices, where faces may meet non-manifoldly, the
+    // winding number decides.
+    const double sign =
+        c.feature == TriangleFeature::kFace && distance > 1e-9 &&
+                solid_.judged_faces[c.triangle] && face_normals_[c.triangle].squaredNorm() > 0.0
+            ? ((p - c.point).dot(face_normals_[c.triangle]) < 0.0 ? -1.0 : 1.0)
+            : (solid_.winding->inside(p) ? -1.0 : 1.0);
     values[i] = distance > 0.0 ? sign * distance : 0.0;
     if (gradients)
       gradients[i] = distance > 1e-12 ? Eigen::Vector3d(sign * (p - c.point) / distance)

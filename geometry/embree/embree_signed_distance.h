@@ -1,7 +1,8 @@
 // Exact signed distance to the solid a triangle mesh stands for (geometry/solid_mesh.h):
 // Embree closest point (refined in double) on the solid's boundary (the union surface:
-// faces inside another component are not surface), signed by the generalized winding number
-// (inside when w > 0.5). Overlapping components, touching faces, self-intersections,
+// faces inside another component are not surface), signed by the side of the closest face
+// where the closest point lies inside a face, else by the generalized winding number (inside
+// when w > 0.5); the two agree wherever the union surface separates solid from air. Overlapping components, touching faces, self-intersections,
 // duplicated faces, holes and open terrain sheets need no closing; report() says what the
 // mesh held. Gradient: s * (p - c) / |p - c|, exact off the surface and the medial axis;
 // on the surface the face's outward normal.

@@ -1,10 +1,14 @@
 // The generated level (geometry/scene/generated_level.h) through the scene reader and the
 // factory, against the generator's own solids at 100,000 random points farther than 1 mm
 // from every solid's surface: primitives gets every sign right and equals the analytic
-// union outside.
+// union outside; the mesh backends, on the level as overlapping closed meshes, get every sign
+// right too.
 // Scene vdb grids are cached by content: a changed PNG gives another grid.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <random>
@@ -196,6 +200,47 @@ TEST(SceneLevel, PrimitivesExactAgainstTheAnalyticUnion) {
   EXPECT_LE(e.max_outside_error, 1e-9);
   std::filesystem::remove_all(dir);
 }
+
+// The mesh backends get the level as one mesh of overlapping closed solids (curved ones
+// inscribed within max_sag = 0.5 mm, under the 1 mm margin): every sign right, outside within
+// max_sag of the analytic union for the exact ones; vdb's signs are right beyond a voxel.
+class MeshBackendOnLevel : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(MeshBackendOnLevel, SignsTheOverlappingSolids) {
+  const std::string backend = GetParam();
+  const std::string dir = temp_dir("mesh_" + backend);
+  const GeneratedLevel level = write_generated_level(dir);
+  const Terrain terrain = level_terrain(level);
+  const Sample sample = sample_level(level.solids);
+  const double sag = TessellationOptions().max_sag;
+  SdfOptions options;
+  options.backend = backend;
+  const bool vdb = backend == "vdb";
+  const auto start = std::chrono::steady_clock::now();
+  const auto sdf = make_signed_distance(terrain, options);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const Errors e = compare(*sdf, sample, vdb ? options.voxel_size : 0.0);
+  std::printf("%-10s built in %.1f s; sign errors %d (%d beyond %g m) of %d inside; outside "
+              "max error %.3g m\n  %s\n",
+              backend.c_str(), seconds, e.sign, e.sign_beyond, vdb ? options.voxel_size : 0.0,
+              e.inside, e.max_outside_error, sdf->report().c_str());
+  EXPECT_GT(e.inside, kPoints / 20);
+  EXPECT_EQ(e.sign_beyond, 0);
+  if (!vdb) EXPECT_EQ(e.sign, 0);
+  // vdb: measured 1.26 voxels (trilinear interpolation across the boxes' convex edges), so
+  // the bound is 1.5 voxels, not the one voxel aimed at.
+  EXPECT_LE(e.max_outside_error, vdb ? 1.5 * options.voxel_size : sag + 1e-9);
+  std::filesystem::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, MeshBackendOnLevel,
+                         ::testing::Values("embree", "mesh-exact", "vdb"),
+                         [](const auto& info) {
+                           std::string name = info.param;
+                           name.erase(std::remove(name.begin(), name.end(), '-'), name.end());
+                           return name;
+                         });
 
 TEST(SceneLevel, VdbGridsCachedByContent) {
   const std::string dir = temp_dir("cache");
