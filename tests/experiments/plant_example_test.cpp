@@ -72,15 +72,21 @@ TEST(PlantExample, SkatingIsRemoved) {
   EXPECT_GT(r.parc.metrics_after.skate.distance_m, 1.0);
 }
 
-// (JERK is not checked: plant's is higher than parc's on this walk, 2.1 against 0.12 at the
-// example's 200 iterations; the legs absorb the input's drifting root while a foot is planted
-// and hand it back when the foot lifts off. See README's footskate results.)
 TEST(PlantExample, PenetrationContactAndJointsStayGood) {
   const ExampleRuns& r = runs();
   const ContactMetrics& a = r.plant.metrics_after;
   EXPECT_LE(a.max_penetration_m, 0.001);
   EXPECT_LE(a.contact_distance_m, 0.005);
   EXPECT_LE(r.plant.after[LossType::kJointRot], 2.0 * r.parc.after[LossType::kJointRot]);
+}
+
+// No popping: planted feet lift off no more abruptly than PARC's sliding ones (same weights,
+// the example's w_jerk 80; measured plant 0.0004 against parc 0.017; at w_jerk 1 plant was
+// 2.13 against 0.12, 93% of it in the frames around a lift-off).
+TEST(PlantExample, JerkIsNoHigherThanParcs) {
+  const ExampleRuns& r = runs();
+  EXPECT_LE(r.plant.after[LossType::kJerk], r.parc.after[LossType::kJerk]);
+  EXPECT_LT(r.plant.after[LossType::kJerk], r.plant.before[LossType::kJerk]);
 }
 
 TEST(PlantExample, FlickeringLabelsAreSteadiedWithoutAPop) {
