@@ -38,6 +38,9 @@ struct Case {
   std::string name;
   std::string config, motion, character, constraints;  // constraints: "" as the config says
   std::vector<std::string> overrides;                  // for every run of the case
+  // --quick caps PARC's cases at 40 iterations; the example's runs keep their config's 200
+  // (under a second each), since plant's checks (JERK no higher than parc's) hold there.
+  bool quick_keeps_iters = false;
 };
 
 struct Run {
@@ -96,8 +99,9 @@ int run(const Options& options) {
   const std::vector<std::string> parc = {"contact_model=parc", "contact_gap_fill=0",
                                          "min_contact_run=1"};
   std::vector<std::string> plant = {"contact_model=plant"};
-  std::vector<Case> cases = {{"example", ex.config, ex.motion, ex.character, "", {}},
-                             {"example-flicker", ex.config, noisy_path, ex.character, "", {}}};
+  std::vector<Case> cases = {
+      {"example", ex.config, ex.motion, ex.character, "", {}, true},
+      {"example-flicker", ex.config, noisy_path, ex.character, "", {}, true}};
   const std::string parc_config =
       std::string(MOTIONOPT_SOURCE_DIR) + "/experiments/configs/parc_cases.yaml";
   for (const std::string& dir : shared_case_dirs()) {
@@ -135,7 +139,8 @@ int run(const Options& options) {
       std::vector<std::string> overrides = c.overrides;
       overrides.insert(overrides.end(), r.overrides.begin(), r.overrides.end());
       if (options.iters > 0) overrides.push_back("num_iters=" + std::to_string(options.iters));
-      if (options.quick && options.iters <= 0) overrides.push_back("num_iters=40");
+      if (options.quick && options.iters <= 0 && !c.quick_keeps_iters)
+        overrides.push_back("num_iters=40");
       OptimizeRequest request;
       request.config = load_with(c.config, overrides);
       request.motion_path = c.motion;
@@ -215,7 +220,8 @@ int main(int argc, char** argv) {
   Options options;
   CLI::App app{"footskate: PARC's contact model against plant (foot skating removed)"};
   app.add_option("--out", options.out, "Result folder");
-  app.add_flag("--quick", options.quick, "40 iterations per run (CI-sized)");
+  app.add_flag("--quick", options.quick,
+               "40 iterations per run of PARC's cases (CI-sized); the example keeps its own");
   app.add_option("--iters", options.iters, "Iterations per run (default: each config's own)");
   app.add_option("--threads", options.threads, "TBB threads (0: all)");
   CLI11_PARSE(app, argc, argv);

@@ -37,7 +37,7 @@ TEST_F(Footskate, RunsAndWritesEveryFile) {
                               "skate_ratio_after", "max_penetration_after_m", "jerk_after"});
 }
 
-// At the quick run's 40 iterations plant skates less than parc on the example and teaser.
+// Plant skates less than parc on the example and, at the quick run's 40 iterations, teaser.
 // PARC's sfu case is left out: there 40 iterations of plant (w_plant 1000) leave the skating
 // where parc leaves it (0.342 m both; measured 0.18 against 0.68 m at 100 iterations).
 TEST_F(Footskate, PlantSkatesLessThanParc) {
@@ -47,6 +47,22 @@ TEST_F(Footskate, PlantSkatesLessThanParc) {
     const double plant = runs.at({c, "plant"}).at("skate_distance_after_m");
     EXPECT_LT(plant, 0.5 * parc) << c;
   }
+}
+
+// The checks on the bundled example (its own 200 iterations, also under --quick):
+// skating removed, nothing else made worse, and no popping (JERK no higher than parc's).
+TEST_F(Footskate, ExamplePlantPassesTheChecks) {
+  const auto runs = by_run();
+  const auto& parc = runs.at({"example", "parc"});
+  const auto& plant = runs.at({"example", "plant"});
+  EXPECT_EQ(plant.at("iterations").get<int>(), 200);
+  EXPECT_LE(plant.at("skate_distance_after_m").get<double>(), 0.02);
+  EXPECT_LE(plant.at("skate_ratio_after").get<double>(), 0.01);
+  EXPECT_LE(plant.at("max_penetration_after_m").get<double>(), 0.001);
+  EXPECT_LE(plant.at("contact_distance_after_m").get<double>(), 0.005);
+  EXPECT_LE(plant.at("joint_rot_after").get<double>(),
+            2.0 * parc.at("joint_rot_after").get<double>());
+  EXPECT_LE(plant.at("jerk_after").get<double>(), parc.at("jerk_after").get<double>());
 }
 
 // The flickering labels: steadied (gaps filled, short runs dropped) only in the plant run.
