@@ -1,10 +1,10 @@
-// footskate: PARC's contact model against plant, on the bundled example, PARC's shared cases
-// and the example with flickering labels. Each run goes through the same library call as
-// `motionopt optimize` (run_optimize), and is judged with the skating metrics of its summary
-// (experiments/app/motion_metrics.h): skate distance and ratio (labels and height alone),
-// penetration, contact distance, how far the joints moved (JOINT_ROT), JERK, and the largest
-// change to a foot's per-frame step (a pop). Per-frame foot speed of the example before and
-// after goes to foot_speed.csv (plotted by plot_results.py).
+// footskate: PARC's contact model against plant, on the bundled example, the robot example
+// (`motionopt example --robot`), PARC's shared cases and the example with flickering labels. Each
+// run goes through the same library call as `motionopt optimize` (run_optimize), and is judged with
+// the skating metrics of its summary (experiments/app/motion_metrics.h): skate distance and ratio
+// (labels and height alone), penetration, contact distance, how far the joints moved (JOINT_ROT),
+// JERK, and the largest change to a foot's per-frame step (a pop). Per-frame foot speed of the
+// example before and after goes to foot_speed.csv (plotted by plot_results.py).
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <iostream>
@@ -18,6 +18,7 @@
 #include "experiments/app/example_generator.h"
 #include "experiments/app/motion_metrics.h"
 #include "experiments/app/optimize_job.h"
+#include "experiments/app/robot_example.h"
 #include "experiments/app/terrain_input.h"
 #include "experiments/programs/experiment_motions.h"
 #include "experiments/programs/experiment_output.h"
@@ -38,8 +39,8 @@ struct Case {
   std::string name;
   std::string config, motion, character, constraints;  // constraints: "" as the config says
   std::vector<std::string> overrides;                  // for every run of the case
-  // --quick caps PARC's cases at 40 iterations; the example's runs keep their config's 200
-  // (under a second each), since plant's checks (JERK no higher than parc's) hold there.
+  // --quick caps PARC's cases at 40 iterations; the examples keep their configs' (200 for the
+  // walk, under a second a run; 800 for the robot, about 3 s), where plant's checks hold.
   bool quick_keeps_iters = false;
 };
 
@@ -102,6 +103,8 @@ int run(const Options& options) {
   std::vector<Case> cases = {
       {"example", ex.config, ex.motion, ex.character, "", {}, true},
       {"example-flicker", ex.config, noisy_path, ex.character, "", {}, true}};
+  const RobotExampleOutputs robot = generate_robot_example((data / "robot").string(), 1);
+  cases.push_back({"robot", robot.config, robot.motion, robot.character, "", {}, true});
   const std::string parc_config =
       std::string(MOTIONOPT_SOURCE_DIR) + "/experiments/configs/parc_cases.yaml";
   for (const std::string& dir : shared_case_dirs()) {

@@ -3,6 +3,7 @@
 
 #include <map>
 #include <set>
+#include <string>
 
 #include "tests/experiments/programs/program_runner.h"
 
@@ -28,7 +29,7 @@ TEST_F(Footskate, RunsAndWritesEveryFile) {
   ASSERT_EQ(exit_code_, 0) << testing::log_of(*out_);
   testing::expect_files(*out_, {"results.json", "results.md", "runs.csv", "foot_speed.csv"});
   const auto runs = by_run();
-  for (const char* c : {"example", "example-flicker", "parc-sfu", "parc-teaser"})
+  for (const char* c : {"example", "example-flicker", "robot", "parc-sfu", "parc-teaser"})
     for (const char* m : {"parc", "plant"}) EXPECT_TRUE(runs.count({c, m})) << c << " " << m;
   EXPECT_TRUE(runs.count({"example-flicker", "plant-raw-labels"}));
   testing::expect_all_finite(*results_, "foot_speed", {"source", "parc", "plant"});
@@ -37,15 +38,16 @@ TEST_F(Footskate, RunsAndWritesEveryFile) {
                               "skate_ratio_after", "max_penetration_after_m", "jerk_after"});
 }
 
-// Plant skates less than parc on the example and, at the quick run's 40 iterations, teaser.
-// PARC's sfu case is left out: there 40 iterations of plant (w_plant 1000) leave the skating
-// where parc leaves it (0.342 m both; measured 0.18 against 0.68 m at 100 iterations).
+// Plant skates at most half as much as parc on the examples (their own iterations) and, at the
+// quick run's 40 iterations, teaser. On sfu 40 iterations halve it (0.342 against parc's
+// 0.684 m), no more: its labels call feet in contact that move up to 11 cm a frame (0.36 m over
+// the left foot's last run), and PARC's step size 0.001 moves a joint about 1 mrad an iteration.
 TEST_F(Footskate, PlantSkatesLessThanParc) {
   const auto runs = by_run();
-  for (const char* c : {"example", "parc-teaser"}) {
+  for (const char* c : {"example", "robot", "parc-teaser", "parc-sfu"}) {
     const double parc = runs.at({c, "parc"}).at("skate_distance_after_m");
     const double plant = runs.at({c, "plant"}).at("skate_distance_after_m");
-    EXPECT_LT(plant, 0.5 * parc) << c;
+    EXPECT_LT(plant, (std::string(c) == "parc-sfu" ? 0.6 : 0.5) * parc) << c;
   }
 }
 
