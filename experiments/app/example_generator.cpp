@@ -29,7 +29,7 @@ w_contact: 100.0
 w_sliding: 1000.0
 w_body_constraints: 500.0
 # JERK at 80 (PARC's default is 1): beside w_plant the planted feet's lift-offs are smoothed
-# within the 200 iterations (JERK 2.13 at w_jerk 1; 70 to 100 all pass the checks on seeds 1-3).
+# within the 200 iterations (plant's JERK 2.13 at w_jerk 1, 0.0004 at 80; parc's 0.12, 0.017).
 w_jerk: 80.0
 max_jerk: 1000.0
 # Feet held still while labelled in contact (PARC's own model, which keeps the input's
