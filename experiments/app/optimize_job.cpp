@@ -10,6 +10,7 @@
 #include "experiments/app/character_input.h"
 #include "experiments/app/clip_input.h"
 #include "experiments/app/contact_options.h"
+#include "experiments/app/optimization_options.h"
 #include "experiments/app/terrain_input.h"
 #include "experiments/app/usage_error.h"
 #include "io/atomic_file.h"
@@ -156,19 +157,9 @@ OptimizeReport run_optimize(const OptimizeRequest& request) {
   report.frames = source.num_frames();
   if (!request.simplified) describe_constraint_rules(model, constraints, body_points, report);
 
-  OptimizationOptions options;
-  options.optimizer = config.optimizer == "lbfgs" ? Optimizer::kLbfgs : Optimizer::kAdam;
-  options.num_iters = config.num_iters;
-  options.stop_at_total = config.stop_at_total;
-  options.step_size = config.step_size;
-  options.weights = config.weights;
-  options.contact = contact_model_options(config);
+  const OptimizationOptions options =
+      optimization_options(config, report.motion_path, request.progress);
   report.contact_model = config.contact_model;
-  options.exp_name = config.exp_name.empty() ? fs::path(report.motion_path).stem().string()
-                                             : config.exp_name;
-  options.use_wandb = config.use_wandb;
-  options.log_file = config.log_file;
-  options.print_progress = request.progress;
   report.terms = reported_terms(
       request.simplified, !request.simplified && options.contact.model == ContactModel::kPlant);
 

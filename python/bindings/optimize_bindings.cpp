@@ -8,12 +8,12 @@
 
 #include <chrono>
 #include <cmath>
-#include <filesystem>
 #include <optional>
 
 #include "experiments/app/character_input.h"
 #include "experiments/app/clip_input.h"
 #include "experiments/app/contact_options.h"
+#include "experiments/app/optimization_options.h"
 #include "experiments/app/optimize_job.h"
 #include "experiments/app/terrain_input.h"
 #include "optim/motion_optimization.h"
@@ -33,19 +33,33 @@ struct Clip {
   std::string constraints_source;
 };
 
+// The config keys, and the terrain section's given as a dict for `terrain`
+// (terrain={"backend": "vdb"}, {"file": ..., "include_visual_geoms": True}); the keyword
+// `terrain` is the argument's name too.
+Config config_of(const py::kwargs& kwargs, py::handle terrain) {
+  Config config = config_from_kwargs(kwargs);
+  if (py::isinstance<py::dict>(terrain))
+    apply_kwargs(py::reinterpret_borrow<py::dict>(terrain), config, "terrain.");
+  return config;
+}
+
+// The Terrain given, else the file given or terrain.file, else the motion's terrain_data.
 std::optional<TerrainHandle> terrain_argument(py::handle terrain, const Config& config,
                                               const MotionFile& input) {
   if (!terrain.is_none() && py::isinstance<TerrainHandle>(terrain))
     return terrain.cast<TerrainHandle>();
   std::string path = terrain_path_of("", config);
-  if (!terrain.is_none()) {
+  if (!terrain.is_none() && !py::isinstance<py::dict>(terrain)) {
     if (!py::isinstance<py::str>(terrain) && !py::hasattr(terrain, "__fspath__"))
-      throw WrongType("terrain: expected a motionopt.Terrain or a path, got " +
-                      std::string(py::str(py::type::handle_of(terrain).attr("__name__"))));
+      throw WrongType(
+          "terrain: expected a motionopt.Terrain, a path or a dict of terrain "
+          "config keys, got " +
+          std::string(py::str(py::type::handle_of(terrain).attr("__name__"))));
     path = py::str(terrain);
   }
   if (!path.empty()) require_file(path, "terrain");
-  Terrain t = require_clip_terrain(path, input.terrain, input.source);
+  Terrain t =
+      require_clip_terrain(path, input.terrain, input.source, config.terrain.include_visual_geoms);
   py::gil_scoped_release release;
   return make_terrain_handle(std::move(t), config.terrain);
 }
@@ -53,8 +67,11 @@ std::optional<TerrainHandle> terrain_argument(py::handle terrain, const Config& 
 Clip prepare_clip(const Model& model, py::handle motion, py::handle terrain, py::handle body_points,
                   py::handle body_constraints, bool simplified, const py::kwargs& kwargs) {
   Clip clip;
-  clip.config = config_from_kwargs(kwargs);
+  clip.config = config_of(kwargs, terrain);
   clip.input = motion_file_argument(motion, model, "motion");
+  // Before anything reads the labels, as the command line does (contact_gap_fill,
+  // min_contact_run; nothing with the defaults).
+  clean_motion_contacts(clip.config, clip.input.motion);
   if (simplified) {
     // no terrain terms: no body points
   } else if (body_points.is_none()) {
@@ -108,6 +125,7 @@ struct OptimizeResult {
   LossValues before, after;
   std::vector<LossType> terms;
   int iterations = 0;
+  int evaluations = 0;  // L-BFGS: line-search trials too
   double seconds = 0.0;
   std::string termination, error, backend, constraints_source;
   BodyConstraints constraints;
@@ -125,24 +143,28 @@ const char* termination_name(AdamTermination t) {
   return "?";
 }
 
+const char* termination_name(LbfgsTermination t) {
+  switch (t) {
+    case LbfgsTermination::kConverged:
+      return "converged";
+    case LbfgsTermination::kMaxIterations:
+      return "max_iterations";
+    case LbfgsTermination::kNumericalFailure:
+      return "numerical_failure";
+    case LbfgsTermination::kLineSearchFailure:
+      return "line_search_failure";
+    case LbfgsTermination::kUserStop:
+      return "stopped";
+  }
+  return "?";
+}
+
 OptimizeResult run_optimize_clip(const Model& model, Clip& clip, bool simplified, bool progress,
                                  py::object callback) {
   const Config& config = clip.config;
-  OptimizationOptions options;
-  options.num_iters = config.num_iters;
-  options.step_size = config.step_size;
-  options.weights = config.weights;
-  options.contact = contact_model_options(config);
-  options.optimizer = config.optimizer == "lbfgs" ? Optimizer::kLbfgs : Optimizer::kAdam;
-  options.stop_at_total = config.stop_at_total;
-  options.exp_name = !config.exp_name.empty() ? config.exp_name
-                     : clip.input.source.empty()
-                         ? std::string("python")
-                         : std::filesystem::path(clip.input.source).stem().string();
-  options.use_wandb = config.use_wandb;
-  options.log_file = config.log_file;
-  options.print_progress = progress;
-  const std::vector<LossType> terms = reported_terms(simplified, !simplified && options.contact.model == ContactModel::kPlant);
+  OptimizationOptions options = optimization_options(config, clip.input.source, progress, "python");
+  const std::vector<LossType> terms =
+      reported_terms(simplified, !simplified && options.contact.model == ContactModel::kPlant);
 
   // Every iteration looks at Python once, with the GIL: Ctrl-C (and the callback's own
   // exceptions) stop the run cleanly and are raised once the optimizer has returned.
@@ -182,8 +204,11 @@ OptimizeResult run_optimize_clip(const Model& model, Clip& clip, bool simplified
   result.terms = terms;
   result.before = report.initial_losses;
   result.after = report.final_losses;
-  result.iterations = report.adam.iterations;
-  result.termination = termination_name(report.adam.termination);
+  result.iterations = report.iterations;
+  result.evaluations = report.evaluations;
+  result.termination = options.optimizer == Optimizer::kLbfgs
+                           ? termination_name(report.lbfgs.termination)
+                           : termination_name(report.adam.termination);
   result.error = report.error;
   result.backend = clip.terrain ? clip.terrain->backend : "none";
   result.constraints = clip.constraints;
@@ -213,6 +238,9 @@ void bind_optimize(py::module_& m) {
       .def_property_readonly("after",
                              [](const OptimizeResult& r) { return losses_dict(r.after, r.terms); })
       .def_readonly("iterations", &OptimizeResult::iterations)
+      .def_readonly("evaluations", &OptimizeResult::evaluations,
+                    "Loss and gradient evaluations (Adam: one per iteration; L-BFGS: line-search "
+                    "trials too)")
       .def_readonly("seconds", &OptimizeResult::seconds)
       .def_property_readonly(
           "seconds_per_iter",
@@ -254,12 +282,12 @@ void bind_optimize(py::module_& m) {
           py::gil_scoped_release release;
           const auto limit = thread_limit(clip.config);
           MotionParams* g = gradient ? &grad : nullptr;
-          result =
-              simplified
-                  ? simplified_motion_loss(params, clip.source, character, clip.config.weights, g)
-                  : motion_terrain_contact_loss(params, clip.source, clip.body_points,
-                                                *clip.terrain->sdf, character, clip.config.weights,
-                                                clip.constraints, g);
+          result = simplified ? simplified_motion_loss(params, clip.source, character,
+                                                       clip.config.weights, g)
+                              : motion_terrain_contact_loss(params, clip.source, clip.body_points,
+                                                            *clip.terrain->sdf, character,
+                                                            clip.config.weights, clip.constraints,
+                                                            g, contact_model_options(clip.config));
         }
         py::dict losses = loss_map_dict(result.losses);
         if (!gradient) return std::move(losses);
@@ -271,7 +299,9 @@ void bind_optimize(py::module_& m) {
       py::arg("simplified") = false,
       "Every term of `motion` (a Motion, MotionFile or (root_pos, root_exp_map, joint_dof)) "
       "against `source` (default: the motion itself) and TOTAL, as `motionopt eval` gives "
-      "them; with gradient=True also the gradient of TOTAL. Keyword arguments are config keys.");
+      "them; with gradient=True also the gradient of TOTAL. Keyword arguments are config keys. "
+      "`terrain`: a Terrain, a terrain file, or a dict of the config's terrain keys (file, "
+      "backend, ...); none: the motion file's terrain_data.");
 
   m.def(
       "optimize",
@@ -288,7 +318,8 @@ void bind_optimize(py::module_& m) {
       py::arg("body_points") = py::none(), py::arg("body_constraints") = py::none(),
       py::arg("callback") = py::none(), py::arg("simplified") = false, py::arg("progress") = false,
       "Adam on PARC's losses from `motion` (a Motion or MotionFile), as `motionopt optimize` "
-      "runs it. Keyword arguments are config keys (num_iters, step_size, w_contact, ...). "
+      "runs it. Keyword arguments are config keys (num_iters, step_size, w_contact, ...); "
+      "`terrain` as for evaluate. "
       "`callback(iteration, losses, seconds)` runs after every evaluation; returning False "
       "stops. Ctrl-C stops the run and raises KeyboardInterrupt.");
 
@@ -296,7 +327,7 @@ void bind_optimize(py::module_& m) {
       "constraints",
       [](const Model& character, py::handle motion, py::handle terrain,
          const std::string& projection, const py::kwargs& config) {
-        const Config c = config_from_kwargs(config);
+        const Config c = config_of(config, terrain);
         const MotionFile input = motion_file_argument(motion, character, "motion");
         const std::optional<TerrainHandle> t = terrain_argument(terrain, c, input);
         const ApproxBodyConstraintOptions options =

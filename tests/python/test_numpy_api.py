@@ -65,6 +65,36 @@ def test_optimize_equals_cli_bit_for_bit(case, humanoid, tmp_path):
     np.testing.assert_array_equal(result.motion.root_pos.astype(np.float32), written.root_pos)
 
 
+def test_contact_and_optimizer_keys_equal_cli_bit_for_bit(humanoid, tmp_path):
+    """The keys both build their options from (experiments/app/optimization_options.h) reach a
+    Python run as they reach the command line: the plant contact model, the label clean-up and
+    L-BFGS (its iterations and evaluations reported, not Adam's)."""
+    motion, config = os.path.join(case_dir("sfu"), "input.pkl"), os.path.join(case_dir("sfu"), "weights.yaml")
+    weights = load_weights("sfu")
+    weights.pop("num_iters")
+    keys = dict(contact_model="plant", contact_gap_fill=3, min_contact_run=2)
+    sets = [a for k, v in keys.items() for a in ("--set", "%s=%s" % (k, v))]
+    cli = json.loads(run_cli("eval", "--char", HUMANOID, "--motion", motion, "--config", config, *sets))
+    cli.pop("metrics")
+    clip = motionopt.read_motion(motion, humanoid)
+    ours = motionopt.evaluate(humanoid, clip, **keys, **weights)
+    assert "PLANT_LOSS" in ours and ours == cli
+
+    cli_out, cli_summary = tmp_path / "cli.pkl", tmp_path / "cli.json"
+    run_cli("optimize", "--char", HUMANOID, "--motion", motion, "--config", config, *sets,
+            "--set", "optimizer=lbfgs", "--set", "num_iters=5", "--out", str(cli_out),
+            "--summary", str(cli_summary), "-q")
+    summary = json.loads(cli_summary.read_text())
+    result = motionopt.optimize(humanoid, clip, optimizer="lbfgs", num_iters=5, **keys, **weights)
+    assert result.iterations == summary["iterations"] > 0
+    assert result.evaluations == summary["evaluations"] >= result.iterations
+    assert result.termination in ("max_iterations", "converged")
+    assert result.after == summary["after"]
+    py_out = tmp_path / "py.pkl"
+    motionopt.write_motion(str(py_out), result.motion_file, humanoid)
+    assert py_out.read_bytes() == cli_out.read_bytes()
+
+
 def test_float32_and_strided_inputs_read_in_place(humanoid):
     clip = motionopt.read_motion(os.path.join(case_dir("sfu"), "input.pkl"), humanoid)
     m = clip.motion
