@@ -18,10 +18,17 @@ TerrainConfig terrain_config(const std::string& backend, const py::kwargs& optio
   return config.terrain;
 }
 
-TerrainHandle build(Terrain terrain, const std::string& backend, const py::kwargs& options) {
-  const TerrainConfig config = terrain_config(backend, options);
+TerrainHandle build(Terrain terrain, const TerrainConfig& config) {
   py::gil_scoped_release release;
   return make_terrain_handle(std::move(terrain), config);
+}
+
+// A terrain file as --terrain reads it (an .xml scene keeps its visual geoms when
+// include_visual_geoms=True).
+Terrain terrain_file(const std::string& path, const TerrainConfig& config) {
+  require_file(path, "terrain");
+  py::gil_scoped_release release;
+  return load_terrain_file(path, config.include_visual_geoms);
 }
 
 Heightfield heightfield_argument(py::handle hf, py::handle min_point, double dx) {
@@ -86,7 +93,7 @@ void bind_terrain(py::module_& m) {
              const py::kwargs& options) {
             return build(terrain_from_heightfield(heightfield_argument(hf, min_point, dx),
                                                   "heightfield arrays"),
-                         backend, options);
+                         terrain_config(backend, options));
           },
           py::arg("hf"), py::arg("min_point"), py::arg("dx"), py::arg("backend") = "auto",
           "PARC's heightfield: hf[i, j] is the height of the cell centred at min_point + "
@@ -95,45 +102,37 @@ void bind_terrain(py::module_& m) {
           "mesh",
           [](py::handle path_or_vertices, py::handle faces, const std::string& backend,
              const py::kwargs& options) {
+            const TerrainConfig config = terrain_config(backend, options);
             if (py::isinstance<py::str>(path_or_vertices) ||
                 py::hasattr(path_or_vertices, "__fspath__")) {
               const std::string path = py::str(path_or_vertices);
-              require_file(path, "terrain");
-              Terrain terrain;
-              {
-                py::gil_scoped_release release;
-                terrain = load_terrain_file(path);
-              }
-              if (terrain.heightfield || !terrain.grid_file.empty())
+              Terrain terrain = terrain_file(path, config);
+              if (terrain.heightfield || !terrain.grid_file.empty() || !terrain.solids.empty())
                 throw std::invalid_argument("terrain: " + path +
                                             " is not a mesh file (use Terrain.file)");
-              return build(std::move(terrain), backend, options);
+              return build(std::move(terrain), config);
             }
-            return build(terrain_from_mesh(mesh_arguments(path_or_vertices, faces)), backend,
-                         options);
+            return build(terrain_from_mesh(mesh_arguments(path_or_vertices, faces)), config);
           },
           py::arg("path_or_vertices"), py::arg("faces") = py::none(), py::arg("backend") = "auto",
           "A triangle mesh: a file (.obj .ply .stl .off) or vertices (N, 3) and faces (M, 3).")
       .def_static(
           "file",
           [](const std::string& path, const std::string& backend, const py::kwargs& options) {
-            require_file(path, "terrain");
-            Terrain terrain;
-            {
-              py::gil_scoped_release release;
-              terrain = load_terrain_file(path);
-            }
-            return build(std::move(terrain), backend, options);
+            const TerrainConfig config = terrain_config(backend, options);
+            return build(terrain_file(path, config), config);
           },
           py::arg("path"), py::arg("backend") = "auto",
           "Any terrain the command line's --terrain takes: a motion file's terrain_data "
-          "(.pkl .json), a mesh, or a cached .vdb grid.")
+          "(.pkl .json), a mesh, an MJCF scene (.xml: its static geoms; "
+          "include_visual_geoms=True keeps visual-only ones) or a cached .vdb grid.")
       .def_readonly("backend", &TerrainHandle::backend)
       .def_property_readonly("source", [](const TerrainHandle& t) { return t.terrain->source; })
       .def_property_readonly("kind",
                              [](const TerrainHandle& t) {
                                if (t.terrain->heightfield) return "heightfield";
                                if (!t.terrain->grid_file.empty()) return "grid";
+                               if (!t.terrain->solids.empty()) return "scene";
                                return "mesh";
                              })
       .def_property_readonly("heightfield_arrays",
