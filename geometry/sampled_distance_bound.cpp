@@ -21,7 +21,7 @@ SampledDistanceBound::SampledDistanceBound(const SignedDistance& sdf,
                                            const Eigen::Vector3d& solid_lo,
                                            const Eigen::Vector3d& solid_hi,
                                            const SampledDistanceBoundOptions& options)
-    : solid_lo_(solid_lo), solid_hi_(solid_hi) {
+    : solid_lo_(solid_lo), solid_hi_(solid_hi), half_spaces_(options.half_spaces) {
   if (!(solid_lo.allFinite() && solid_hi.allFinite() &&
         (solid_lo.array() <= solid_hi.array()).all()))
     throw std::invalid_argument(
@@ -32,6 +32,10 @@ SampledDistanceBound::SampledDistanceBound(const SignedDistance& sdf,
         "SampledDistanceBound: expected spacing > 0, max_nodes >= 8 and slack >= 0, got " +
         std::to_string(options.spacing) + ", " + std::to_string(options.max_nodes) + ", " +
         std::to_string(options.slack));
+  for (const Eigen::Vector4d& h : half_spaces_)
+    if (!h.allFinite() || std::abs(h.head<3>().norm() - 1.0) > 1e-9)
+      throw std::invalid_argument(
+          "SampledDistanceBound: a half-space needs a finite unit normal and offset");
   slack_ = options.slack + kRounding;
   spacing_ = options.spacing;
   const Eigen::Vector3d extent = solid_hi - solid_lo;
@@ -78,11 +82,14 @@ bool SampledDistanceBound::nearest(const Eigen::Vector3d& x, double* phi, double
 double SampledDistanceBound::outside_box(const Eigen::Vector3d& x) const {
   const Eigen::Vector3d gap =
       (solid_lo_ - x).cwiseMax(x - solid_hi_).cwiseMax(Eigen::Vector3d::Zero());
-  return gap.norm();
+  double distance = gap.norm();
+  for (const Eigen::Vector4d& h : half_spaces_)
+    distance = std::min(distance, std::max(0.0, h.head<3>().dot(x) + h[3]));
+  return distance;
 }
 
-// Outside the solid's box phi is at least the distance to the box (which is 0 inside it,
-// where phi may be negative: there only the sampled bound holds).
+// Outside the solid's box and half-spaces phi is at least the distance to them (which is 0
+// inside them, where phi may be negative: there only the sampled bound holds).
 double SampledDistanceBound::lower_bound_at(const Eigen::Vector3d& x, double phi, double d,
                                             double radius) const {
   const double box = outside_box(x) - radius;

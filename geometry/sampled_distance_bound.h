@@ -1,8 +1,8 @@
 // Bounds on the signed distance of any bounded solid from its own SDF, sampled once on a
 // coarse grid of nodes: phi being 1-Lipschitz, phi(x) lies within |x - n| of phi(n) for the
 // node n nearest to x (clamped to the grid, so this holds everywhere), and outside the box
-// holding the solid phi is at least the distance to that box. For mesh terrains and any other
-// kind without a bound of its own.
+// holding the solid (and the half-spaces it may also fill) phi is at least the distance to
+// them. For mesh terrains and any other kind without a bound of its own.
 #pragma once
 
 #include <Eigen/Core>
@@ -20,12 +20,15 @@ struct SampledDistanceBoundOptions {
   // Metres added to every bound: 0 for an exact SDF (1e-9 m covers rounding anyway); an
   // approximate backend's error otherwise (its values are then trusted within it).
   double slack = 0.0;
+  // Half-spaces {x : n . x + offset <= 0} (n a unit vector, as (n, offset)) the solid may fill
+  // beyond the box: an unbounded plane of a scene on the primitives backend.
+  std::vector<Eigen::Vector4d> half_spaces;
 };
 
 class SampledDistanceBound : public DistanceBound {
  public:
   // Samples `sdf` (not kept) on nodes covering [solid_lo, solid_hi] grown by one spacing;
-  // every point of the solid must lie in that box. Throws std::invalid_argument for an empty
+  // every point of the solid must lie in that box or in options.half_spaces. Throws std::invalid_argument for an empty
   // or non-finite box or bad options.
   SampledDistanceBound(const SignedDistance& sdf, const Eigen::Vector3d& solid_lo,
                        const Eigen::Vector3d& solid_hi,
@@ -44,11 +47,13 @@ class SampledDistanceBound : public DistanceBound {
  private:
   // phi at the node nearest to x and the distance to it; false for a non-finite x.
   bool nearest(const Eigen::Vector3d& x, double* phi, double* distance) const;
-  double outside_box(const Eigen::Vector3d& x) const;  // distance to the solid's box
+  // Distance to the solid's box and half-spaces (0 within them).
+  double outside_box(const Eigen::Vector3d& x) const;
   // Lower bound on phi over the ball (x, radius) from phi at a node d from x.
   double lower_bound_at(const Eigen::Vector3d& x, double phi, double d, double radius) const;
 
   Eigen::Vector3d solid_lo_, solid_hi_, origin_;
+  std::vector<Eigen::Vector4d> half_spaces_;
   double spacing_ = 0.0, inv_spacing_ = 0.0, slack_ = 0.0;
   int n_[3] = {0, 0, 0};
   std::vector<double> phi_;  // node (i, j, k) at (i * n_[1] + j) * n_[2] + k

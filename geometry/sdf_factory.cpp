@@ -24,9 +24,9 @@ std::string terrain_name(const Terrain& terrain) {
   return terrain.heightfield ? "<heightfield>" : "<mesh>";
 }
 
+// What was refused, in the user's terms: the terrain (its file) and the backend asked for it.
 std::string where(const Terrain& terrain, const SdfOptions& options) {
-  return "make_signed_distance (backend \"" + options.backend + "\", terrain '" +
-         terrain_name(terrain) + "')";
+  return "terrain '" + terrain_name(terrain) + "', backend \"" + options.backend + "\"";
 }
 
 // The closed mesh the mesh backends work on: the terrain's own, else the heightfield's.
@@ -37,7 +37,10 @@ TriangleMesh terrain_mesh(const Terrain& terrain, const SdfOptions& options) {
       throw std::invalid_argument(
           where(terrain, options) +
           ": needs a closed, edge-manifold, outward-oriented mesh to sign distances; got " +
-          report.summary() + ". Use backend \"heightfield\" for heightfield terrains.");
+          report.summary() +
+          ". Repair the mesh (every edge shared by exactly two faces, all facing outward), or "
+          "give the terrain as an MJCF scene (backend \"primitives\") or a heightfield "
+          "(backend \"heightfield\").");
     return terrain.mesh;
   }
   if (!terrain.heightfield)
@@ -76,7 +79,7 @@ void check_vdb_far_field(const Terrain& terrain, const SdfOptions& o) {
   if (!(o.vdb_far_exterior_band >= least * (1.0 - 1e-9)) ||
       !std::isfinite(o.vdb_far_exterior_band))
     throw fail("vdb_far_exterior_band: expected a finite band >= exterior_band and >= 3 "
-               "vdb_far_voxel_size (" +
+               "far-field voxels (" +
                std::to_string(least) + " m), got " + std::to_string(o.vdb_far_exterior_band));
 }
 
@@ -124,9 +127,11 @@ std::unique_ptr<SignedDistance> make_backend(const Terrain& terrain, const SdfOp
   }
   if (name == "heightfield") {
     if (!terrain.heightfield)
-      throw std::invalid_argument(where(terrain, options) +
-                                  ": needs a heightfield terrain, but this terrain is a "
-                                  "triangle mesh; use \"vdb\", \"embree\" or \"mesh-exact\"");
+      throw std::invalid_argument(
+          where(terrain, options) + ": needs a heightfield terrain, but this terrain is " +
+          (terrain.solids.empty() ? "a triangle mesh; use \"vdb\", \"embree\" or \"mesh-exact\""
+                                  : "an MJCF scene; use \"primitives\", \"vdb\", \"embree\" "
+                                    "or \"mesh-exact\""));
     return std::make_unique<HeightfieldSignedDistance>(*terrain.heightfield);
   }
   if (name == "primitives") {
@@ -134,7 +139,9 @@ std::unique_ptr<SignedDistance> make_backend(const Terrain& terrain, const SdfOp
       throw std::invalid_argument(where(terrain, options) +
                                   ": needs a scene terrain (an MJCF file of plane, box, sphere, "
                                   "capsule, cylinder and ellipsoid geoms); this terrain is a " +
-                                  (terrain.heightfield ? "heightfield" : "triangle mesh"));
+                                  (terrain.heightfield ? "heightfield; use \"heightfield\""
+                                                       : "triangle mesh; use \"vdb\", "
+                                                         "\"embree\" or \"mesh-exact\""));
     return std::make_unique<PrimitivesSignedDistance>(terrain.solids, terrain_name(terrain));
   }
   if (name != "vdb" && name != "mesh-exact" && name != "embree")
@@ -176,6 +183,14 @@ std::shared_ptr<const DistanceBound> make_distance_bound(const Terrain& terrain,
     hi = hi.cwiseMax(v);
   }
   SampledDistanceBoundOptions o;
+  // The primitives backend answers for an unbounded plane's whole half-space, beyond the box
+  // of its tessellated slab (the mesh backends answer for the slab).
+  if (options.backend == "primitives")
+    for (const Solid& s : terrain.solids)
+      if (s.type == SolidType::kPlane && !s.bounded_plane()) {
+        const Eigen::Vector3d up = s.rot * Eigen::Vector3d::UnitZ();
+        o.half_spaces.emplace_back(up.x(), up.y(), up.z(), -up.dot(s.pos));
+      }
   // vdb's values are trusted within about a voxel (the coarse far field within its own).
   if (options.backend == "vdb")
     o.slack = coarse_far_field(options) ? options.vdb_far_voxel_size : options.voxel_size;

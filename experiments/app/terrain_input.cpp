@@ -21,16 +21,31 @@
 namespace motionopt {
 namespace {
 
-// The factory's messages name its own options; a user knows them by their config keys.
+// The factory's messages name its own options (SdfOptions); a user knows them by their
+// config keys.
+const std::pair<const char*, const char*> kConfigKeys[] = {
+    {"SdfOptions.vdb_far_field", "terrain.far_field"},
+    {"SdfOptions.vdb_far_voxel_size", "terrain.far_voxel_size"},
+    {"SdfOptions.vdb_far_exterior_band", "terrain.far_exterior_band"},
+    {"SdfOptions.voxel_size", "terrain.voxel_size"},
+    {"SdfOptions.exterior_band and interior_band", "terrain.exterior_band and interior_band"}};
+
 std::string config_key_of(const std::string& factory_message) {
-  static const std::pair<const char*, const char*> keys[] = {
-      {"SdfOptions.vdb_far_field", "terrain.far_field"},
-      {"SdfOptions.vdb_far_voxel_size", "terrain.far_voxel_size"},
-      {"SdfOptions.vdb_far_exterior_band", "terrain.far_exterior_band"}};
-  for (const auto& [option, key] : keys) {
-    if (factory_message.find(option) != std::string::npos) return key;
+  for (const auto& [option, key] : kConfigKeys) {
+    if (factory_message.find(option) != std::string::npos)
+      return std::string(key).substr(0, std::string(key).find(' '));
   }
   return "terrain.backend";
+}
+
+// The message with the option names of the factory replaced by their config keys.
+std::string in_config_keys(std::string message) {
+  for (const auto& [option, key] : kConfigKeys) {
+    const std::string from = option, to = key;
+    for (size_t at = message.find(from); at != std::string::npos; at = message.find(from, at))
+      message.replace(at, from.size(), to), at += to.size();
+  }
+  return message;
 }
 
 std::string lower_extension(const std::string& path) {
@@ -161,9 +176,9 @@ TerrainSdf make_terrain_sdf(const Terrain& terrain, const TerrainConfig& config)
       out.sdf = make_signed_distance(terrain, options);
     }
   } catch (const std::invalid_argument& e) {
-    if (close_sheet) throw UsageError(std::string("terrain.close_open_mesh: ") + e.what());
+    if (close_sheet) throw UsageError("terrain.close_open_mesh: " + in_config_keys(e.what()));
     const bool hint = !config.close_open_mesh && is_open_mesh();
-    throw UsageError(config_key_of(e.what()) + ": " + e.what() +
+    throw UsageError(config_key_of(e.what()) + ": " + in_config_keys(e.what()) +
                      (hint ? " (an open terrain sheet with one rim can be closed: "
                              "terrain.close_open_mesh: true, or sdf --close-open-mesh)"
                            : ""));

@@ -121,7 +121,11 @@ TEST(TerrainInputTest, TheFarFieldKeysReachTheVdbBackend) {
     ADD_FAILURE() << "expected UsageError";
   } catch (const UsageError& e) {
     EXPECT_EQ(std::string(e.what()).rfind("terrain.far_voxel_size: ", 0), 0u) << e.what();
-    EXPECT_NE(std::string(e.what()).find("vdb_far_voxel_size"), std::string::npos) << e.what();
+    // In the config's words: the key, not the factory's option, and no function of ours.
+    EXPECT_NE(std::string(e.what()).find(">= voxel_size"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).find("SdfOptions"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).find("make_signed_distance"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("box.obj"), std::string::npos) << e.what();
   }
 }
 

@@ -4,6 +4,7 @@
 
 #include <tbb/global_control.h>
 
+#include <cmath>
 #include <iostream>
 #include <memory>
 
@@ -15,6 +16,7 @@
 #include "optim/adam.h"
 #include "optim/motion_objective.h"
 #include "optim_test_support.h"
+#include "tests/common/far_floor_scene.h"
 #include "tests/common/finite_difference.h"
 
 namespace motionopt {
@@ -492,6 +494,32 @@ TEST(MotionProblem, QueryCullingChangesNothingButTheQueryCount) {
 namespace motionopt {
 namespace {
 
+// The terms and gradient with the sdf's distance bound (culling) equal those without it, bit
+// for bit, and fewer points are queried; the random motion of `seed`, perturbed.
+void expect_culling_changes_nothing(const Model& model, const SignedDistance& sdf, unsigned seed,
+                                    const std::string& what) {
+  const MotionFrames source = testing::random_motion(model, 20, seed, 0.3 + 0.1 * seed, 0.1);
+  LossWeights w;
+  MotionProblem culled(model, source, testing::make_test_body_points(model), &sdf,
+                       testing::make_test_constraints(model, 20), w);
+  MotionProblem full(model, source, testing::make_test_body_points(model), &sdf,
+                     testing::make_test_constraints(model, 20), w);
+  full.set_distance_bound(nullptr);
+  const MotionParams p = testing::perturbed(culled.source().params, 0.05, seed);
+  MotionParams g1, g2;
+  const LossValues v1 = culled.evaluate(p, &g1).losses;
+  const LossValues v2 = full.evaluate(p, &g2).losses;
+  EXPECT_TRUE(std::isfinite(v2.total())) << what;
+  for (int i = 0; i < kNumLossTypes; ++i) EXPECT_EQ(v1.values[i], v2.values[i]) << what;
+  EXPECT_TRUE(g1.root_pos == g2.root_pos && g1.root_exp_map == g2.root_exp_map &&
+              g1.joint_dof == g2.joint_dof)
+      << what;
+  EXPECT_LT(culled.last_query_count(), full.last_query_count()) << what;
+  if (seed == 0)
+    std::cout << "  " << what << ": " << culled.last_query_count() << " of "
+              << full.last_query_count() << " points queried\n";
+}
+
 // Mesh backends get the sampled bound from the factory: culling must change nothing there
 // either, over steps (the test heightfield as a closed mesh) and under an overhanging ledge.
 TEST(MotionProblem, QueryCullingOnMeshBackendsChangesNothingButTheQueryCount) {
@@ -509,31 +537,31 @@ TEST(MotionProblem, QueryCullingOnMeshBackendsChangesNothingButTheQueryCount) {
       o.backend = backend;
       const std::unique_ptr<SignedDistance> sdf = make_signed_distance(terrain, o);
       ASSERT_NE(sdf->distance_bound(), nullptr) << backend;
-      for (unsigned seed = 0; seed < 4; ++seed) {
-        const MotionFrames source =
-            testing::random_motion(model, 20, seed, 0.3 + 0.1 * seed, 0.1);
-        LossWeights w;
-        MotionProblem culled(model, source, testing::make_test_body_points(model), sdf.get(),
-                             testing::make_test_constraints(model, 20), w);
-        MotionProblem full(model, source, testing::make_test_body_points(model), sdf.get(),
-                           testing::make_test_constraints(model, 20), w);
-        full.set_distance_bound(nullptr);
-        const MotionParams p = testing::perturbed(culled.source().params, 0.05, seed);
-        MotionParams g1, g2;
-        const LossValues v1 = culled.evaluate(p, &g1).losses;
-        const LossValues v2 = full.evaluate(p, &g2).losses;
-        const std::string what = mesh_name + " " + backend + " " + std::to_string(seed);
-        for (int i = 0; i < kNumLossTypes; ++i) EXPECT_EQ(v1.values[i], v2.values[i]) << what;
-        EXPECT_TRUE(g1.root_pos == g2.root_pos && g1.root_exp_map == g2.root_exp_map &&
-                    g1.joint_dof == g2.joint_dof)
-            << what;
-        EXPECT_LT(culled.last_query_count(), full.last_query_count()) << what;
-        if (seed == 0)
-          std::cout << "  " << what << ": " << culled.last_query_count() << " of "
-                    << full.last_query_count() << " points queried\n";
-      }
+      for (unsigned seed = 0; seed < 4; ++seed)
+        expect_culling_changes_nothing(model, *sdf, seed,
+                                       mesh_name + " " + backend + " " + std::to_string(seed));
     }
   }
+}
+
+}  // namespace
+}  // namespace motionopt
+
+namespace motionopt {
+namespace {
+
+// A scene's unbounded plane is a whole half-space on the primitives backend: culling must
+// change nothing for a motion far from every other solid (the tessellated slab's box ends
+// 8 m away), where a box-only bound said "outside" and CONTACT came out inf.
+TEST(MotionProblem, QueryCullingUnderAnUnboundedScenePlaneChangesNothing) {
+  SdfOptions o;
+  o.backend = "primitives";
+  const std::unique_ptr<SignedDistance> sdf = make_signed_distance(
+      terrain_from_solids(testing::far_floor_scene(0.2, true), "plane scene"), o);
+  ASSERT_NE(sdf->distance_bound(), nullptr);
+  const Model model = testing::make_test_model();
+  for (unsigned seed = 0; seed < 3; ++seed)
+    expect_culling_changes_nothing(model, *sdf, seed, "far floor " + std::to_string(seed));
 }
 
 }  // namespace

@@ -9,6 +9,8 @@
 #include "geometry/embree/embree_signed_distance.h"
 #include "geometry/heightfield_sdf.h"
 #include "geometry/procedural_terrain.h"
+#include "geometry/terrain.h"
+#include "tests/common/far_floor_scene.h"
 #include "tests/common/finite_difference.h"
 #include "tests/geometry/backends/backend_test_meshes.h"
 
@@ -101,6 +103,45 @@ TEST(MakeSignedDistance, RejectsABackendThatCannotTakeTheTerrain) {
   EXPECT_NE(what.find("octree"), std::string::npos) << what;
   EXPECT_NE(what.find("embree"), std::string::npos) << what;  // lists the valid names
   EXPECT_NE(error_of(Terrain{}, backend("embree")), "");
+}
+
+// Refusals name the terrain and the backend in the user's words, not a function of ours.
+TEST(MakeSignedDistance, RefusalsNameTheTerrainAndTheBackend) {
+  Terrain open = box_terrain();
+  open.mesh.triangles.pop_back();
+  const std::string what = error_of(open, backend("vdb"));
+  EXPECT_EQ(what.rfind("terrain 'test box terrain', backend \"vdb\": ", 0), 0u) << what;
+  EXPECT_NE(what.find("Repair the mesh"), std::string::npos) << what;
+  EXPECT_EQ(what.find("make_signed_distance"), std::string::npos) << what;
+}
+
+// An unbounded plane is the whole half-space on the primitives backend: the bound the factory
+// attaches must hold far beyond every other solid (the floor of a long walk), and still prove
+// points above the floor outside.
+TEST(MakeSignedDistance, PrimitivesBoundsHoldUnderAnUnboundedPlaneFarFromTheOtherSolids) {
+  for (const bool block : {false, true}) {
+    const Terrain scene = terrain_from_solids(testing::far_floor_scene(0.0, block), "plane scene");
+    const auto sdf = make_signed_distance(scene, backend("primitives"));
+    ASSERT_NE(sdf->distance_bound(), nullptr);
+    std::vector<Eigen::Vector3d> points;
+    for (double x = -30; x <= 50; x += 2.5)
+      for (double z : {-0.7, -0.01, 0.01, 0.4}) points.emplace_back(x, 1.0, z);
+    std::vector<double> phi(points.size()), lower(points.size()), upper(points.size());
+    sdf->query(points.data(), points.size(), phi.data(), nullptr);
+    sdf->distance_bound()->point_bounds(points.data(), static_cast<int>(points.size()),
+                                        lower.data(), upper.data());
+    for (size_t k = 0; k < points.size(); ++k) {
+      const Eigen::Vector3d& x = points[k];
+      EXPECT_LE(lower[k], phi[k]) << x.transpose();
+      EXPECT_GE(upper[k], phi[k]) << x.transpose();
+      if (std::abs(x.x() - 10) > 1) {
+        EXPECT_NEAR(phi[k], x.z(), 1e-12) << x.transpose();
+        if (x.z() > 0.3) {
+          EXPECT_GT(lower[k], 0.3) << x.transpose();  // still proves points above it outside
+        }
+      }
+    }
+  }
 }
 
 TEST(MakeSignedDistance, AGridFileTerrainIsReadByVdbOnly) {
