@@ -19,6 +19,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "geometry/mesh_file_extension.h"
 #include "geometry/mesh_file_precheck.h"
 
 // MeshIO has to be included before the mesh kernels.
@@ -34,16 +35,6 @@ struct DoubleTraits : public OpenMesh::DefaultTraits {
   typedef OpenMesh::Vec3d Normal;
 };
 using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<DoubleTraits>;
-
-std::string lower_extension(const std::string& path) {
-  const size_t dot = path.find_last_of('.');
-  const size_t slash = path.find_last_of("/\\");
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
-  std::string ext = path.substr(dot + 1);
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
-}
 
 // While alive, OpenMesh's omerr/omlog/omout write into `captured` instead of the terminal
 // (their default targets are std::cerr and std::cout). One reader at a time: the streams
@@ -91,11 +82,7 @@ int count_lines(const std::string& text) {
 }  // namespace
 
 TriangleMesh load_mesh(const std::string& path, MeshLoadNotes* notes) {
-  const std::string ext = lower_extension(path);
-  if (ext != "obj" && ext != "ply" && ext != "stl" && ext != "off") {
-    throw std::runtime_error(path + ": unsupported mesh file extension '" + ext +
-                             "' (expected .obj, .ply, .stl or .off)");
-  }
+  const std::string ext = readable_mesh_extension(path);
   if (!std::ifstream(path).good()) throw std::runtime_error(path + ": cannot open mesh file");
   const MeshFileDeclared declared = precheck_mesh_file(path, ext);
   PolyMesh poly;
@@ -186,7 +173,7 @@ void save_binary_stl(const TriangleMesh& mesh, const std::string& path) {
 }
 
 void save_mesh(const TriangleMesh& mesh, const std::string& path) {
-  const std::string ext = lower_extension(path);
+  const std::string ext = mesh_file_extension(path);
   if (ext != "obj" && ext != "ply" && ext != "stl") {
     throw std::runtime_error(path + ": cannot write mesh extension '" + ext +
                              "' (expected .obj, .ply or .stl)");

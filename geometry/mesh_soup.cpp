@@ -15,20 +15,11 @@
 #include <stdexcept>
 #include <vector>
 
+#include "geometry/mesh_file_extension.h"
 #include "geometry/mesh_file_precheck.h"
 
 namespace motionopt {
 namespace {
-
-std::string lower_extension(const std::string& path) {
-  const size_t dot = path.find_last_of('.');
-  const size_t slash = path.find_last_of("/\\");
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
-  std::string ext = path.substr(dot + 1);
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
-}
 
 std::string read_whole_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -478,13 +469,11 @@ MeshSoup read_off(const std::string& path) {
 }  // namespace
 
 MeshSoup read_mesh_soup(const std::string& path) {
-  const std::string ext = lower_extension(path);
+  const std::string ext = readable_mesh_extension(path);
   if (ext == "stl") return read_stl(path);
   if (ext == "obj") return read_obj(path);
   if (ext == "ply") return read_ply(path);
-  if (ext == "off") return read_off(path);
-  throw std::runtime_error(path + ": unsupported mesh file extension '" + ext +
-                           "' (expected .obj, .ply, .stl or .off)");
+  return read_off(path);
 }
 
 std::string describe_soup_problems(const MeshSoupStats& s) {
