@@ -5,6 +5,7 @@
 #include "experiments/app/example_assets.h"
 #include "experiments/app/example_scene.h"
 #include "experiments/app/example_scene_terrain.h"
+#include "experiments/app/example_terrain_config.h"
 #include "geometry/mesh_io.h"
 #include "io/atomic_file.h"
 #include "io/motion_file.h"
@@ -57,25 +58,6 @@ exp_name: example
 seed: 1
 )";
 
-const char* kOverhangConfig = R"(# motionopt example: the same walk on the mesh terrain, whose roof
-# slab over the platform makes the character duck (a heightfield cannot hold it).
-# motionopt optimize --config example_overhang.yaml --motion walk_stairs.pkl --out walk_overhang_opt.pkl
-char_model: humanoid_example.xml
-num_iters: 200
-step_size: 0.002
-auto_compute_body_constraints: true
-char_point_samples:
-  mesh_num_points: 48
-terrain:
-  file: overhang_terrain.obj
-  backend: vdb
-  voxel_size: 0.03
-  exterior_band: 0.5
-  interior_band: 0.3
-exp_name: example_overhang
-seed: 1
-)";
-
 }  // namespace
 
 ExampleOutputs generate_example(const std::string& folder, std::uint64_t seed) {
@@ -113,7 +95,12 @@ ExampleOutputs generate_example(const std::string& folder, std::uint64_t seed) {
   out.config = path("example.yaml");
   write_file_atomically(out.config, kExampleConfig);
   out.overhang_config = path("example_overhang.yaml");
-  write_file_atomically(out.overhang_config, kOverhangConfig);
+  write_file_atomically(out.overhang_config,
+                        example_terrain_config("overhang",
+                                               "the same walk on the mesh terrain, whose roof\n"
+                                               "# slab over the platform makes the character duck "
+                                               "(a heightfield cannot hold it).",
+                                               "overhang_terrain.obj", "vdb"));
 
   out.scene_terrain = path("scene_terrain.xml");
   write_file_atomically(out.scene_terrain, example_scene_terrain_xml());

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "experiments/app/example_scene.h"
+#include "experiments/app/example_terrain_config.h"
 
 namespace motionopt {
 namespace {
@@ -55,24 +56,11 @@ std::string example_scene_terrain_xml() {
 }
 
 std::string example_scene_config() {
-  return R"(# motionopt example: the same walk on an MJCF scene terrain (stairs of overlapping
-# boxes, a rubble patch, a ramp), signed exactly by the primitives backend.
-# motionopt optimize --config example_scene.yaml --motion walk_stairs.pkl --out walk_scene_opt.pkl
-char_model: humanoid_example.xml
-num_iters: 200
-step_size: 0.002
-auto_compute_body_constraints: true
-char_point_samples:
-  mesh_num_points: 48
-terrain:
-  file: scene_terrain.xml
-  backend: primitives
-  voxel_size: 0.03
-  exterior_band: 0.5
-  interior_band: 0.3
-exp_name: example_scene
-seed: 1
-)";
+  return example_terrain_config("scene",
+                                "the same walk on an MJCF scene terrain (stairs of overlapping\n"
+                                "# boxes, a rubble patch, a ramp), signed exactly by the "
+                                "primitives backend.",
+                                "scene_terrain.xml", "primitives");
 }
 
 }  // namespace motionopt
