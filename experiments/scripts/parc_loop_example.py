@@ -7,8 +7,9 @@ below; everything else is PARC's code and PARC's objects.
   PYTHONPATH=build/python /usr/bin/python3 experiments/scripts/parc_loop_example.py \
       --out-dir /tmp/parc_loop ../shared/parc/cases/*/input.pkl
 
-PARC's modules come from --parc-src (default ../shared/parc/python: PARC's own Python, with
-its two stubs), the character from --char (default PARC's humanoid beside it).
+PARC's modules come from --parc-src (default $MOTIONOPT_SHARED_DIR/parc/python, else
+../shared/parc/python beside the checkout: PARC's own Python, with its two stubs), the
+character from --char (default PARC's humanoid beside it).
 """
 import argparse
 import os
@@ -16,7 +17,7 @@ import sys
 import time
 
 here = os.path.dirname(os.path.abspath(__file__))
-shared = os.path.join(here, "..", "..", "..", "shared")
+shared = os.environ.get("MOTIONOPT_SHARED_DIR") or os.path.join(here, "..", "..", "..", "shared")
 ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
 ap.add_argument("clips", nargs="+", help="PARC ms .pkl files (motion + terrain_data)")
 ap.add_argument("--out-dir", required=True)
