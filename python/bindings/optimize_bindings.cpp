@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <optional>
 
 #include "experiments/app/character_input.h"
@@ -131,32 +132,17 @@ struct OptimizeResult {
   BodyConstraints constraints;
 };
 
-const char* termination_name(AdamTermination t) {
-  switch (t) {
-    case AdamTermination::kMaxIterations:
-      return "max_iterations";
-    case AdamTermination::kNumericalFailure:
-      return "numerical_failure";
-    case AdamTermination::kUserStop:
-      return "stopped";
+// Why the optimizer that ran stopped (OptimizeResult.termination), in enum order.
+const char* termination_name(const OptimizationReport& report, Optimizer optimizer) {
+  static const char* const kAdam[] = {"max_iterations", "numerical_failure", "stopped"};
+  static const char* const kLbfgs[] = {"converged", "max_iterations", "numerical_failure",
+                                       "line_search_failure", "stopped"};
+  if (optimizer == Optimizer::kLbfgs) {
+    const auto i = static_cast<std::size_t>(report.lbfgs.termination);
+    return i < std::size(kLbfgs) ? kLbfgs[i] : "?";
   }
-  return "?";
-}
-
-const char* termination_name(LbfgsTermination t) {
-  switch (t) {
-    case LbfgsTermination::kConverged:
-      return "converged";
-    case LbfgsTermination::kMaxIterations:
-      return "max_iterations";
-    case LbfgsTermination::kNumericalFailure:
-      return "numerical_failure";
-    case LbfgsTermination::kLineSearchFailure:
-      return "line_search_failure";
-    case LbfgsTermination::kUserStop:
-      return "stopped";
-  }
-  return "?";
+  const auto i = static_cast<std::size_t>(report.adam.termination);
+  return i < std::size(kAdam) ? kAdam[i] : "?";
 }
 
 OptimizeResult run_optimize_clip(const Model& model, Clip& clip, bool simplified, bool progress,
@@ -206,9 +192,7 @@ OptimizeResult run_optimize_clip(const Model& model, Clip& clip, bool simplified
   result.after = report.final_losses;
   result.iterations = report.iterations;
   result.evaluations = report.evaluations;
-  result.termination = options.optimizer == Optimizer::kLbfgs
-                           ? termination_name(report.lbfgs.termination)
-                           : termination_name(report.adam.termination);
+  result.termination = termination_name(report, options.optimizer);
   result.error = report.error;
   result.backend = clip.terrain ? clip.terrain->backend : "none";
   result.constraints = clip.constraints;
