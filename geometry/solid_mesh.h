@@ -18,7 +18,8 @@
 //   are distances to the union's boundary. A face crossed by other faces is first cut
 //   exactly along the other's plane (or, where they are coplanar, along its edges; a piece
 //   crossed by more than three is halved first, up to 8 times, so that cuts stay local), then each
-//   piece is judged by w a hair (1e-6 of the mesh size) in front of and behind its centroid. Pieces
+//   piece is judged by w a hair (1e-6 of the mesh size) in front of and behind its centroid
+//   (where every component is closed, by the other components' w only: see make_solid_mesh). Pieces
 //   are at most 16384 per face (beyond, the rest is kept uncut, unjudged, and counted). A mesh of one
 //   closed, edge-manifold component that no face crosses is not judged: all its faces are
 //   surface.

@@ -119,7 +119,9 @@ def test_terrain(tmp_path):
     raises(TypeError, "faces: expected an \\(M, 3\\) integer array", motionopt.Terrain.mesh, v, v)
     raises(TypeError, "faces", motionopt.Terrain.mesh, v)
     raises(ValueError, "vertices: non-finite", motionopt.Terrain.mesh, with_nan(v, (1, 1)), np.array([[0, 1, 2]]))
-    raises(ValueError, "open|closed|boundary", motionopt.Terrain.mesh, v, np.array([[0, 1, 2]]), backend="embree")
+    # An open mesh: vdb's flood-filled grid needs it closed; embree signs it by winding number.
+    raises(ValueError, "closed", motionopt.Terrain.mesh, v, np.array([[0, 1, 2]]), backend="vdb")
+    motionopt.Terrain.mesh(v, np.array([[0, 1, 2]]), backend="embree")
     bad = tmp_path / "bad.obj"
     bad.write_text("v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n")
     raises((ValueError, RuntimeError), "bad.obj", motionopt.Terrain.mesh, str(bad))
