@@ -3,7 +3,6 @@
 #include <tbb/global_control.h>
 
 #include <chrono>
-#include <cmath>
 #include <filesystem>
 #include <memory>
 
@@ -11,6 +10,7 @@
 #include "experiments/app/clip_input.h"
 #include "experiments/app/contact_options.h"
 #include "experiments/app/optimization_options.h"
+#include "experiments/app/optimized_motion_file.h"
 #include "experiments/app/terrain_input.h"
 #include "experiments/app/usage_error.h"
 #include "io/atomic_file.h"
@@ -187,14 +187,8 @@ OptimizeReport run_optimize(const OptimizeRequest& request) {
     report.metrics_after = contact_metrics(model, optimized, body_points, *sdf.sdf);
   }
 
-  MotionFile output = input;
-  output.motion = optimized;
-  output.motion.fps = config.frame_stride > 1
-                          ? std::floor(input.motion.fps / config.frame_stride)  // PARC: fps // s
-                          : input.motion.fps;
-  output.body_constraints = constraints;
-  output.has_body_constraints = !constraints.empty();
-  output.exact_frames.reset();
+  const MotionFile output =
+      optimized_motion_file(input, optimized, constraints, config.frame_stride);
   WriteOptions write_options;
   write_options.inputs = {report.motion_path, report.char_path};
   if (!terrain_path.empty()) write_options.inputs.push_back(terrain_path);

@@ -7,7 +7,6 @@
 #include <tbb/global_control.h>
 
 #include <chrono>
-#include <cmath>
 #include <iterator>
 #include <optional>
 
@@ -16,6 +15,7 @@
 #include "experiments/app/contact_options.h"
 #include "experiments/app/optimization_options.h"
 #include "experiments/app/optimize_job.h"
+#include "experiments/app/optimized_motion_file.h"
 #include "experiments/app/terrain_input.h"
 #include "optim/motion_optimization.h"
 #include "python/bindings/bound_types.h"
@@ -197,15 +197,9 @@ OptimizeResult run_optimize_clip(const Model& model, Clip& clip, bool simplified
   result.backend = clip.terrain ? clip.terrain->backend : "none";
   result.constraints = clip.constraints;
   result.constraints_source = clip.constraints_source;
-  // The file the command line writes: the input with the optimized frames (fps // stride).
-  result.output = clip.input;
-  result.output.motion = optimized;
-  result.output.motion.fps = config.frame_stride > 1
-                                 ? std::floor(clip.input.motion.fps / config.frame_stride)
-                                 : clip.input.motion.fps;
-  result.output.body_constraints = clip.constraints;
-  result.output.has_body_constraints = !clip.constraints.empty();
-  result.output.exact_frames.reset();
+  // The file the command line writes.
+  result.output =
+      optimized_motion_file(clip.input, optimized, clip.constraints, config.frame_stride);
   return result;
 }
 
