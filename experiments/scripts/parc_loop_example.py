@@ -12,6 +12,8 @@ PARC's modules come from --parc-src (default $MOTIONOPT_SHARED_DIR/parc/python, 
 character from --char (default PARC's humanoid beside it).
 """
 import argparse
+import contextlib
+import io
 import os
 import sys
 import time
@@ -54,7 +56,8 @@ def total_loss(frames, src, terrain, body_constraints):
 
 
 char_model = kin_char_model.KinCharModel("cpu")
-char_model.load_char_file(args.char)
+with contextlib.redirect_stdout(io.StringIO()):  # PARC's loader prints "No assets found..."
+    char_model.load_char_file(args.char)
 body_points = geom_util.get_char_point_samples(
     char_model, sphere_num_subdivisions=0, box_num_slices=2, box_dim_x=3, box_dim_y=6,
     capsule_num_circle_points=4, capsule_num_sphere_subdivisons=0, capsule_num_cylinder_slices=4)

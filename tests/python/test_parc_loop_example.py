@@ -25,6 +25,7 @@ def test_parc_loop_example_runs_on_the_shared_cases(humanoid, tmp_path):
     assert run.returncode == 0, run.stdout + run.stderr
     reports = [line for line in run.stdout.splitlines() if line.startswith("[")]
     assert len(reports) == len(CASES), run.stdout
+    assert all(line.startswith("[") for line in run.stdout.splitlines()), run.stdout  # no chatter
     for name, clip, report in zip(CASES, clips, reports):
         match = re.search(r"TOTAL (\S+) -> (\S+) in .* \(3 iterations\) -> (\S+)$", report)
         assert match, report
