@@ -40,7 +40,7 @@ set(TERRAIN_HEADERS geometry/procedural_terrain.h io/motion_file.h)
 
 motionopt_experiment(compare_sdf_backends
   SOURCES compare_sdf_backends.cpp ${TERRAIN_SOURCES}
-  LIBS motionopt_sdf motionopt_geometry motionopt_io
+  LIBS motionopt_sdf motionopt_geometry motionopt_geometry_scene motionopt_io
   HEADERS ${TERRAIN_HEADERS})
 
 # The mesh backends on a level of overlapping solids against the exact union (issue 11).

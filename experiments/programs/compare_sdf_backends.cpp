@@ -16,11 +16,14 @@
 #include <numeric>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <Eigen/Geometry>
@@ -30,7 +33,10 @@
 #include "experiments/programs/experiment_output.h"
 #include "experiments/programs/experiment_terrains.h"
 #include "experiments/programs/sample_points.h"
+#include "geometry/scene/generated_level.h"
+#include "geometry/scene/mjcf_scene.h"
 #include "geometry/sdf_factory.h"
+#include "geometry/terrain.h"
 #include "tests/common/overlapping_solids.h"
 
 namespace motionopt::experiments {
@@ -181,6 +187,22 @@ std::vector<NamedTerrain> terrains_for(const Options& o) {
   if (!o.quick)
     add({"overlap-scene", "mesh",
          mesh_terrain(testing::overlapping_solids_scene().mesh, "overlapping solids scene")});
+  // Our generated MJCF level (geometry/scene/generated_level.h), analytic solids only so that
+  // the primitives backend is the exact reference: 110 overlapping rotated boxes, cylinders,
+  // capsules and spheres, a ramp, touching stairs, a plane.
+  const bool level_asked = std::find(o.only_terrains.begin(), o.only_terrains.end(),
+                                     "generated-level") != o.only_terrains.end();
+  if (o.only_terrains.empty() ? !o.quick : level_asked) {
+    const std::string dir = (std::filesystem::temp_directory_path() /
+                             ("motionopt_compare_level_" + std::to_string(::getpid())))
+                                .string();
+    LevelOptions level_options;
+    level_options.hfield_and_mesh = false;
+    const GeneratedLevel level = write_generated_level(dir, level_options);
+    Scene scene = read_mjcf_scene(level.xml_path);
+    add({"generated-level", "scene", terrain_from_solids(std::move(scene.solids), "generated level")});
+    std::filesystem::remove_all(dir);
+  }
   return all;
 }
 
@@ -231,7 +253,9 @@ int run(const Options& o) {
   for (const auto& named : terrains_for(o)) {
     const Terrain& terrain = named.terrain;
     const bool is_hf = terrain.heightfield.has_value();
-    const std::string reference_backend = is_hf ? "heightfield" : "mesh-exact";
+    const bool is_scene = named.kind == "scene";
+    const std::string reference_backend =
+        is_hf ? "heightfield" : (is_scene ? "primitives" : "mesh-exact");
     std::cerr << "[compare_sdf_backends] " << named.name << ": "
               << terrain.mesh.triangles.size() << " triangles\n";
     config["terrains"].push_back(named.name);
@@ -248,6 +272,7 @@ int run(const Options& o) {
 
     std::vector<BackendRun> runs;
     if (is_hf) runs.push_back({"heightfield", 0.0});
+    if (is_scene) runs.push_back({"primitives", 0.0});
     // Active voxels ~ surface area x band thickness / voxel^3: skip grids too big to build here.
     const double area = surface_area(terrain.mesh);
     auto add_vdb = [&](const std::string& backend, double v) {
