@@ -488,6 +488,9 @@ class SceneReader {
       rot = z_to(b - a);
       const bool round = solid.type == SolidType::kCapsule || solid.type == SolidType::kCylinder;
       size[round ? 1 : 2] = 0.5 * (b - a).norm();
+      // A box or ellipsoid along fromto has the first size across in both x and y, as in
+      // MuJoCo (a second size is ignored there too).
+      if (!round) size[1] = size[0];
     } else {
       if (const std::optional<std::string> p = attr(node, "pos", cls))
         pos = mjcf_vec3(*p, file_of(node) + ": " + element, "pos");

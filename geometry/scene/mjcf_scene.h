@@ -6,7 +6,8 @@
 // cycles), <default> classes (nested, class= and childclass=), <compiler angle eulerseq
 // meshdir assetdir> (meshdir over assetdir; hfield PNGs resolve like meshes),
 // pos / quat / axisangle / euler / xyaxes / zaxis, fromto (capsule, cylinder, box,
-// ellipsoid), <frame> (pos and orientation, childclass).
+// ellipsoid; a box's or ellipsoid's x and y half sizes are then both the first size, as
+// MuJoCo's), <frame> (pos and orientation, childclass).
 // Geoms: plane, box, sphere, capsule, cylinder, ellipsoid (sizes as geometry/solid.h),
 // mesh (<asset><mesh file scale>: STL, OBJ, PLY, OFF) and hfield (<asset><hfield> from a
 // PNG file or nrow/ncol/elevation, size rx ry top base, elevation normalised to [0, 1] as

@@ -65,6 +65,18 @@ TEST(MjcfScene, GeneratedLevelReadsAsItsSolids) {
   std::filesystem::remove_all(dir);
 }
 
+// A box or ellipsoid along fromto is the first size across in x and y, as MuJoCo reads it
+// (2.2.2 measured in mujoco_scene_reference_test): the second size is not used.
+TEST(MjcfScene, FromtoBoxAndEllipsoidAreSquareAcross) {
+  const Scene scene = parse_mjcf_scene(
+      "<mujoco><worldbody><geom name='b' type='box' size='0.1 0.2' fromto='0 0 0 0 0 1'/>"
+      "<geom name='e' type='ellipsoid' size='0.3' fromto='0 0 0 2 0 0'/></worldbody></mujoco>",
+      "fromto.xml", ".");
+  ASSERT_EQ(scene.solids.size(), 2u);
+  EXPECT_EQ(scene.solids[0].size, Eigen::Vector4d(0.1, 0.1, 0.5, 0.0));
+  EXPECT_EQ(scene.solids[1].size, Eigen::Vector4d(0.3, 0.3, 1.0, 0.0));
+}
+
 TEST(MjcfScene, VisualGeomsOnRequest) {
   const std::string dir = temp_dir("visual");
   LevelOptions o;
