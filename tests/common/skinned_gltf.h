@@ -50,8 +50,10 @@ inline std::string base64(const std::string& bytes) {
 
 // A skinned glTF (y-up, as glTF is), written by our own code: one mesh of the boxes, each
 // vertex weighted 1 to its box's joint.
+// `binary`: a .glb container (JSON chunk, then the buffer as the BIN chunk) instead of a
+// .gltf with the buffer inline as base64.
 inline void write_skin(const std::string& path, const std::vector<Box>& boxes,
-                       const std::vector<std::string>& joint_names) {
+                       const std::vector<std::string>& joint_names, bool binary = false) {
   std::vector<Eigen::Vector3d> v;
   std::vector<Eigen::Vector3i> t;
   std::vector<int> vertex_joint;
@@ -84,8 +86,8 @@ inline void write_skin(const std::string& path, const std::vector<Box>& boxes,
   const size_t n = v.size();
   nlohmann::json g;
   g["asset"] = {{"version", "2.0"}};
-  g["buffers"] = {{{"byteLength", buffer.size()},
-                   {"uri", "data:application/octet-stream;base64," + base64(buffer)}}};
+  g["buffers"] = {{{"byteLength", buffer.size()}}};
+  if (!binary) g["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64(buffer);
   g["bufferViews"] = {
       {{"buffer", 0}, {"byteOffset", 0}, {"byteLength", joints_at}},
       {{"buffer", 0}, {"byteOffset", joints_at}, {"byteLength", weights_at - joints_at}},
@@ -109,7 +111,27 @@ inline void write_skin(const std::string& path, const std::vector<Box>& boxes,
   nodes.push_back({{"name", "skin_mesh"}, {"mesh", 0}, {"skin", 0}});
   g["nodes"] = nodes;
   g["skins"] = {{{"joints", joints}}};
-  std::ofstream(path) << g.dump();
+  if (!binary) {
+    std::ofstream(path) << g.dump();
+    return;
+  }
+  // GLB: a 12-byte header, then chunks of (length, type, data), each padded to 4 bytes.
+  std::string json = g.dump();
+  json.resize((json.size() + 3) / 4 * 4, ' ');
+  std::string bin = buffer;
+  bin.resize((bin.size() + 3) / 4 * 4, '\0');
+  std::string glb;
+  auto word = [&](uint32_t x) { glb.append(reinterpret_cast<const char*>(&x), 4); };
+  word(0x46546C67u);  // "glTF"
+  word(2);
+  word(static_cast<uint32_t>(12 + 8 + json.size() + 8 + bin.size()));
+  word(static_cast<uint32_t>(json.size()));
+  word(0x4E4F534Au);  // "JSON"
+  glb += json;
+  word(static_cast<uint32_t>(bin.size()));
+  word(0x004E4942u);  // "BIN"
+  glb += bin;
+  std::ofstream(path, std::ios::binary) << glb;
 }
 
 }  // namespace motionopt::testing

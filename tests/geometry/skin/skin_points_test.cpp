@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <string>
@@ -122,6 +123,37 @@ TEST(SkinPoints, PosedPointsLieOnThePosedSkinAndBelongToTheirLimb) {
   EXPECT_LT(worst, 1e-3);
   // Same options, same points.
   EXPECT_EQ(sample_skin_points(model, o), points);
+}
+
+// The same skin as a binary .glb gives the same points, bit for bit.
+TEST(SkinPoints, BinaryGlbReadsAsTheTextGltf) {
+  const Model model = figure();
+  const std::vector<Box> boxes = figure_boxes(model);
+  const std::string dir = std::string(MOTIONOPT_BINARY_DIR) + "/skin_points_test_figure";
+  write_skin(dir + ".gltf", boxes, kJoints);
+  write_skin(dir + ".glb", boxes, kJoints, true);
+  SkinSamplingOptions o;
+  o.joint_to_body = {{"LeftLeg", "left_leg"}};
+  o.num_points = 300;
+  o.file = dir + ".gltf";
+  const auto text = sample_skin_points(model, o);
+  o.file = dir + ".glb";
+  const auto binary = sample_skin_points(model, o);
+  ASSERT_EQ(binary.size(), 4u);
+  EXPECT_EQ(binary, text);
+  // A truncated .glb is a clear error naming the file.
+  {
+    std::ifstream in(dir + ".glb", std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(dir + "_cut.glb", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  }
+  o.file = dir + "_cut.glb";
+  try {
+    sample_skin_points(model, o);
+    ADD_FAILURE() << "a truncated .glb was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("_cut.glb"), std::string::npos) << e.what();
+  }
 }
 
 TEST(SkinPoints, AWeightedJointWithoutABodyIsAClearError) {
