@@ -195,6 +195,43 @@ void write_body_points_json(const std::string& path, const BodyPoints& points, c
   write_file_atomically(path, dump(j, options.json_indent));
 }
 
+namespace {
+
+// Ours, optional: a sole (kinematics/body_constraint.h) as "sole_points" (indices into the
+// body's sample points), "sole_targets" (one [x, y, z] each) and "sole_radius" (metres).
+void read_sole(const Json& e, const std::string& entry, BodyConstraint& c) {
+  const bool any = e.contains("sole_points") || e.contains("sole_targets") || e.contains("sole_radius");
+  if (!any) return;
+  for (const char* key : {"sole_points", "sole_targets", "sole_radius"})
+    if (!e.contains(key))
+      throw std::invalid_argument(entry + ": " + key +
+                                  ": missing (a sole needs sole_points, sole_targets and sole_radius)");
+  const Json& points = require_list(e.at("sole_points"), entry + ": sole_points",
+                                    "a list of sample point indices");
+  const Json& targets = require_list(e.at("sole_targets"), entry + ": sole_targets",
+                                     "a list of [x, y, z] targets");
+  if (points.size() != targets.size() || points.empty())
+    throw std::invalid_argument(entry + ": expected as many sole_targets as sole_points (at least "
+                                "one), got " + std::to_string(targets.size()) + " and " +
+                                std::to_string(points.size()));
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (!points[i].is_number_integer() || points[i].get<int64_t>() < 0 ||
+        points[i].get<int64_t>() > std::numeric_limits<int>::max())
+      throw std::invalid_argument(entry + ": sole_points[" + std::to_string(i) +
+                                  "]: expected a point index >= 0, got " + points[i].dump());
+    c.sole_points.push_back(static_cast<int>(points[i].get<int64_t>()));
+    c.sole_targets.push_back(
+        vec3_from_json(targets[i], entry + ": sole_targets[" + std::to_string(i) + "]"));
+  }
+  const Json& radius = e.at("sole_radius");
+  if (!radius.is_number() || !std::isfinite(radius.get<double>()) || radius.get<double>() < 0.0)
+    throw std::invalid_argument(entry + ": sole_radius: expected a finite radius >= 0, got " +
+                                radius.dump());
+  c.sole_radius = radius.get<double>();
+}
+
+}  // namespace
+
 BodyConstraints read_body_constraints_json(const std::string& path, const Model& model, int num_frames) {
   const Json j = parse_json(read_file_bytes(path), path);
   require_list(j, path, "a list per body of {start_frame, end_frame, point}");
@@ -231,6 +268,7 @@ BodyConstraints read_body_constraints_json(const std::string& path, const Model&
       c.start_frame = frame(start, "start_frame");
       c.end_frame = frame(end, "end_frame");
       c.point = vec3_from_json(get("point", "constraint_point"), entry + ": point");
+      read_sole(e, entry, c);
       out[b].push_back(c);
     }
   }
@@ -249,6 +287,13 @@ void write_body_constraints_json(const std::string& path, const BodyConstraints&
       e["start_frame"] = c.start_frame;
       e["end_frame"] = c.end_frame;
       e["point"] = json_from_vec3(c.point);
+      if (!c.sole_points.empty()) {
+        e["sole_points"] = c.sole_points;
+        Json targets = Json::array();
+        for (const Vec3& t : c.sole_targets) targets.push_back(json_from_vec3(t));
+        e["sole_targets"] = std::move(targets);
+        e["sole_radius"] = c.sole_radius;
+      }
       list.push_back(std::move(e));
     }
     j.push_back(std::move(list));

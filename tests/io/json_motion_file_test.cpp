@@ -3,6 +3,8 @@
 #include <stdexcept>
 
 #include <gtest/gtest.h>
+
+#include <functional>
 #include <nlohmann/json.hpp>
 
 #include "io/parc_motion_file.h"
@@ -155,6 +157,53 @@ TEST(JsonMotionFile, ConstraintsJsonEqualsTheMsConstraints) {
       for (size_t k = 0; k < c[b].size(); ++k) EXPECT_EQ(back[b][k].point, c[b][k].point);
     }
   }
+}
+
+// Our sole constraints (mesh feet) survive a constraints file; PARC's entries stay as they were.
+TEST(JsonMotionFile, SoleConstraintsRoundTrip) {
+  BodyConstraints c(test::humanoid().num_bodies());
+  BodyConstraint plain;
+  plain.start_frame = 0;
+  plain.end_frame = 3;
+  plain.point = Vec3(0.1, 0.2, 0.3);
+  BodyConstraint sole = plain;
+  sole.sole_points = {0, 4, 7};
+  sole.sole_targets = {Vec3(1, 2, 3), Vec3(0.5, -0.25, 1e-3), Vec3(-1, 0, 0.125)};
+  sole.sole_radius = 0.02;
+  c[1] = {plain};
+  c[2] = {sole};
+  test::ScratchDir dir;
+  write_body_constraints_json(dir.file("c.json"), c);
+  const BodyConstraints back = read_body_constraints_json(dir.file("c.json"), test::humanoid());
+  ASSERT_EQ(back[1].size(), 1u);
+  EXPECT_TRUE(back[1][0].sole_points.empty());
+  ASSERT_EQ(back[2].size(), 1u);
+  EXPECT_EQ(back[2][0].sole_points, sole.sole_points);
+  EXPECT_EQ(back[2][0].sole_targets, sole.sole_targets);
+  EXPECT_EQ(back[2][0].sole_radius, sole.sole_radius);
+  EXPECT_EQ(back[2][0].point, sole.point);
+
+  auto error_with = [&](const std::function<void(nlohmann::json&)>& edit) {
+    nlohmann::json lists = nlohmann::json::parse(test::read_text(dir.file("c.json")));
+    edit(lists[2][0]);
+    test::write_text(dir.file("bad.json"), lists.dump());
+    try {
+      read_body_constraints_json(dir.file("bad.json"), test::humanoid());
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error_with([](nlohmann::json& e) { e.erase("sole_radius"); }).find("sole_radius: missing"),
+            std::string::npos);
+  EXPECT_NE(error_with([](nlohmann::json& e) { e["sole_targets"].erase(0); }).find("as many sole_targets"),
+            std::string::npos);
+  EXPECT_NE(error_with([](nlohmann::json& e) { e["sole_points"][1] = -2; }).find("sole_points[1]"),
+            std::string::npos);
+  EXPECT_NE(error_with([](nlohmann::json& e) { e["sole_radius"] = -1.0; }).find("sole_radius"),
+            std::string::npos);
+  EXPECT_NE(error_with([](nlohmann::json& e) { e["sole_targets"][2] = {1, 2}; }).find("sole_targets[2]"),
+            std::string::npos);
 }
 
 std::string error_of(const std::string& text) {
