@@ -9,7 +9,6 @@ base_z = -10) and just above the terrain. Prints, asserts nothing.
 """
 import argparse
 import contextlib
-import copy
 import io
 import os
 import sys
@@ -38,18 +37,8 @@ def main():
 
     import motionopt
     import motionopt.parc as ours
-
-    def doubled(obj):
-        """A deep copy with every floating-point tensor attribute in float64."""
-        out = copy.deepcopy(obj)
-        for k, v in vars(out).items():
-            if isinstance(v, torch.Tensor) and v.is_floating_point():
-                setattr(out, k, v.double())
-        return out
-
-    def frames64(m):
-        return motion_util.MotionFrames(root_pos=m.root_pos.double(), root_rot=m.root_rot.double(),
-                                        joint_rot=m.joint_rot.double(), contacts=m.contacts.double())
+    sys.path.insert(0, os.path.join(here, "..", "..", "tests", "python"))
+    from parc_float64 import char_model_in_float64, doubled, frames_in_float64
 
     def load(name, dtype):
         case = os.path.join(a.shared, "parc", "cases", name)
@@ -79,15 +68,10 @@ def main():
             w.pop(k)
         c["weights"] = w
         if dtype == torch.float64:
-            cm = doubled(cm)
-            for b in range(cm.get_num_bodies()):
-                for g in cm.get_geoms(b):
-                    for k, v in vars(g).items():
-                        if isinstance(v, torch.Tensor) and v.is_floating_point():
-                            setattr(g, k, v.double())
+            cm = char_model_in_float64(cm)
             c["terrain"] = doubled(c["terrain"])
             c["points"] = [p.double() for p in c["points"]]
-            c["src"], c["opt"] = frames64(c["src"]), frames64(c["opt"])
+            c["src"], c["opt"] = frames_in_float64(motion_util, c["src"]), frames_in_float64(motion_util, c["opt"])
         c["cm"] = cm
         return c
 

@@ -1,9 +1,9 @@
 """motionopt.parc against PARC's own Python (imported from the shared folder, never copied),
 on PARC's objects built by PARC's own loaders, for both shared cases:
-- the loss equals PARC's per term within 1e-4 relative or 1e-6 absolute, except where PARC
-  itself is no more exact than that: a term may then lie within twice PARC's own float32
-  noise of it, measured live (PENETRATION at teaser's optimum, 0.00217 +- 3e-6); its gradient
-  reaches the tensors through autograd;
+- the loss equals PARC's per term within 1e-4 relative or 1e-6 absolute, or, where PARC's
+  float32 itself is no more exact than that, equally close to PARC's own code run on float64
+  copies of the same inputs (PENETRATION at teaser's optimum: PARC float32 0.00216818,
+  float64 0.00217118, ours 0.00217117); its gradient reaches the tensors through autograd;
 - motion_contact_optimization returns PARC's MotionFrames, which PARC's own loss scores at
   most 1.01 times PARC's own result after the same iterations (live for a few iterations,
   and against the case's reference result after its num_iters);
@@ -17,6 +17,7 @@ import pytest
 
 import motionopt
 import motionopt.parc as mparc
+import parc_float64
 from conftest import CASES, HUMANOID, case_dir, import_parc, load_weights
 
 SAMPLES = dict(sphere_num_subdivisions=0, box_num_slices=2, box_dim_x=3, box_dim_y=6,
@@ -90,38 +91,42 @@ def parc_total(P, c, frames):
     return float(loss)
 
 
-def parc_float32_noise(P, c, tgt):
-    """How far each of PARC's terms moves when its float32 inputs move by their rounding
-    (~2e-6 m at PARC's ~25 m coordinates): the largest change over a few jitters."""
-    import torch
-    base = P["moopt"].motion_terrain_contact_loss_localized(**loss_args(P, c, tgt))[1]
-    noise = {k.name: 0.0 for k in base}
-    for seed in range(3):
-        g = torch.Generator().manual_seed(seed)
-        args = loss_args(P, c, tgt)
-        args["tgt_root_pos"] = args["tgt_root_pos"] + (torch.rand(args["tgt_root_pos"].shape, generator=g) - 0.5) * 4e-6
-        args["tgt_joint_dof"] = args["tgt_joint_dof"] + (torch.rand(args["tgt_joint_dof"].shape, generator=g) - 0.5) * 1.2e-7
-        with torch.no_grad():
-            jittered = P["moopt"].motion_terrain_contact_loss_localized(**args)[1]
-        for k, v in jittered.items():
-            noise[k.name] = max(noise[k.name], abs(v - base[k]))
-    return noise
+def case_in_float64(P, c):
+    """c's PARC objects as float64 copies (the float32 originals untouched), for loss_args."""
+    if not hasattr(c, "float64"):
+        d = Case()
+        d.cm = parc_float64.char_model_in_float64(c.cm)
+        d.src = parc_float64.frames_in_float64(P["motion_util"], c.src)
+        d.terrain = parc_float64.doubled(c.terrain)
+        d.body_points = [p.double() for p in c.body_points]
+        d.bc = parc_float64.constraints_in_float64(c.bc)
+        d.weights = c.weights
+        c.float64 = d
+    return c.float64
 
 
-def expect_terms_equal(ours, theirs, what, noise=None):
-    """1e-4 relative (or 1e-6 absolute); where given, a term may instead lie within twice
-    PARC's own float32 noise of it (reported)."""
+def expect_terms_equal(ours, theirs, what, theirs64=None):
+    """Each term within 1e-4 relative (or 1e-6 absolute) of PARC's; where given, a term beyond
+    that may instead be as close to PARC's own code run on float64 copies of the inputs
+    (theirs64), which tells PARC's float32 rounding from our error. A wrong term still fails:
+    it would be beyond 1e-4 relative and 1e-6 absolute of both of PARC's evaluations of the
+    same function (teaser's PENETRATION times 1.0014 fails; 1e-6 absolute is 4.6e-4 of it)."""
     assert {k.name for k in ours} == {k.name for k in theirs}, what
     by_name = {k.name: v for k, v in theirs.items()}
+    by_name64 = {k.name: float(v) for k, v in theirs64.items()} if theirs64 is not None else {}
+    close = lambda x, ref: abs(x - ref) <= 1e-4 * abs(ref) or abs(x - ref) <= 1e-6
+    rel = lambda x, ref: abs(x - ref) / max(abs(ref), 1e-30)
     for key, value in ours.items():
         expected = by_name[key.name]
-        err = abs(value - expected)
-        strict = err <= 1e-4 * abs(expected) or err <= 1e-6
-        print("%s %s: ours %.9g PARC %.9g rel %.2e%s" % (
-            what, key.name, value, expected, err / max(abs(expected), 1e-30),
-            "" if strict else ", beyond 1e-4: PARC's float32 noise of the term %s" %
-            ("%.2g" % noise[key.name] if noise else "not measured")))
-        assert strict or (noise is not None and err <= 2 * noise[key.name]), (what, key.name, value, expected)
+        strict = close(value, expected)
+        line = "%s %s: ours %.9g PARC %.9g rel %.2e" % (what, key.name, value, expected, rel(value, expected))
+        if key.name in by_name64:
+            e64 = by_name64[key.name]
+            line += ", PARC in float64 %.9g rel %.2e%s" % (
+                e64, rel(value, e64), "" if strict else " (beyond 1e-4 of PARC's float32)")
+        print(line)
+        assert strict or (key.name in by_name64 and close(value, by_name64[key.name])), (
+            what, key.name, value, expected, by_name64.get(key.name))
 
 
 @pytest.mark.parametrize("name", CASES)
@@ -136,7 +141,11 @@ def test_loss_equals_parc_per_term(P, name, at):
         parc_total_, theirs = P["moopt"].motion_terrain_contact_loss_localized(**args)
     assert isinstance(ours_total, torch.Tensor) and ours_total.dtype == torch.float32
     assert all(isinstance(k, mparc.LossType) for k in ours)
-    expect_terms_equal(ours, theirs, "%s %s" % (name, at), parc_float32_noise(P, c, tgt))
+    c64 = case_in_float64(P, c)
+    with torch.no_grad():
+        _, theirs64 = P["moopt"].motion_terrain_contact_loss_localized(
+            **loss_args(P, c64, parc_float64.frames_in_float64(P["motion_util"], tgt)))
+    expect_terms_equal(ours, theirs, "%s %s" % (name, at), theirs64)
     assert abs(float(ours_total) - float(parc_total_)) <= 1e-4 * abs(float(parc_total_))
     loc_total, loc = mparc.motion_terrain_contact_loss_localized(**args)
     assert float(loc_total) == float(ours_total) and loc == ours
