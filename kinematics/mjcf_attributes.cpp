@@ -89,15 +89,17 @@ Quat mjcf_orientation(const MjcfLookup& lookup, const MjcfAngles& angles,
   if (kind.empty()) return Quat::Identity();
   if (kind == "quat") {
     const std::vector<double> v = mjcf_numbers(text, 4, 4, where, kind);
-    Quat q(v[0], v[1], v[2], v[3]);  // MJCF writes w x y z
-    if (q.norm() < 1e-12) mjcf_fail(where, kind, "expected a non-zero quaternion");
-    return q.normalized();
+    // MJCF writes w x y z. Stable norms: a finite 1e308 must not overflow to inf.
+    const Eigen::Vector4d wxyz(v[0], v[1], v[2], v[3]);
+    if (wxyz.stableNorm() < 1e-12) mjcf_fail(where, kind, "expected a non-zero quaternion");
+    const Eigen::Vector4d unit = wxyz.stableNormalized();
+    return Quat(unit[0], unit[1], unit[2], unit[3]);
   }
   if (kind == "axisangle") {
     const std::vector<double> v = mjcf_numbers(text, 4, 4, where, kind);
     const Vec3 axis(v[0], v[1], v[2]);
-    if (axis.norm() < 1e-12) mjcf_fail(where, kind, "expected a non-zero axis");
-    return quat_from_axis_angle(axis.normalized(), angles.to_radians(v[3]));
+    if (axis.stableNorm() < 1e-12) mjcf_fail(where, kind, "expected a non-zero axis");
+    return quat_from_axis_angle(axis.stableNormalized(), angles.to_radians(v[3]));
   }
   if (kind == "euler") {
     const Vec3 values = mjcf_vec3(text, where, kind);
@@ -113,14 +115,15 @@ Quat mjcf_orientation(const MjcfLookup& lookup, const MjcfAngles& angles,
   }
   if (kind == "zaxis") {
     const Vec3 z = mjcf_vec3(text, where, kind);
-    if (z.norm() < 1e-12) mjcf_fail(where, kind, "expected a non-zero vector");
-    return Quat::FromTwoVectors(Vec3::UnitZ(), z).normalized();
+    if (z.stableNorm() < 1e-12) mjcf_fail(where, kind, "expected a non-zero vector");
+    return Quat::FromTwoVectors(Vec3::UnitZ(), z.stableNormalized()).normalized();
   }
   // xyaxes
   const std::vector<double> v = mjcf_numbers(text, 6, 6, where, kind);
   Vec3 x(v[0], v[1], v[2]), y(v[3], v[4], v[5]);
-  if (x.norm() < 1e-12) mjcf_fail(where, kind, "expected a non-zero x axis");
-  x.normalize();
+  if (x.stableNorm() < 1e-12) mjcf_fail(where, kind, "expected a non-zero x axis");
+  x.stableNormalize();
+  if (y.cwiseAbs().maxCoeff() > 1.0) y /= y.cwiseAbs().maxCoeff();  // x . y must not overflow
   y -= x * x.dot(y);
   if (y.norm() < 1e-12) mjcf_fail(where, kind, "expected a y axis not parallel to x");
   y.normalize();

@@ -46,7 +46,8 @@ target_link_libraries(motionopt_mjcf_fuzzer PRIVATE Eigen3::Eigen TBB::tbb pugix
 # Mesh files through our precheck and OpenMesh's readers. Not run by .ci/fuzz.sh: a finding
 # may sit inside OpenMesh (uninstrumented); run it by hand for campaigns.
 add_executable(motionopt_mesh_file_fuzzer mesh_file_fuzzer.cpp
-  ${PROJECT_SOURCE_DIR}/geometry/mesh_io.cpp ${PROJECT_SOURCE_DIR}/geometry/mesh_file_precheck.cpp)
+  ${PROJECT_SOURCE_DIR}/geometry/mesh_io.cpp ${PROJECT_SOURCE_DIR}/geometry/mesh_file_precheck.cpp
+  ${PROJECT_SOURCE_DIR}/geometry/mesh_file_extension.cpp)
 target_include_directories(motionopt_mesh_file_fuzzer PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_options(motionopt_mesh_file_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
 target_link_options(motionopt_mesh_file_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
@@ -54,7 +55,8 @@ target_link_libraries(motionopt_mesh_file_fuzzer PRIVATE Eigen3::Eigen OpenMeshC
 
 # The character mesh soup reader (our own parsers, all instrumented), run by .ci/fuzz.sh.
 add_executable(motionopt_mesh_soup_fuzzer mesh_soup_fuzzer.cpp
-  ${PROJECT_SOURCE_DIR}/geometry/mesh_soup.cpp ${PROJECT_SOURCE_DIR}/geometry/mesh_file_precheck.cpp)
+  ${PROJECT_SOURCE_DIR}/geometry/mesh_soup.cpp ${PROJECT_SOURCE_DIR}/geometry/mesh_file_precheck.cpp
+  ${PROJECT_SOURCE_DIR}/geometry/mesh_file_extension.cpp)
 target_include_directories(motionopt_mesh_soup_fuzzer PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_options(motionopt_mesh_soup_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
 target_link_options(motionopt_mesh_soup_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
@@ -70,6 +72,7 @@ add_executable(motionopt_scene_fuzzer mjcf_scene_fuzzer.cpp
   ${PROJECT_SOURCE_DIR}/geometry/ellipsoid_distance.cpp
   ${PROJECT_SOURCE_DIR}/geometry/mesh_io.cpp
   ${PROJECT_SOURCE_DIR}/geometry/mesh_file_precheck.cpp
+  ${PROJECT_SOURCE_DIR}/geometry/mesh_file_extension.cpp
   ${PROJECT_SOURCE_DIR}/kinematics/mjcf_attributes.cpp
   ${PROJECT_SOURCE_DIR}/kinematics/rotation.cpp)
 target_include_directories(motionopt_scene_fuzzer PRIVATE ${PROJECT_SOURCE_DIR})

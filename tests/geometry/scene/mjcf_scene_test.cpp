@@ -77,6 +77,23 @@ TEST(MjcfScene, FromtoBoxAndEllipsoidAreSquareAcross) {
   EXPECT_EQ(scene.solids[1].size, Eigen::Vector4d(0.3, 0.3, 1.0, 0.0));
 }
 
+// Orientations of finite but huge numbers are normalised without overflowing to inf (the
+// scene fuzzer's quat="1 1e308 0 0"): a half turn about x, about y, about z.
+TEST(MjcfScene, HugeOrientationNumbersStillGiveUnitRotations) {
+  const Scene scene = parse_mjcf_scene(
+      "<mujoco><worldbody><geom size='1' quat='1 1e308 0 0'/>"
+      "<geom size='1' axisangle='0 1e308 1e308 90'/><geom size='1' zaxis='0 1e308 1e308'/>"
+      "<geom size='1' xyaxes='1e308 0 0 1e308 1e308 0'/></worldbody></mujoco>",
+      "huge.xml", ".");
+  ASSERT_EQ(scene.solids.size(), 4u);
+  for (const Solid& s : scene.solids) {
+    EXPECT_NEAR(s.rot.norm(), 1.0, 1e-12) << s.name;
+    EXPECT_TRUE(s.rot.coeffs().allFinite()) << s.name;
+  }
+  EXPECT_NEAR(std::abs(scene.solids[0].rot.x()), 1.0, 1e-12);
+  EXPECT_LT((scene.solids[3].rot.toRotationMatrix() - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+}
+
 TEST(MjcfScene, VisualGeomsOnRequest) {
   const std::string dir = temp_dir("visual");
   LevelOptions o;
