@@ -10,16 +10,22 @@ endif()
 set(MOTIONOPT_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
     -fno-omit-frame-pointer -g)
 
+# motionopt_fuzz_target(<target> <libraries...>): the sanitizer flags, the project's include
+# root and the libraries for a fuzzer made by add_executable.
+function(motionopt_fuzz_target target)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_options(${target} PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
+  target_link_options(${target} PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
+  target_link_libraries(${target} PRIVATE ${ARGN})
+endfunction()
+
 add_executable(motionopt_pickle_fuzzer
   pickle_reader_fuzzer.cpp
   ${PROJECT_SOURCE_DIR}/io/pickle_value.cpp
   ${PROJECT_SOURCE_DIR}/io/pickle_reader.cpp
   ${PROJECT_SOURCE_DIR}/io/pickle_writer.cpp
   ${PROJECT_SOURCE_DIR}/io/printable_text.cpp)
-target_include_directories(motionopt_pickle_fuzzer PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_options(motionopt_pickle_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
-target_link_options(motionopt_pickle_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
-target_link_libraries(motionopt_pickle_fuzzer PRIVATE motionopt_warnings)
+motionopt_fuzz_target(motionopt_pickle_fuzzer motionopt_warnings)
 
 # The motion file parsers with the few kinematics and geometry sources they need.
 file(GLOB MOTIONOPT_FUZZ_IO_SOURCES ${PROJECT_SOURCE_DIR}/io/*.cpp)
@@ -30,37 +36,25 @@ add_executable(motionopt_motion_file_fuzzer
   ${PROJECT_SOURCE_DIR}/kinematics/motion.cpp
   ${PROJECT_SOURCE_DIR}/kinematics/rotation.cpp
   ${PROJECT_SOURCE_DIR}/geometry/heightfield.cpp)
-target_include_directories(motionopt_motion_file_fuzzer PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_options(motionopt_motion_file_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
-target_link_options(motionopt_motion_file_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
-target_link_libraries(motionopt_motion_file_fuzzer PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json motionopt_warnings)
+motionopt_fuzz_target(motionopt_motion_file_fuzzer Eigen3::Eigen nlohmann_json::nlohmann_json motionopt_warnings)
 
 # The MJCF loader with the kinematics it feeds (forward kinematics runs on what loads).
 file(GLOB MOTIONOPT_FUZZ_KINEMATICS_SOURCES ${PROJECT_SOURCE_DIR}/kinematics/*.cpp)
 add_executable(motionopt_mjcf_fuzzer mjcf_loader_fuzzer.cpp ${MOTIONOPT_FUZZ_KINEMATICS_SOURCES})
-target_include_directories(motionopt_mjcf_fuzzer PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_options(motionopt_mjcf_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
-target_link_options(motionopt_mjcf_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
-target_link_libraries(motionopt_mjcf_fuzzer PRIVATE Eigen3::Eigen TBB::tbb pugixml::pugixml motionopt_warnings)
+motionopt_fuzz_target(motionopt_mjcf_fuzzer Eigen3::Eigen TBB::tbb pugixml::pugixml motionopt_warnings)
 
 # Mesh files through our precheck and OpenMesh's readers. Not run by .ci/fuzz.sh: a finding
 # may sit inside OpenMesh (uninstrumented); run it by hand for campaigns.
 add_executable(motionopt_mesh_file_fuzzer mesh_file_fuzzer.cpp
   ${PROJECT_SOURCE_DIR}/geometry/mesh_io.cpp ${PROJECT_SOURCE_DIR}/geometry/mesh_file_precheck.cpp
   ${PROJECT_SOURCE_DIR}/geometry/mesh_file_extension.cpp)
-target_include_directories(motionopt_mesh_file_fuzzer PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_options(motionopt_mesh_file_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
-target_link_options(motionopt_mesh_file_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
-target_link_libraries(motionopt_mesh_file_fuzzer PRIVATE Eigen3::Eigen OpenMeshCore motionopt_warnings)
+motionopt_fuzz_target(motionopt_mesh_file_fuzzer Eigen3::Eigen OpenMeshCore motionopt_warnings)
 
 # The character mesh soup reader (our own parsers, all instrumented), run by .ci/fuzz.sh.
 add_executable(motionopt_mesh_soup_fuzzer mesh_soup_fuzzer.cpp
   ${PROJECT_SOURCE_DIR}/geometry/mesh_soup.cpp ${PROJECT_SOURCE_DIR}/geometry/mesh_file_precheck.cpp
   ${PROJECT_SOURCE_DIR}/geometry/mesh_file_extension.cpp)
-target_include_directories(motionopt_mesh_soup_fuzzer PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_options(motionopt_mesh_soup_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
-target_link_options(motionopt_mesh_soup_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
-target_link_libraries(motionopt_mesh_soup_fuzzer PRIVATE Eigen3::Eigen motionopt_warnings)
+motionopt_fuzz_target(motionopt_mesh_soup_fuzzer Eigen3::Eigen motionopt_warnings)
 # The MJCF scene reader (geometry/scene) with the few geometry and kinematics sources it
 # needs; meshes and PNGs resolve against a folder that does not exist.
 find_package(PNG REQUIRED)
@@ -75,8 +69,5 @@ add_executable(motionopt_scene_fuzzer mjcf_scene_fuzzer.cpp
   ${PROJECT_SOURCE_DIR}/geometry/mesh_file_extension.cpp
   ${PROJECT_SOURCE_DIR}/kinematics/mjcf_attributes.cpp
   ${PROJECT_SOURCE_DIR}/kinematics/rotation.cpp)
-target_include_directories(motionopt_scene_fuzzer PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_options(motionopt_scene_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
-target_link_options(motionopt_scene_fuzzer PRIVATE ${MOTIONOPT_FUZZ_FLAGS})
-target_link_libraries(motionopt_scene_fuzzer PRIVATE Eigen3::Eigen pugixml::pugixml PNG::PNG
+motionopt_fuzz_target(motionopt_scene_fuzzer Eigen3::Eigen pugixml::pugixml PNG::PNG
   OpenMeshCore motionopt_warnings)

@@ -20,6 +20,7 @@
 #include "geometry/sdf_factory.h"
 #include "geometry/solid_tessellation.h"
 #include "geometry/vdb/vdb_signed_distance.h"
+#include "tests/common/temp_dir.h"
 
 namespace motionopt {
 namespace {
@@ -30,11 +31,7 @@ constexpr int kPoints = 100000;
 constexpr double kMargin = 1e-3;
 
 std::string temp_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("motionopt_level_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir.string();
+  return testing::fresh_temp_dir("level_" + name);
 }
 
 // Closest point on triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).

@@ -9,16 +9,13 @@
 
 #include "geometry/scene/generated_level.h"
 #include "geometry/scene/png_gray.h"
+#include "tests/common/temp_dir.h"
 
 namespace motionopt {
 namespace {
 
 std::string temp_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("motionopt_scene_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir.string();
+  return testing::fresh_temp_dir("scene_" + name);
 }
 
 void write(const std::string& path, const std::string& text) {

@@ -33,6 +33,7 @@
 #include "geometry/scene/generated_level.h"
 #include "geometry/scene/mjcf_scene.h"
 #include "geometry/solid_tessellation.h"
+#include "tests/common/temp_dir.h"
 
 #if MOTIONOPT_HAVE_MUJOCO
 #include <mujoco/mujoco.h>
@@ -48,11 +49,7 @@ using Eigen::Vector3d;
 #if MOTIONOPT_HAVE_MUJOCO
 
 std::string temp_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("motionopt_mujoco_scene_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir.string();
+  return testing::fresh_temp_dir("mujoco_scene_" + name);
 }
 
 void write_text(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
