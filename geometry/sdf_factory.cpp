@@ -41,8 +41,8 @@ TriangleMesh terrain_mesh(const Terrain& terrain, const SdfOptions& options) {
             where(terrain, options) +
             ": needs a closed mesh (OpenVDB signs its grid by flood fill); got " +
             report.summary() +
-            ". Close the mesh (terrain.close_open_mesh closes an open terrain sheet), or use "
-            "backend \"embree\" or \"mesh-exact\", which sign open meshes by winding number.");
+            ". Close the mesh, or use backend \"embree\" or \"mesh-exact\", which sign open "
+            "meshes by winding number.");
     }
     return terrain.mesh;
   }
