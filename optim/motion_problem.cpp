@@ -57,6 +57,48 @@ TermFunction term_function(LossType type) {
   }
 }
 
+constexpr double kAnchorMargin = 1e-9;  // covers the rounding of |x - anchor|
+
+// The points of x[0..n) whose `need` is set and that may be inside or on the terrain keep it;
+// the others (phi > 0 proven) lose it. Cheapest proofs first: the exact phi at the point's
+// anchor (phi is 1-Lipschitz), then the terrain's bound within reach 0 of the body's ball
+// (for a heightfield one window maximum for the whole body), then the point's own bounds.
+void keep_possibly_inside(const DistanceBound& bound, const Vec3& centre, double radius,
+                          const Vec3* x, int n, const Vec3* anchor, const double* anchor_phi,
+                          unsigned char* need) {
+  constexpr int kBatch = 64;
+  int index[kBatch];
+  Vec3 pos[kBatch];
+  double lower[kBatch], upper[kBatch];
+  for (int first = 0; first < n; first += kBatch) {
+    const int end = std::min(n, first + kBatch);
+    int m = 0;
+    for (int k = first; k < end; ++k) {
+      if (!need[k]) continue;
+      if (anchor && anchor_phi[k] - (x[k] - anchor[k]).norm() - kAnchorMargin > 0.0) {
+        need[k] = 0;
+        continue;
+      }
+      index[m] = k;
+      pos[m++] = x[k];
+    }
+    if (m == 0) continue;
+    bound.lower_bounds_within_reach(centre, radius, 0.0, pos, m, lower);
+    int left = 0;
+    for (int q = 0; q < m; ++q) {
+      if (lower[q] > 0.0) {
+        need[index[q]] = 0;
+      } else {
+        index[left] = index[q];
+        pos[left++] = pos[q];
+      }
+    }
+    if (left == 0) continue;
+    bound.point_bounds(pos, left, lower, upper);
+    for (int q = 0; q < left; ++q) need[index[q]] = !(lower[q] > 0.0);
+  }
+}
+
 // Marks which points of one body-frame need an exact distance, from the terrain's bounds.
 // - Whole body surely outside (ball bound > 0): no point can be inside; without a contact
 //   label none needs a query.
@@ -67,44 +109,67 @@ TermFunction term_function(LossType type) {
 //   from above, and a point whose lower bound within reach u exceeds u has phi_i > u, so it
 //   can neither be the argmin nor tie with it.
 // `anchor` / `anchor_phi` (may be null): a position per point where the exact phi is known
-// (NaN: unknown); phi being 1-Lipschitz, phi(x) lies within |x - anchor| of it, which
-// tightens the bounds of the CONTACT case (a small margin covers rounding).
-// `lower`, `upper`: scratch of n values.
-void mark_body_queries(const DistanceBound& bound, const Vec3& centre, double radius,
+// (NaN: unknown); phi being 1-Lipschitz, phi(x) lies within |x - anchor| of it. Where some
+// point has one, the anchors alone give the upper bound u (any point's bound bounds the
+// minimum; the argmin's anchor, last queried, is tight), without per-point terrain bounds.
+// `lower`, `upper`: scratch of n values. Returns false when no point needs a query (`need`
+// is then left as it was).
+// `ball_centre` / `ball_lower` (in, out): where the body's ball last was proven clear, and
+// its proven lower bound on phi over the ball (-inf: none). The ball moved by d is within the
+// old one grown by d, so (phi being 1-Lipschitz) ball_lower - d still bounds it: while that
+// stays > 0 the terrain is not asked again.
+bool mark_body_queries(const DistanceBound& bound, const Vec3& centre, double radius,
                        const Vec3* x, int n, bool contact, const Vec3* anchor,
-                       const double* anchor_phi, double* lower, double* upper,
-                       unsigned char* need) {
-  if (!contact && bound.ball_lower_bound(centre, radius) > 0.0) {
-    std::fill(need, need + n, 0);
-    return;
+                       const double* anchor_phi, Vec3* ball_centre, double* ball_lower,
+                       double* lower, double* upper, unsigned char* need) {
+  if (!contact) {
+    if (*ball_lower - (centre - *ball_centre).norm() - kAnchorMargin > 0.0) return false;
+    const double clear = bound.ball_lower_bound(centre, radius);
+    if (clear > 0.0) {
+      *ball_centre = centre;
+      *ball_lower = clear;
+      return false;
+    }
+    std::fill(need, need + n, 1);
+    keep_possibly_inside(bound, centre, radius, x, n, anchor, anchor_phi, need);
+    return true;
   }
-  bound.point_bounds(x, n, lower, upper);
   bool surely_touching = false;
   double u = std::numeric_limits<double>::infinity();
-  for (int k = 0; k < n; ++k) {
-    need[k] = !(lower[k] > 0.0);
-    surely_touching |= upper[k] <= 0.0;
-    u = std::min(u, upper[k]);
-  }
-  if (!contact || surely_touching) return;
-  constexpr double kMargin = 1e-9;
+  bool any_anchored = false;
   if (anchor) {
     for (int k = 0; k < n; ++k) {
-      if (!std::isnan(anchor_phi[k]))
-        u = std::min(u, anchor_phi[k] + (x[k] - anchor[k]).norm() + kMargin);
+      if (std::isnan(anchor_phi[k])) continue;
+      any_anchored = true;
+      const double above = anchor_phi[k] + (x[k] - anchor[k]).norm() + kAnchorMargin;
+      surely_touching |= above <= 0.0;
+      u = std::min(u, above);
     }
+  }
+  if (!any_anchored) {
+    bound.point_bounds(x, n, lower, upper);
+    for (int k = 0; k < n; ++k) {
+      surely_touching |= upper[k] <= 0.0;
+      u = std::min(u, upper[k]);
+    }
+  }
+  if (surely_touching) {
+    std::fill(need, need + n, 1);
+    keep_possibly_inside(bound, centre, radius, x, n, anchor, anchor_phi, need);
+    return true;
   }
   if (!(u < std::numeric_limits<double>::infinity())) {
     std::fill(need, need + n, 1);
-    return;
+    return true;
   }
   bound.lower_bounds_within_reach(centre, radius, u, x, n, lower);
   for (int k = 0; k < n; ++k) {
     need[k] = !(lower[k] > u);
     if (need[k] && anchor && !std::isnan(anchor_phi[k])) {
-      need[k] = anchor_phi[k] - (x[k] - anchor[k]).norm() - kMargin <= u;
+      need[k] = anchor_phi[k] - (x[k] - anchor[k]).norm() - kAnchorMargin <= u;
     }
   }
+  return true;
 }
 
 bool all_finite(const MotionParams& g) {
@@ -215,10 +280,23 @@ MotionProblem::MotionProblem(const Model& model, const MotionFrames& source,
     anchor_pos_.assign(hint_cells_.size(), Vec3::Zero());
     anchor_phi_.assign(hint_cells_.size(), std::numeric_limits<double>::quiet_NaN());
   }
+  // Each body's points lie in a ball around the middle of their box (tighter than around the
+  // body's origin, which sits at a joint, so more bodies are proven clear of the terrain).
+  ball_centre_.assign(static_cast<size_t>(T) * B, Vec3::Zero());
+  ball_lower_.assign(ball_centre_.size(), -std::numeric_limits<double>::infinity());
+  body_centre_.assign(B, Vec3::Zero());
   body_radius_.assign(B, 0.0);
-  for (int i = 0; i < layout_.num_points(); ++i) {
-    double& r = body_radius_[layout_.point_body[i]];
-    r = std::max(r, layout_.local[i].norm() * (1.0 + 1e-12) + 1e-12);
+  for (int b = 0; b < B; ++b) {
+    if (layout_.count(b) == 0) continue;
+    Vec3 lo = layout_.local[layout_.body_offset[b]], hi = lo;
+    for (int i = layout_.body_offset[b]; i < layout_.body_offset[b + 1]; ++i) {
+      lo = lo.cwiseMin(layout_.local[i]);
+      hi = hi.cwiseMax(layout_.local[i]);
+    }
+    body_centre_[b] = 0.5 * (lo + hi);
+    for (int i = layout_.body_offset[b]; i < layout_.body_offset[b + 1]; ++i)
+      body_radius_[b] = std::max(body_radius_[b],
+                                 (layout_.local[i] - body_centre_[b]).norm() * (1.0 + 1e-12) + 1e-12);
   }
   const size_t num_world = static_cast<size_t>(T) * layout_.num_points();
   points_.pos.resize(num_world);
@@ -272,6 +350,7 @@ void MotionProblem::query_culled(bool gradients) {
   const bool contact_on = enabled(LossType::kContact);
   const double cull_tic = profiling_ ? now() : 0.0;
   query_mask_.resize(points_.pos.size());
+  frame_queries_.resize(points_.pos.size());
   bound_lower_.resize(points_.pos.size());
   bound_upper_.resize(points_.pos.size());
   frame_query_begin_.assign(static_cast<size_t>(T) + 1, 0);
@@ -282,14 +361,26 @@ void MotionProblem::query_culled(bool gradients) {
       const int first = t * P + layout_.body_offset[b];
       const int count = layout_.count(b);
       if (count == 0) continue;
-      mark_body_queries(*bound_, states_.position(t, b), body_radius_[b], &points_.pos[first],
-                        count, contact_on && source_.contacts[t * B + b] != 0.0,
-                        exact_sdf_ ? &anchor_pos_[first] : nullptr,
-                        exact_sdf_ ? &anchor_phi_[first] : nullptr, &bound_lower_[first],
-                        &bound_upper_[first], &query_mask_[first]);
+      const Vec3& p = states_.position(t, b);
+      const Vec3 centre = states_.rotation(t, b) * body_centre_[b] + p;
+      // Slack for the different rounding of the world points and of the centre.
+      const double radius = body_radius_[b] + 1e-14 * p.cwiseAbs().maxCoeff();
+      constexpr double kInf = std::numeric_limits<double>::infinity();
+      if (!mark_body_queries(*bound_, centre, radius, &points_.pos[first], count,
+                             contact_on && source_.contacts[t * B + b] != 0.0,
+                             exact_sdf_ ? &anchor_pos_[first] : nullptr,
+                             exact_sdf_ ? &anchor_phi_[first] : nullptr, &ball_centre_[t * B + b],
+                             &ball_lower_[t * B + b], &bound_lower_[first], &bound_upper_[first],
+                             &query_mask_[first])) {
+        std::fill_n(&points_.phi[first], count, kInf);
+        continue;
+      }
       for (int i = first; i < first + count; ++i) {
-        if (!query_mask_[i]) points_.phi[i] = std::numeric_limits<double>::infinity();
-        n += query_mask_[i];
+        if (query_mask_[i]) {
+          frame_queries_[t * P + n++] = i;
+        } else {
+          points_.phi[i] = kInf;
+        }
       }
     }
     frame_query_begin_[t + 1] = n;
@@ -303,13 +394,13 @@ void MotionProblem::query_culled(bool gradients) {
   query_phi_.resize(total);
   if (gradients) query_grad_.resize(total);
   query_hints_.resize(total);
-  for_each_index(T, 2.0 * P, [&](int t) {
-    int k = frame_query_begin_[t];
-    for (int i = t * P; i < (t + 1) * P; ++i) {
-      if (!query_mask_[i]) continue;
-      query_index_[k] = i;
-      query_hints_[k] = hint_cells_[i];
-      query_pos_[k++] = points_.pos[i];
+  for_each_index(T, 10.0 * (total / T + 1), [&](int t) {
+    const int begin = frame_query_begin_[t], count = frame_query_begin_[t + 1] - begin;
+    for (int q = 0; q < count; ++q) {
+      const int i = frame_queries_[t * P + q];
+      query_index_[begin + q] = i;
+      query_hints_[begin + q] = hint_cells_[i];
+      query_pos_[begin + q] = points_.pos[i];
     }
   });
   if (profiling_) profile_.query_culling += now() - cull_tic;
@@ -336,7 +427,10 @@ void MotionProblem::query_culled(bool gradients) {
 
 MotionProblem::~MotionProblem() = default;
 
-void MotionProblem::set_distance_bound(const DistanceBound* bound) { bound_ = bound; }
+void MotionProblem::set_distance_bound(const DistanceBound* bound) {
+  bound_ = bound;
+  std::fill(ball_lower_.begin(), ball_lower_.end(), -std::numeric_limits<double>::infinity());
+}
 
 double MotionProblem::now() const {
   if (cpu_clock_) {
@@ -372,10 +466,20 @@ LossValues MotionProblem::evaluate_terms(const MotionParams& params,
     if (profiling_) tic = now();
     for_each_index(T, 30.0 * P, [&](int t) {
       for (int b = 0; b < B; ++b) {
+        // Scalars in registers (Eigen's 3 x 3 product reloads R around the stores), summed in
+        // the order of Eigen's SSE2 product R * local + p, so results stay bit for bit.
         const Mat3 R = states_.rotation(t, b).toRotationMatrix();
         const Vec3& p = states_.position(t, b);
+        const double r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2), r10 = R(1, 0), r11 = R(1, 1),
+                     r12 = R(1, 2), r20 = R(2, 0), r21 = R(2, 1), r22 = R(2, 2);
+        const double px = p.x(), py = p.y(), pz = p.z();
+        const double* local = layout_.local.data()->data();
+        double* world = points_.pos.data()->data() + 3 * static_cast<size_t>(t) * P;
         for (int i = layout_.body_offset[b]; i < layout_.body_offset[b + 1]; ++i) {
-          points_.pos[t * P + i] = R * layout_.local[i] + p;
+          const double lx = local[3 * i], ly = local[3 * i + 1], lz = local[3 * i + 2];
+          world[3 * i] = ((r00 * lx + r01 * ly) + r02 * lz) + px;
+          world[3 * i + 1] = ((r10 * lx + r11 * ly) + r12 * lz) + py;
+          world[3 * i + 2] = (r20 * lx + (r21 * ly + r22 * lz)) + pz;
         }
       }
     });
@@ -439,6 +543,8 @@ LossValues MotionProblem::evaluate_terms(const MotionParams& params,
           for (int i = t * P + layout_.body_offset[b]; i < t * P + layout_.body_offset[b + 1];
                ++i) {
             const Vec3& g = point_adjoints_[i];
+            // Most points get no adjoint (culled, outside); adding zeros changes no sum.
+            if (g.x() == 0.0 && g.y() == 0.0 && g.z() == 0.0) continue;
             dp += g;
             dr += (points_.pos[i] - p).cross(g);
           }

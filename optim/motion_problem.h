@@ -123,13 +123,19 @@ class MotionProblem {
   WorldPoints points_;
   std::vector<Vec3> point_adjoints_;
   std::vector<unsigned char> query_mask_;  // T * P
+  std::vector<int> frame_queries_;         // T * P: frame t's queried points from t * P on
   std::vector<int> frame_query_begin_;     // T + 1
   std::vector<int> query_index_;           // compact -> world point index
   std::vector<Vec3> query_pos_, query_grad_;
   std::vector<double> query_phi_;
   std::vector<int> hint_cells_, query_hints_;  // the backend's warm starts, per point
   std::vector<double> bound_lower_, bound_upper_;  // T * P culling scratch
-  std::vector<double> body_radius_;  // B: bound on |local point|
+  std::vector<Vec3> body_centre_;    // B: body-local centre of a ball holding its points
+  std::vector<double> body_radius_;  // B: that ball's radius
+  // T * B: where each body-frame's ball was last proven clear of the terrain, and by how much
+  // (-inf: never). Only bounds, like the anchors: results do not depend on them.
+  std::vector<Vec3> ball_centre_;
+  std::vector<double> ball_lower_;
   // Exact backend only: where each point's exact phi was last computed, and that phi (NaN:
   // never). Used only as bounds, so results do not depend on the history.
   std::vector<Vec3> anchor_pos_;

@@ -27,6 +27,9 @@ double sliding_term(const TermInputs& in, double weight, TermScratch& scratch,
     for (int b = 0; b < B; ++b) {
       const int i = t * B + b;
       const double m = std::max(0.0, std::min(c[i], c[i + B]));
+      // Adds m * (...) = 0 to the sum and nothing to the adjoints (finite states; a NaN
+      // state is reported by SMOOTHNESS, which reads every body).
+      if (m == 0.0) continue;
       Vec3 e = Vec3::Zero();
       double g = 0.0;
       Vec3 u = Vec3::Zero();
@@ -40,7 +43,7 @@ double sliding_term(const TermInputs& in, double weight, TermScratch& scratch,
       const PseudoHuber he = pseudo_huber(e.squaredNorm(), k);
       const PseudoHuber hg = pseudo_huber(g * g, k);
       sum += m * (he.value + hg.value);
-      if (adjoints && m != 0.0) {
+      if (adjoints) {
         scratch.vec_coef[i] = (2.0 * weight * m * he.d_squared) * e;
         scratch.rot_coef[i] = (2.0 * weight * m * hg.d_squared * g) * u;
       }

@@ -439,6 +439,36 @@ TEST(MotionProblem, QueryCullingOnRandomMotionsOverStepsChangesNothing) {
   }
 }
 
+// The bounds culling keeps between evaluations (anchors of exact distances, balls proven
+// clear) must hold after large jumps too: one problem evaluated at motions far apart, in
+// turn, equals a fresh unculled evaluation every time.
+TEST(MotionProblem, QueryCullingAcrossLargeJumpsChangesNothing) {
+  const Model model = testing::make_test_model();
+  const Heightfield hf = testing::make_test_heightfield();
+  const HeightfieldSignedDistance sdf(hf);
+  const MotionFrames source = testing::random_motion(model, 20, 7, 0.4, 0.1);
+  MotionProblem culled(model, source, testing::make_test_body_points(model), &sdf,
+                       testing::make_test_constraints(model, 20), LossWeights());
+  MotionProblem full(model, source, testing::make_test_body_points(model), &sdf,
+                     testing::make_test_constraints(model, 20), LossWeights());
+  full.set_distance_bound(nullptr);
+  for (unsigned step = 0; step < 12; ++step) {
+    // Alternate small steps (the caches answer) and jumps of up to 0.4 (they must not).
+    const double scale = step % 3 == 2 ? 0.4 : 0.002 * (step + 1);
+    MotionParams p = testing::perturbed(culled.source().params, scale, 100 + step);
+    p.root_pos.col(2).array() += (step % 4 == 3 ? -0.3 : 0.05 * step);
+    MotionParams g1, g2;
+    const LossValues v1 = culled.evaluate(p, &g1).losses;
+    const LossValues v2 = full.evaluate(p, &g2).losses;
+    for (int i = 0; i < kNumLossTypes; ++i)
+      EXPECT_EQ(v1.values[i], v2.values[i]) << "step " << step << " term " << i;
+    EXPECT_TRUE(g1.root_pos == g2.root_pos && g1.root_exp_map == g2.root_exp_map &&
+                g1.joint_dof == g2.joint_dof)
+        << "step " << step;
+    EXPECT_LT(culled.last_query_count(), full.last_query_count()) << "step " << step;
+  }
+}
+
 // Culling keeps state between evaluations (anchors of exact distances, search hints): whole
 // Adam runs must still be bit-identical to uncull ones.
 TEST(MotionProblem, QueryCullingKeepsAdamRunsBitIdentical) {
