@@ -2,6 +2,7 @@
 
 #include <time.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -404,7 +405,10 @@ void MotionProblem::query_culled(bool gradients) {
     }
   });
   if (profiling_) profile_.query_culling += now() - cull_tic;
-  constexpr int kChunk = 2048;
+  // Queries near the terrain cost thousands of flops each (a search of the terrain), and a
+  // few hundred of them are the whole batch on a short clip: about 16 chunks keep every
+  // thread busy. Each point's answer is its own, so the split changes no result.
+  const int kChunk = std::clamp(total / 16, 32, 2048);
   const int chunks = (total + kChunk - 1) / kChunk;
   for_each_index(chunks, 1e5, [&](int c) {
     const int first = c * kChunk;
@@ -486,8 +490,12 @@ LossValues MotionProblem::evaluate_terms(const MotionParams& params,
     if (profiling_) profile_.world_points += (now() - tic);
     if (profiling_) tic = now();
     if (sdf_gradients) points_.phi_grad.resize(points_.pos.size());
+    points_.query_index = nullptr;
+    points_.frame_query_begin = nullptr;
     if (bound_) {
       query_culled(sdf_gradients);
+      points_.query_index = query_index_.data();
+      points_.frame_query_begin = frame_query_begin_.data();
     } else {
       const int chunk_frames = std::max(1, 2048 / std::max(1, P));
       const int chunks = (T + chunk_frames - 1) / chunk_frames;
