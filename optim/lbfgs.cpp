@@ -64,20 +64,26 @@ class CurvaturePairs {
     s_[slot] = s;
     y_[slot] = y;
     rho_[slot] = 1.0 / sy;
-    gamma_ = sy / yy;
     return true;
   }
-  // d = -H g by the two-loop recursion, H0 = gamma I (gamma = s'y / y'y of the newest pair,
-  // else `initial_gamma`).
-  void direction(const std::vector<double>& g, double initial_gamma, std::vector<double>& d) {
+  // d = -H g by the two-loop recursion with H0 = gamma diag(h0): gamma = s'y / y'diag(h0)y of
+  // the newest pair (Barzilai-Borwein in h0's metric), else `initial_gamma`.
+  void direction(const std::vector<double>& g, const std::vector<double>& h0, double initial_gamma,
+                 std::vector<double>& d) {
     d = g;
     for (int k = size_ - 1; k >= 0; --k) {
       const int i = (first_ + k) % capacity();
       alpha_[i] = rho_[i] * dot(s_[i], d);
       for (std::size_t j = 0; j < d.size(); ++j) d[j] -= alpha_[i] * y_[i][j];
     }
-    const double gamma = size_ > 0 ? gamma_ : initial_gamma;
-    for (double& v : d) v *= gamma;
+    double gamma = initial_gamma;
+    if (size_ > 0) {
+      const int newest = (first_ + size_ - 1) % capacity();
+      double yhy = 0.0;
+      for (std::size_t j = 0; j < d.size(); ++j) yhy += y_[newest][j] * h0[j] * y_[newest][j];
+      gamma = 1.0 / (rho_[newest] * yhy);
+    }
+    for (std::size_t j = 0; j < d.size(); ++j) d[j] *= gamma * h0[j];
     for (int k = 0; k < size_; ++k) {
       const int i = (first_ + k) % capacity();
       const double beta = rho_[i] * dot(y_[i], d);
@@ -91,7 +97,36 @@ class CurvaturePairs {
   std::vector<std::vector<double>> s_, y_;
   std::vector<double> rho_, alpha_;
   int first_ = 0, size_ = 0;
-  double gamma_ = 1.0;
+};
+
+// h0 = 1 / (sqrt(v) + eps): v is the running mean of the squared gradient, from zero, as
+// Adam's second moment (its bias correction is one factor for all coordinates, which the
+// Barzilai-Borwein factor absorbs); eps = 1e-8 of the largest sqrt(v), so that h0 does not
+// depend on f's scale. kScalar: h0 = 1.
+class DiagonalScaling {
+ public:
+  DiagonalScaling(const LbfgsOptions& o, int n)
+      : on_(o.scaling == LbfgsScaling::kGradientRms),
+        decay_(o.scaling_decay),
+        v_(n, 0.0),
+        h0_(n, 1.0) {}
+  const std::vector<double>& h0() const { return h0_; }
+  void add(const std::vector<double>& g) {
+    if (!on_) return;
+    double largest = 0.0;
+    for (std::size_t j = 0; j < g.size(); ++j) {
+      v_[j] = decay_ * v_[j] + (1.0 - decay_) * g[j] * g[j];
+      largest = std::max(largest, v_[j]);
+    }
+    const double eps = 1e-8 * std::sqrt(largest);
+    if (!(eps > 0.0)) return;  // zero gradient: keep h0 (the run converges anyway)
+    for (std::size_t j = 0; j < g.size(); ++j) h0_[j] = 1.0 / (std::sqrt(v_[j]) + eps);
+  }
+
+ private:
+  bool on_;
+  double decay_;
+  std::vector<double> v_, h0_;
 };
 
 }  // namespace
@@ -106,6 +141,8 @@ std::string LbfgsOptions::invalid_reason() const {
   if (memory < 1) return bad("memory", memory, ">= 1");
   if (!(initial_step > 0.0) || !std::isfinite(initial_step))
     return bad("initial_step", initial_step, "a finite value > 0");
+  if (!(scaling_decay >= 0.0 && scaling_decay < 1.0))
+    return bad("scaling_decay", scaling_decay, "a value in [0, 1)");
   for (const auto& [field, value] :
        {std::pair<const char*, double>{"function_tolerance", function_tolerance},
         {"gradient_tolerance", gradient_tolerance},
@@ -169,6 +206,9 @@ LbfgsSummary lbfgs_minimize(FirstOrderFunction& f, const LbfgsOptions& options,
   if (!report(0)) return finish(LbfgsTermination::kUserStop);
 
   CurvaturePairs pairs(options.memory, n);
+  DiagonalScaling scaling(options, n);
+  scaling.add(g);
+  std::vector<double> hg(n);
   // Weak Wolfe conditions (Lewis and Overton 2013): sufficient decrease and g(t)'d >= c2 g'd.
   // Unlike the strong ones they hold just past a kink, where the slope jumps.
   constexpr double kDecrease = 1e-4, kCurvature = 0.9;
@@ -177,15 +217,17 @@ LbfgsSummary lbfgs_minimize(FirstOrderFunction& f, const LbfgsOptions& options,
     const double g_max = max_abs(g);
     if (g_max <= options.gradient_tolerance)
       return finish(LbfgsTermination::kConverged, "gradient below tolerance");
-    // Without curvature pairs: a steepest-descent step whose largest move is initial_step.
-    const double initial_gamma = options.initial_step / g_max;
+    // Without curvature pairs: a step along -diag(h0) g whose largest move is initial_step.
+    const std::vector<double>& h0 = scaling.h0();
+    for (int j = 0; j < n; ++j) hg[j] = h0[j] * g[j];
+    const double initial_gamma = options.initial_step / max_abs(hg);
     bool accepted = false;
     for (int attempt = 0; attempt < 2 && !accepted; ++attempt) {
-      pairs.direction(g, initial_gamma, d);
+      pairs.direction(g, h0, initial_gamma, d);
       double slope = dot(g, d);
       if (!(slope < 0.0)) {  // not a descent direction: forget the curvature
         pairs.clear();
-        pairs.direction(g, initial_gamma, d);
+        pairs.direction(g, h0, initial_gamma, d);
         slope = dot(g, d);
       }
       double lo = 0.0, hi = std::numeric_limits<double>::infinity(), t = 1.0, lo_cost = cost;
@@ -226,6 +268,7 @@ LbfgsSummary lbfgs_minimize(FirstOrderFunction& f, const LbfgsOptions& options,
         const double previous = cost;
         x.swap(lo_x);
         g.swap(lo_g);
+        scaling.add(g);
         cost = lo_cost;
         summary.iterations = k;
         summary.last_cost = cost;

@@ -8,9 +8,19 @@
 // (memory 5 to 40); its best variant tried (no eigenvalue scaling, memory 40) reached 74.58
 // after 2315 evaluations, against PARC's 74.05 after 200 Adam steps. The weak conditions hold
 // just past a kink. A curvature pair with s'y <= 0 is skipped; a direction that does not
-// descend, or a failed line search, restarts from steepest descent. A failed evaluation
-// (NaN/Inf) stops the run at once with the function's error, as Adam does; x is then the last
-// accepted iterate.
+// descend, or a failed line search, restarts from the scaled steepest descent (the diagonal
+// scaling is kept: it is the memory that survives a restart). A failed evaluation (NaN/Inf)
+// stops the run at once with the function's error, as Adam does; x is then the last accepted
+// iterate.
+//
+// Why a scalar H0 = (s'y / y'y) I stalled on TEASER (74.85 after 3872 evaluations): the term
+// that stayed high was JERK (13.6 against Adam's 9.9), and the joints barely moved (rms move
+// 0.0096 rad against Adam's 0.027): their gradients are 8x smaller than the root's, so one
+// scalar steps them 8x too short. One Barzilai-Borwein factor per block or per dof column
+// reached 1.01 x PARC in 459 to 668 evaluations; Adam's per-coordinate gradient rms as H0's
+// diagonal (LbfgsScaling::kGradientRms) in 105. Smoothing the kinks instead (JERK's hinge,
+// PENETRATION's and CONTACT's clamps, 3 widths of continuation then the exact loss) never
+// reached 1.01 x PARC in 1650 to 2350 evaluations (75.3 to 76.8 at the end).
 #pragma once
 
 #include <functional>
@@ -38,12 +48,24 @@ enum class LbfgsTermination {
   kUserStop,           // the callback returned false
 };
 
+// The initial inverse Hessian H0 of each direction, times the Barzilai-Borwein factor of the
+// newest curvature pair.
+enum class LbfgsScaling {
+  kScalar,       // H0 = gamma I (Nocedal and Wright 7.20)
+  kGradientRms,  // H0 = gamma diag(1 / rms of each coordinate's gradient), Adam's diagonal
+};
+
 struct LbfgsOptions {
   int max_iterations = 200;  // accepted steps; each costs one or more evaluations
   int memory = 20;           // curvature pairs kept
   // Largest coordinate move of a step before any curvature is known (the first, and after a
   // restart); 10 of PARC's Adam steps.
   double initial_step = 0.01;
+  // kGradientRms: PARC's variables mix metres and radians and their gradients differ by 10x
+  // per block and more per coordinate; a scalar H0 left the joints nearly still on TEASER.
+  LbfgsScaling scaling = LbfgsScaling::kGradientRms;
+  // The rms is a running mean over accepted iterates with this decay (Adam's beta2).
+  double scaling_decay = 0.999;
   // Stop when |f_k - f_{k+1}| < function_tolerance * f_k, or the max-norm of the gradient is
   // below gradient_tolerance, or the step is below parameter_tolerance * (|x| + tol).
   double function_tolerance = 1e-12;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <limits>
 
 namespace motionopt {
@@ -39,10 +40,13 @@ class IllConditioned : public FirstOrderFunction {
   double minimum() const { return a.size() * 2 * std::log(2.0); }
 };
 
-TEST(Lbfgs, ReachesTheMinimumOfASmoothConvexFunction) {
+class LbfgsScalings : public ::testing::TestWithParam<LbfgsScaling> {};
+
+TEST_P(LbfgsScalings, ReachTheMinimumOfASmoothConvexFunction) {
   IllConditioned f(40);
   std::vector<double> x(40, 3.0);
   LbfgsOptions o;
+  o.scaling = GetParam();
   o.max_iterations = 500;
   o.function_tolerance = 0.0;
   o.gradient_tolerance = 1e-9;
@@ -55,7 +59,58 @@ TEST(Lbfgs, ReachesTheMinimumOfASmoothConvexFunction) {
   EXPECT_EQ(s.evaluations, f.evaluations);
   EXPECT_GT(s.iterations, 0);
   // Far fewer evaluations than steepest descent would need at condition number 1e5 (~1e5).
-  EXPECT_LT(s.evaluations, 1000);
+  EXPECT_LT(s.evaluations, 1000) << s.brief_report();
+}
+
+INSTANTIATE_TEST_SUITE_P(Both, LbfgsScalings,
+                         ::testing::Values(LbfgsScaling::kScalar, LbfgsScaling::kGradientRms));
+
+// The same function with each coordinate in its own unit (x_i = u_i z_i).
+class InOtherUnits : public FirstOrderFunction {
+ public:
+  InOtherUnits(FirstOrderFunction& f, std::vector<double> unit) : f_(f), unit_(std::move(unit)) {}
+  int num_parameters() const override { return f_.num_parameters(); }
+  bool evaluate(const double* z, double* cost, double* g, std::string* error) override {
+    std::vector<double> x(unit_.size());
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] = z[i] * unit_[i];
+    if (!f_.evaluate(x.data(), cost, g, error)) return false;
+    if (g)
+      for (std::size_t i = 0; i < x.size(); ++i) g[i] *= unit_[i];
+    return true;
+  }
+
+ private:
+  FirstOrderFunction& f_;
+  std::vector<double> unit_;
+};
+
+// Units from 0.1 to 10 (PARC's metres and radians) multiply the condition number by 1e4
+// for a scalar H0; the gradient-rms diagonal undoes much of it.
+TEST(Lbfgs, GradientRmsScalingCopesWithMixedUnits) {
+  const int n = 40;
+  std::vector<double> unit(n);
+  for (int i = 0; i < n; ++i) unit[i] = std::pow(10.0, std::cos(2.3 * i));
+  auto run = [&](LbfgsScaling scaling) {
+    IllConditioned f(n);
+    InOtherUnits g(f, unit);
+    std::vector<double> z(n);
+    for (int i = 0; i < n; ++i) z[i] = 3.0 / unit[i];
+    LbfgsOptions o;
+    o.scaling = scaling;
+    o.max_iterations = 20000;
+    // Stop within 1e-6 of the minimum (f(c) = 2 log 2 per coordinate).
+    o.callback = [&](const LbfgsIterationSummary& it) { return it.cost > f.minimum() + 1e-6; };
+    const LbfgsSummary s = lbfgs_minimize(g, o, z);
+    std::cout << "  " << (scaling == LbfgsScaling::kScalar ? "scalar" : "gradient rms")
+              << " H0: " << s.brief_report() << "\n";
+    return s;
+  };
+  // Measured: scalar H0 stalls 1e-6 above the minimum after 6996 evaluations (its steps stop
+  // changing the cost); the diagonal gets there in 73.
+  const LbfgsSummary scalar = run(LbfgsScaling::kScalar);
+  const LbfgsSummary rms = run(LbfgsScaling::kGradientRms);
+  EXPECT_EQ(rms.termination, LbfgsTermination::kUserStop) << "reached the minimum";
+  EXPECT_LT(10 * rms.evaluations, scalar.evaluations);
 }
 
 TEST(Lbfgs, StopsAtTheFirstFailedEvaluationWithItsError) {
@@ -145,6 +200,9 @@ TEST(Lbfgs, RejectsBadOptionsAndSizes) {
   o = LbfgsOptions();
   o.function_tolerance = std::nan("");
   EXPECT_NE(o.invalid_reason().find("function_tolerance"), std::string::npos);
+  o = LbfgsOptions();
+  o.scaling_decay = 1.0;
+  EXPECT_NE(o.invalid_reason().find("scaling_decay"), std::string::npos);
   o = LbfgsOptions();
   std::vector<double> wrong(4, 0.0);
   EXPECT_THROW(lbfgs_minimize(f, o, wrong), std::invalid_argument);

@@ -2,6 +2,8 @@
 // optimization; numerical failure handling.
 #include "optim/motion_optimization.h"
 
+#include <tbb/global_control.h>
+
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -62,8 +64,8 @@ TEST_P(ParcOptimizationLbfgs, ReachesPARCsLoss) {
   const double parc_total = c.reference["losses_opt"]["TOTAL"].get<double>();
   std::cout << "  " << c.name << ": L-BFGS TOTAL " << report.initial_losses.total() << " -> "
             << report.final_losses.total() << " after " << report.iterations << " steps, "
-            << report.evaluations << " evaluations; PARC " << parc_total << " after "
-            << o.num_iters << " Adam steps\n";
+            << report.evaluations << " evaluations; PARC " << parc_total << " after " << o.num_iters
+            << " Adam steps\n";
   EXPECT_LE(report.final_losses.total(), 1.01 * parc_total);
   EXPECT_GE(report.evaluations, report.iterations);
   EXPECT_EQ(report.evaluations, report.lbfgs.evaluations);
@@ -73,10 +75,33 @@ TEST_P(ParcOptimizationLbfgs, ReachesPARCsLoss) {
   EXPECT_NEAR(again.total, report.final_losses.total(), 1e-6 * again.total);
 }
 
-// Only SFU: on TEASER L-BFGS stays above 1.01 x PARC's TOTAL (74.85 after 3000 steps and
-// 3872 evaluations against PARC's 74.05 after 200 Adam steps; the kinks of CONTACT's argmin
-// and the clamps hold it), so it is no option there yet.
-INSTANTIATE_TEST_SUITE_P(Cases, ParcOptimizationLbfgs, ::testing::Values("sfu"));
+// PARC's num_iters as L-BFGS steps. Measured: TEASER 73.14 after 200 steps and 233
+// evaluations (PARC 74.05), SFU 16.15 after 100 and 122 (PARC 23.05). With a scalar H0 TEASER
+// was at 81.86 after 200 steps and needed 2154 evaluations to reach 1.01 x PARC.
+INSTANTIATE_TEST_SUITE_P(Cases, ParcOptimizationLbfgs, ::testing::Values("teaser", "sfu"));
+
+TEST(MotionContactOptimization, LbfgsIsBitIdenticalForOneAndTwoThreadsOnTeaser) {
+  const testing::ParcCase c = testing::load_parc_case("teaser");
+  const HeightfieldSignedDistance sdf(c.heightfield);
+  OptimizationOptions o;
+  o.optimizer = Optimizer::kLbfgs;
+  o.num_iters = 40;
+  o.weights = c.weights;
+  o.print_progress = false;
+  auto run = [&](int threads, OptimizationReport& report) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    motion_contact_optimization(c.input, c.body_points, sdf, c.model, o, c.constraints, &report);
+  };
+  OptimizationReport one, two;
+  run(1, one);
+  run(2, two);
+  ASSERT_TRUE(one.ok() && two.ok()) << one.error << two.error;
+  EXPECT_EQ(one.evaluations, two.evaluations);
+  EXPECT_EQ(one.final_losses.total(), two.final_losses.total());
+  EXPECT_TRUE(one.params.root_pos == two.params.root_pos);
+  EXPECT_TRUE(one.params.root_exp_map == two.params.root_exp_map);
+  EXPECT_TRUE(one.params.joint_dof == two.params.joint_dof);
+}
 
 TEST(MotionContactOptimization, WritesOneJsonLinePerLoggedIteration) {
   const Model model = testing::make_test_model();
