@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -546,12 +548,23 @@ LossValues MotionProblem::evaluate_terms(const MotionParams& params,
       // Fold point adjoints onto their bodies: dL/dp += g, world rotation adjoint += arm x g.
       for_each_index(T, 12.0 * P, [&](int t) {
         for (int b = 0; b < B; ++b) {
+          const int first = t * P + layout_.body_offset[b], end = first + layout_.count(b);
+          // Most bodies get no point adjoint (culled, outside): an OR of the bit patterns
+          // (vectorised) finds them, and adding their zeros would change no sum. Only the
+          // sign bit of -0 is dropped; a NaN counts as non-zero.
+          if (first == end) continue;
+          const double* flat = point_adjoints_[first].data();
+          std::uint64_t bits = 0;
+          for (int k = 0; k < 3 * (end - first); ++k) {
+            std::uint64_t v;
+            std::memcpy(&v, flat + k, sizeof v);
+            bits |= v;
+          }
+          if ((bits << 1) == 0) continue;
           const Vec3& p = states_.position(t, b);
           Vec3 dp = Vec3::Zero(), dr = Vec3::Zero();
-          for (int i = t * P + layout_.body_offset[b]; i < t * P + layout_.body_offset[b + 1];
-               ++i) {
+          for (int i = first; i < end; ++i) {
             const Vec3& g = point_adjoints_[i];
-            // Most points get no adjoint (culled, outside); adding zeros changes no sum.
             if (g.x() == 0.0 && g.y() == 0.0 && g.z() == 0.0) continue;
             dp += g;
             dr += (points_.pos[i] - p).cross(g);
