@@ -5,18 +5,22 @@
 # each, their ratio, and the time to PARC's final TOTAL (the TOTAL after PARC's num_iters,
 # measured live) for PARC, our adam and our lbfgs.
 #   experiments/scripts/bench_vs_parc.sh [--motionopt PATH] [--shared DIR] [--threads N]
-#                                        [--out DIR] [--quick]
-# --quick: fewer PARC iterations (the per-iteration times get noisier). PARC's full runs of the
-# long clips would take many minutes, so there only its s/it is measured (few iterations),
-# and the time-to-TOTAL columns cover the shared cases. Measure on a quiet machine: the
-# script prints the load average before and after.
+#                                        [--out DIR] [--quick] [--reuse-parc]
+# --shared defaults to $MOTIONOPT_SHARED_DIR, else ../shared beside the checkout.
+# --quick: fewer PARC iterations (the per-iteration times get noisier) and no 1000-frame clip
+# (PARC's body-constraint projection alone takes minutes there). --reuse-parc: keep PARC's
+# results already in --out (from an earlier run with the same --quick) and run ours only.
+# PARC's full runs of the long clips would take many minutes, so there only its s/it is
+# measured (few iterations), and the time-to-TOTAL columns cover the shared cases. Measure on
+# a quiet machine: the script prints the load average before and after.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 exe=$root/build/experiments/cli/motionopt
-shared=$root/../shared
+shared=${MOTIONOPT_SHARED_DIR:-$root/../shared}
 threads=2
 out=$(mktemp -d /tmp/bench_vs_parc.XXXXXX)
 quick=0
+reuse_parc=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --motionopt) exe=$2; shift 2 ;;
@@ -24,7 +28,8 @@ while [ $# -gt 0 ]; do
     --threads) threads=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
     --quick) quick=1; shift ;;
-    -h|--help) sed -n 2,13p "$0"; exit 0 ;;
+    --reuse-parc) reuse_parc=1; shift ;;
+    -h|--help) sed -n 2,17p "$0"; exit 0 ;;
     *) echo "bench_vs_parc.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -43,7 +48,9 @@ echo "== work files in $out"
 
 # Longer clips: TEASER forward, backward, forward... (a continuous motion), through PARC's own
 # file_io so that both programs read the very same file.
-for frames in 254 1000; do
+if [ "$quick" = 1 ]; then clip_frames=(254); else clip_frames=(254 1000); fi
+for frames in "${clip_frames[@]}"; do
+  [ "$reuse_parc" = 1 ] && [ -s "$out/teaser_$frames.pkl" ] && continue
   PARC_SRC=$parc_py "$python" - "$cases/teaser/input.pkl" "$out/teaser_$frames.pkl" "$frames" <<'EOF'
 import os, sys
 sys.path.insert(0, os.environ["PARC_SRC"]); sys.path.insert(0, os.path.join(os.environ["PARC_SRC"], "stubs"))
@@ -64,12 +71,22 @@ done
 
 # PARC's stdout: its progress table, then one JSON object (parc_reference.py).
 # name  motion  PARC iterations (full run for the shared cases: its final TOTAL is the target)
-if [ "$quick" = 1 ]; then parc_iters=(50 100 3 2); else parc_iters=(200 100 5 2); fi
-names=(teaser sfu teaser_254 teaser_1000)
-motions=("$cases/teaser/input.pkl" "$cases/sfu/input.pkl" "$out/teaser_254.pkl" "$out/teaser_1000.pkl")
+names=(teaser sfu teaser_254)
+motions=("$cases/teaser/input.pkl" "$cases/sfu/input.pkl" "$out/teaser_254.pkl")
+if [ "$quick" = 1 ]; then
+  parc_iters=(50 100 3)
+else
+  parc_iters=(200 100 5 2)
+  names+=(teaser_1000)
+  motions+=("$out/teaser_1000.pkl")
+fi
 
 for k in "${!names[@]}"; do
   name=${names[$k]}
+  if [ "$reuse_parc" = 1 ] && grep -q '"sec_per_iter"' "$out/parc_$name.json" 2>/dev/null; then
+    echo "== PARC: $name, reusing $out/parc_$name.json"
+    continue
+  fi
   echo "== PARC: $name, ${parc_iters[$k]} iterations"
   (cd "$out" && "$python" "$parc_py/parc_reference.py" "${motions[$k]}" "$char" \
      --iters "${parc_iters[$k]}" --threads "$threads" >"$out/parc_$name.json" 2>"$out/parc_$name.log")
