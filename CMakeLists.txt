@@ -27,7 +27,6 @@ list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB /usr/lib/c
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 find_package(OpenVDB REQUIRED)
-find_package(OpenMesh REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(pugixml REQUIRED)

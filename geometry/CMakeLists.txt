@@ -1,10 +1,9 @@
-# Core geometry needs only Eigen, TBB and OpenMesh (mesh files); each heavy library sits in
+# Core geometry needs only Eigen and TBB (mesh files are read by our own parsers); each heavy library sits in
 # a subfolder with a target of its own.
 file(GLOB GEOMETRY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER GEOMETRY_SOURCES EXCLUDE REGEX "sdf_factory\\.cpp$")
 motionopt_library(motionopt_geometry SOURCES ${GEOMETRY_SOURCES}
-  PUBLIC_LIBS Eigen3::Eigen TBB::tbb motionopt_kinematics
-  PRIVATE_LIBS OpenMeshCore)
+  PUBLIC_LIBS Eigen3::Eigen TBB::tbb motionopt_kinematics)
 
 foreach(backend vdb embree cgal scene)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${backend}/CMakeLists.txt)

@@ -2,9 +2,12 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <sstream>
+#include <unordered_map>
 #include <vector>
 
 namespace motionopt {
@@ -81,6 +84,42 @@ MeshReport check_mesh(const TriangleMesh& mesh) {
     begin = end;
   }
   r.signed_volume = mesh_signed_volume(mesh);
+  return r;
+}
+
+std::vector<int> weld_by_position(const TriangleMesh& mesh) {
+  struct Hash {
+    std::size_t operator()(const std::array<double, 3>& x) const {
+      std::uint64_t h = 1469598103934665603ull;
+      for (double d : x) {
+        std::uint64_t bits;
+        std::memcpy(&bits, &d, sizeof(bits));
+        h = (h ^ bits) * 1099511628211ull;
+      }
+      return static_cast<std::size_t>(h);
+    }
+  };
+  std::unordered_map<std::array<double, 3>, int, Hash> ids;
+  std::vector<int> out(mesh.vertices.size());
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const Eigen::Vector3d& v = mesh.vertices[i];
+    const std::array<double, 3> key{v.x() + 0.0, v.y() + 0.0, v.z() + 0.0};
+    out[i] = ids.emplace(key, static_cast<int>(i)).first->second;
+  }
+  return out;
+}
+
+MeshReport check_mesh_by_position(const TriangleMesh& mesh) {
+  const std::vector<int> welded = weld_by_position(mesh);
+  TriangleMesh by_position;
+  by_position.vertices = mesh.vertices;
+  by_position.triangles = mesh.triangles;
+  for (Eigen::Vector3i& t : by_position.triangles)
+    for (int k = 0; k < 3; ++k)
+      if (t[k] >= 0 && static_cast<std::size_t>(t[k]) < welded.size()) t[k] = welded[t[k]];
+  MeshReport r = check_mesh(by_position);
+  // Welded copies are not unreferenced vertices of the file.
+  r.unreferenced_vertices = check_mesh(mesh).unreferenced_vertices;
   return r;
 }
 

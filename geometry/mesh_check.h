@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include "geometry/triangle_mesh.h"
 
@@ -31,6 +32,11 @@ struct MeshReport {
 };
 
 MeshReport check_mesh(const TriangleMesh& mesh);
+// check_mesh with faces meeting wherever their corners coincide (a file may list a vertex once
+// per face).
+MeshReport check_mesh_by_position(const TriangleMesh& mesh);
+// Per vertex, the first vertex at a bitwise-equal position (-0 as +0).
+std::vector<int> weld_by_position(const TriangleMesh& mesh);
 // Volume by the divergence theorem (assumes a closed mesh; invalid triangles are skipped).
 double mesh_signed_volume(const TriangleMesh& mesh);
 

@@ -1,144 +1,52 @@
-// GCC 12 reports a false -Wmaybe-uninitialized inside OpenMesh's property vectors
-// (OpenMesh::PropertyT<Vec2f>::push_back); nothing of ours is affected.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-
 #include "geometry/mesh_io.h"
 
 #include <Eigen/Geometry>
 
-#include <algorithm>
-#include <cctype>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
-#include <iostream>
-#include <mutex>
-#include <sstream>
 #include <stdexcept>
 #include <vector>
 
+#include "geometry/mesh_check.h"
 #include "geometry/mesh_file_extension.h"
-#include "geometry/mesh_file_precheck.h"
-
-// MeshIO has to be included before the mesh kernels.
-#include <OpenMesh/Core/IO/MeshIO.hh>
-#include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
-#include <OpenMesh/Core/System/omstream.hh>
+#include "geometry/mesh_soup.h"
 
 namespace motionopt {
 namespace {
 
-struct DoubleTraits : public OpenMesh::DefaultTraits {
-  typedef OpenMesh::Vec3d Point;
-  typedef OpenMesh::Vec3d Normal;
-};
-using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<DoubleTraits>;
-
-// While alive, OpenMesh's omerr/omlog/omout write into `captured` instead of the terminal
-// (their default targets are std::cerr and std::cout). One reader at a time: the streams
-// are global.
-class CapturedOpenMeshStreams {
- public:
-  CapturedOpenMeshStreams() : lock_(mutex()) {
-    for (OpenMesh::mostream* s : {&omerr(), &omlog(), &omout()}) {
-      const bool had_cerr = s->disconnect(std::cerr);
-      const bool had_cout = s->disconnect(std::cout);
-      s->connect(captured);
-      streams_.push_back({s, had_cerr, had_cout});
+// STL lists three corners per facet: corners at equal positions become one vertex, in the
+// order they first appear, so that neighbouring facets share edges.
+void weld_stl_corners(TriangleMesh& mesh) {
+  const std::vector<int> first = weld_by_position(mesh);
+  std::vector<int> id_of(mesh.vertices.size());
+  std::vector<Eigen::Vector3d> welded;
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    if (first[i] == static_cast<int>(i)) {
+      id_of[i] = static_cast<int>(welded.size());
+      welded.push_back(mesh.vertices[i]);
+    } else {
+      id_of[i] = id_of[first[i]];
     }
   }
-  ~CapturedOpenMeshStreams() {
-    for (const Stream& s : streams_) {
-      s.stream->flush();
-      s.stream->disconnect(captured);
-      if (s.had_cerr) s.stream->connect(std::cerr);
-      if (s.had_cout) s.stream->connect(std::cout);
-    }
-  }
-  std::ostringstream captured;
-
- private:
-  struct Stream {
-    OpenMesh::mostream* stream;
-    bool had_cerr, had_cout;
-  };
-  static std::mutex& mutex() {
-    static std::mutex m;
-    return m;
-  }
-  std::lock_guard<std::mutex> lock_;
-  std::vector<Stream> streams_;
-};
-
-int count_lines(const std::string& text) {
-  int lines = 0;
-  for (size_t i = 0; i < text.size(); ++i)
-    if (text[i] == '\n' || (i + 1 == text.size())) ++lines;
-  return lines;
+  for (Eigen::Vector3i& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) t[k] = id_of[t[k]];
+  mesh.vertices = std::move(welded);
 }
 
 }  // namespace
 
 TriangleMesh load_mesh(const std::string& path, MeshLoadNotes* notes) {
   const std::string ext = readable_mesh_extension(path);
-  if (!std::ifstream(path).good()) throw std::runtime_error(path + ": cannot open mesh file");
-  const MeshFileDeclared declared = precheck_mesh_file(path, ext);
-  PolyMesh poly;
-  OpenMesh::IO::Options options;
-  std::string library_messages;
+  MeshSoup soup;
   try {
-    CapturedOpenMeshStreams capture;
-    bool read = false;
-    try {
-      read = OpenMesh::IO::read_mesh(poly, path, options);
-    } catch (const std::bad_alloc&) {
-      throw std::runtime_error(path + ": out of memory while reading the mesh file");
-    }
-    capture.captured.flush();
-    library_messages = capture.captured.str();
-    if (!read) {
-      const std::string first = library_messages.substr(0, library_messages.find('\n'));
-      throw std::runtime_error(path + ": could not parse the mesh file" +
-                               (first.empty() ? std::string() : " (OpenMesh: " + first + ")"));
-    }
+    soup = read_mesh_soup(path, SoupFaces::kEvery);
   } catch (const std::bad_alloc&) {
     throw std::runtime_error(path + ": out of memory while reading the mesh file");
   }
-  if (notes) {
-    notes->library_lines = count_lines(library_messages);
-    notes->first_library_line = library_messages.substr(0, library_messages.find('\n'));
-  }
-  // The reader may add vertices (to split non-manifold edges) but never drops one we count.
-  if (declared.vertices >= 0 && static_cast<int64_t>(poly.n_vertices()) < declared.vertices) {
-    throw std::runtime_error(path + ": the file declares " + std::to_string(declared.vertices) +
-                             " vertices but only " + std::to_string(poly.n_vertices()) +
-                             " could be read (a coordinate that is not a number, or a truncated file)");
-  }
-  TriangleMesh mesh;
-  mesh.source = path;
-  mesh.vertices.reserve(poly.n_vertices());
-  for (const auto& v : poly.vertices()) {
-    const OpenMesh::Vec3d& p = poly.point(v);
-    const Eigen::Vector3d q(p[0], p[1], p[2]);
-    if (!q.allFinite()) {
-      throw std::runtime_error(path + ": vertex " + std::to_string(v.idx()) +
-                               " has a coordinate that is not a finite number");
-    }
-    mesh.vertices.push_back(q);
-  }
-  for (const auto& f : poly.faces()) {
-    std::vector<int> ids;
-    for (const auto& v : poly.fv_range(f)) ids.push_back(v.idx());
-    for (size_t k = 1; k + 1 < ids.size(); ++k)
-      mesh.triangles.emplace_back(ids[0], ids[k], ids[k + 1]);
-  }
-  if (mesh.triangles.empty()) {
-    throw std::runtime_error(path + ": mesh has no faces (" + std::to_string(mesh.vertices.size()) +
-                             " vertices); a terrain or geom mesh needs triangles");
-  }
-  return mesh;
+  if (ext == "stl") weld_stl_corners(soup.mesh);
+  if (notes) notes->faces = soup.stats;
+  return std::move(soup.mesh);
 }
 
 void save_binary_stl(const TriangleMesh& mesh, const std::string& path) {

@@ -1,25 +1,24 @@
-// Triangle mesh files (OpenMesh readers and writers behind a small interface).
+// Triangle mesh files: terrain and geom meshes read as they are, and written.
 #pragma once
 
 #include <string>
 
+#include "geometry/mesh_soup.h"
 #include "geometry/triangle_mesh.h"
 
 namespace motionopt {
 
-// Reads OBJ, PLY, STL (ASCII or binary) or OFF, chosen by extension; polygons are fanned into
-// triangles. Coordinates are read in double precision where the format has them.
-// OpenMesh keeps only edge-manifold connectivity: a face that would make an edge
-// non-manifold is added with duplicated vertices (check_mesh then reports boundary edges).
-// Throws std::runtime_error naming the file when it cannot be read, holds no faces or has
-// a vertex that is not finite, and (geometry/mesh_file_precheck.h) naming the line when an
-// OBJ vertex or face is malformed or a PLY/OFF header declares more than the file holds.
-// OpenMesh's own messages (omerr/omlog/omout: "complex edge", ...) never reach the terminal:
-// they are captured, counted into `notes` when given, and dropped. Character meshes are read
-// as triangle soups instead (mesh_soup.h), which keeps every face.
+// Reads OBJ, PLY, STL (ASCII or binary) or OFF, chosen by extension, with our own parsers
+// (geometry/mesh_soup.h); polygons are fanned into triangles, coordinates read in double
+// precision where the format has them. Every face of the file is kept as it is: duplicated,
+// degenerate and non-manifold ones too (the mesh backends read any soup by winding number,
+// geometry/solid_mesh.h); `notes`, when given, counts what was odd. OBJ, PLY and OFF keep their
+// vertices as listed; STL corners at equal positions are welded into shared vertices.
+// Throws std::runtime_error naming the file (and line) when it cannot be read, is malformed,
+// holds no faces, no face of non-zero area, or a vertex that is not finite. Nothing is
+// printed. Character meshes read the same files with SoupFaces::kDistinct instead.
 struct MeshLoadNotes {
-  int library_lines = 0;           // lines OpenMesh printed while reading
-  std::string first_library_line;  // the first of them (empty when none)
+  MeshSoupStats faces;  // degenerate and duplicate faces (kept) among the file's faces
 };
 TriangleMesh load_mesh(const std::string& path, MeshLoadNotes* notes = nullptr);
 

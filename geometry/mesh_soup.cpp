@@ -55,10 +55,12 @@ std::vector<std::string> lines_of(const std::string& text, size_t from = 0) {
   return lines;
 }
 
-// Collects faces, leaving out (and counting) degenerate and repeated ones.
+// Collects faces and counts degenerate and repeated ones (left out unless kEvery).
 class SoupBuilder {
  public:
-  explicit SoupBuilder(std::string path) : path_(std::move(path)) { soup_.mesh.source = path_; }
+  SoupBuilder(std::string path, SoupFaces faces) : path_(std::move(path)), faces_(faces) {
+    soup_.mesh.source = path_;
+  }
 
   std::runtime_error error(const std::string& where, const std::string& what) const {
     return std::runtime_error(path_ + ": " + where + ": " + what);
@@ -106,6 +108,7 @@ class SoupBuilder {
     // Twice the area against the longest edge squared: 0 for collinear corners, scale free.
     if (a == b || b == c || a == c || !(ab.cross(ac).norm() > 1e-12 * longest2)) {
       ++soup_.stats.degenerate;
+      if (faces_ == SoupFaces::kEvery) soup_.mesh.triangles.emplace_back(a, b, c);
       return;
     }
     std::array<std::array<double, 3>, 3> key;
@@ -116,12 +119,14 @@ class SoupBuilder {
     std::sort(key.begin(), key.end());
     if (!seen_.insert(key).second) {
       ++soup_.stats.duplicate;
+      if (faces_ == SoupFaces::kEvery) soup_.mesh.triangles.emplace_back(a, b, c);
       return;
     }
     soup_.mesh.triangles.emplace_back(a, b, c);
   }
 
   std::string path_;
+  SoupFaces faces_;
   MeshSoup soup_;
   std::set<std::array<std::array<double, 3>, 3>> seen_;
 };
@@ -141,8 +146,8 @@ float little_f32(const char* p) {
   return f;
 }
 
-MeshSoup read_binary_stl(const std::string& path, const std::string& bytes, uint32_t count) {
-  SoupBuilder soup(path);
+MeshSoup read_binary_stl(const std::string& path, const std::string& bytes, uint32_t count, SoupFaces faces) {
+  SoupBuilder soup(path, faces);
   for (uint32_t i = 0; i < count; ++i) {
     const char* facet = bytes.data() + 84 + 50 * static_cast<size_t>(i);
     std::vector<int> corners;
@@ -156,8 +161,8 @@ MeshSoup read_binary_stl(const std::string& path, const std::string& bytes, uint
   return soup.finish("a binary STL header counting 0 triangles");
 }
 
-MeshSoup read_ascii_stl(const std::string& path, const std::string& text) {
-  SoupBuilder soup(path);
+MeshSoup read_ascii_stl(const std::string& path, const std::string& text, SoupFaces faces) {
+  SoupBuilder soup(path, faces);
   std::vector<int> facet;
   bool in_facet = false;
   int64_t line_number = 0;
@@ -196,18 +201,18 @@ MeshSoup read_ascii_stl(const std::string& path, const std::string& text) {
   return soup.finish("an ASCII STL");
 }
 
-MeshSoup read_stl(const std::string& path) {
+MeshSoup read_stl(const std::string& path, SoupFaces faces) {
   const std::string bytes = read_whole_file(path);
   const size_t size = bytes.size();
   if (size >= 84) {
     const uint32_t count = little_u32(bytes.data() + 80);
-    if (size == 84 + 50 * static_cast<uint64_t>(count)) return read_binary_stl(path, bytes, count);
+    if (size == 84 + 50 * static_cast<uint64_t>(count)) return read_binary_stl(path, bytes, count, faces);
   }
   size_t start = 0;
   while (start < size && std::isspace(static_cast<unsigned char>(bytes[start]))) ++start;
   const bool says_solid = bytes.compare(start, 5, "solid") == 0;
   const bool has_facets = says_solid && bytes.find("facet", start + 5) != std::string::npos;
-  if (has_facets && bytes.find('\0') == std::string::npos) return read_ascii_stl(path, bytes);
+  if (has_facets && bytes.find('\0') == std::string::npos) return read_ascii_stl(path, bytes, faces);
   if (size < 84)
     throw std::runtime_error(path + ": not an STL: " + std::to_string(size) +
                              " bytes, too short for a binary STL (84 at least) and not ASCII "
@@ -223,10 +228,10 @@ MeshSoup read_stl(const std::string& path) {
 
 // ---- OBJ ----------------------------------------------------------------------------------
 
-MeshSoup read_obj(const std::string& path) {
+MeshSoup read_obj(const std::string& path, SoupFaces faces) {
   precheck_mesh_file(path, "obj");
   const std::string text = read_whole_file(path);
-  SoupBuilder soup(path);
+  SoupBuilder soup(path, faces);
   int64_t line_number = 0;
   for (const std::string& line : lines_of(text)) {
     ++line_number;
@@ -333,7 +338,7 @@ class PlyBody {
   int format_;  // 0 ascii, 1 binary little endian, 2 binary big endian
 };
 
-MeshSoup read_ply(const std::string& path) {
+MeshSoup read_ply(const std::string& path, SoupFaces faces) {
   precheck_mesh_file(path, "ply");
   const std::string bytes = read_whole_file(path);
   const size_t end_header = bytes.find("end_header");
@@ -366,7 +371,7 @@ MeshSoup read_ply(const std::string& path) {
     }
   }
   if (format < 0) throw std::runtime_error(path + ": PLY format must be ascii or binary");
-  SoupBuilder soup(path);
+  SoupBuilder soup(path, faces);
   PlyBody reader(path, bytes, body, format);
   for (const PlyElement& e : elements) {
     int xyz[3] = {-1, -1, -1};
@@ -418,10 +423,10 @@ MeshSoup read_ply(const std::string& path) {
 
 // ---- OFF ----------------------------------------------------------------------------------
 
-MeshSoup read_off(const std::string& path) {
+MeshSoup read_off(const std::string& path, SoupFaces faces) {
   precheck_mesh_file(path, "off");
   const std::string text = read_whole_file(path);
-  SoupBuilder soup(path);
+  SoupBuilder soup(path, faces);
   std::vector<std::vector<std::string>> lines;
   std::vector<int64_t> numbers;
   int64_t line_number = 0;
@@ -468,12 +473,12 @@ MeshSoup read_off(const std::string& path) {
 
 }  // namespace
 
-MeshSoup read_mesh_soup(const std::string& path) {
+MeshSoup read_mesh_soup(const std::string& path, SoupFaces faces) {
   const std::string ext = readable_mesh_extension(path);
-  if (ext == "stl") return read_stl(path);
-  if (ext == "obj") return read_obj(path);
-  if (ext == "ply") return read_ply(path);
-  return read_off(path);
+  if (ext == "stl") return read_stl(path, faces);
+  if (ext == "obj") return read_obj(path, faces);
+  if (ext == "ply") return read_ply(path, faces);
+  return read_off(path, faces);
 }
 
 std::string describe_soup_problems(const MeshSoupStats& s) {

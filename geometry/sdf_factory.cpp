@@ -29,23 +29,9 @@ std::string where(const Terrain& terrain, const SdfOptions& options) {
   return "terrain '" + terrain_name(terrain) + "', backend \"" + options.backend + "\"";
 }
 
-// The mesh the mesh backends work on: the terrain's own, else the heightfield's. Embree and
-// mesh-exact sign any mesh by winding number; vdb's grid is signed by OpenVDB's flood fill
-// and needs it closed.
+// The mesh the mesh backends work on: the terrain's own, else the heightfield's.
 TriangleMesh terrain_mesh(const Terrain& terrain, const SdfOptions& options) {
-  if (!terrain.mesh.triangles.empty()) {
-    if (options.backend == "vdb") {
-      const MeshReport report = check_mesh(terrain.mesh);
-      if (report.boundary_edges > 0)
-        throw std::invalid_argument(
-            where(terrain, options) +
-            ": needs a closed mesh (OpenVDB signs its grid by flood fill); got " +
-            report.summary() +
-            ". Close the mesh, or use backend \"embree\" or \"mesh-exact\", which sign open "
-            "meshes by winding number.");
-    }
-    return terrain.mesh;
-  }
+  if (!terrain.mesh.triangles.empty()) return terrain.mesh;
   if (!terrain.heightfield)
     throw std::invalid_argument(where(terrain, options) +
                                 ": terrain has neither a mesh nor a heightfield");
@@ -164,6 +150,19 @@ std::unique_ptr<SignedDistance> make_backend(const Terrain& terrain, const SdfOp
     far_field = std::make_shared<HeightfieldSignedDistance>(*terrain.heightfield);
   } else {
     auto embree = std::make_shared<EmbreeSignedDistance>(mesh);
+    // Embree and mesh-exact sign any mesh by winding number; vdb's grid is signed by
+    // OpenVDB's flood fill, which leaks through an open rim. Open edges of faces with air on
+    // both sides (a dangling fin, left out of the union surface) leak nothing.
+    if (embree->solid().report.open_rim_edges > 0) {
+      const MeshReport report = check_mesh(mesh);
+      if (report.boundary_edges > 0)
+        throw std::invalid_argument(
+            where(terrain, options) +
+            ": needs a closed mesh (OpenVDB signs its grid by flood fill); got " +
+            report.summary() +
+            ". Close the mesh, or use backend \"embree\" or \"mesh-exact\", which sign open "
+            "meshes by winding number.");
+    }
     grid_mesh = &embree->solid().surface;
     far_field = embree;
   }

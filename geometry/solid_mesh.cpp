@@ -26,35 +26,11 @@ using Piece = std::array<Vec, 3>;
 constexpr std::size_t kMaxPiecesPerFace = 16384;
 // A piece crossed by more than three faces is halved (4 triangles) at most this often.
 constexpr int kMaxHalvings = 8;
+// A side of a piece whose winding number lies within this of 0.5 is neither clearly solid nor
+// clearly air: just behind a dangling fin w is 0.5 less a hair, beyond the evaluation's error.
+constexpr double kUnclearWinding = 0.05;
 
 std::string where(const TriangleMesh& mesh) { return "solid of mesh '" + mesh.source + "'"; }
-
-// Welded vertex ids: vertices at bitwise-equal positions (after -0 -> +0) share one.
-std::vector<int> weld(const TriangleMesh& mesh) {
-  struct Key {
-    std::array<double, 3> x;
-    bool operator==(const Key& o) const { return x == o.x; }
-  };
-  struct Hash {
-    std::size_t operator()(const Key& k) const {
-      std::uint64_t h = 1469598103934665603ull;
-      for (double d : k.x) {
-        std::uint64_t bits;
-        std::memcpy(&bits, &d, sizeof(bits));
-        h = (h ^ bits) * 1099511628211ull;
-      }
-      return static_cast<std::size_t>(h);
-    }
-  };
-  std::unordered_map<Key, int, Hash> ids;
-  std::vector<int> out(mesh.vertices.size());
-  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
-    const Vec& v = mesh.vertices[i];
-    const Key key{{v.x() + 0.0, v.y() + 0.0, v.z() + 0.0}};
-    out[i] = ids.emplace(key, static_cast<int>(i)).first->second;
-  }
-  return out;
-}
 
 int find_root(std::vector<int>& parent, int x) {
   while (parent[x] != x) x = parent[x] = parent[parent[x]];
@@ -266,7 +242,27 @@ SolidMesh make_solid_mesh(const TriangleMesh& input) {
                                 " vertices have a NaN or infinite coordinate");
   out.oriented = input;
   TriangleMesh& mesh = out.oriented;
-  const std::vector<int> welded = weld(mesh);
+  const std::vector<int> welded = weld_by_position(mesh);
+  report.topology = check_mesh_by_position(mesh);
+  {  // A face repeated with the same corners in the same turn stands for one face.
+    std::unordered_map<std::uint64_t, std::vector<std::array<int, 3>>> seen;
+    std::vector<Eigen::Vector3i> distinct;
+    distinct.reserve(mesh.triangles.size());
+    for (const Eigen::Vector3i& t : mesh.triangles) {
+      std::array<int, 3> c{welded[t[0]], welded[t[1]], welded[t[2]]};
+      std::rotate(c.begin(), std::min_element(c.begin(), c.end()), c.end());
+      const std::uint64_t h =
+          (static_cast<std::uint64_t>(c[0]) * 1000003u + c[1]) * 1000003u + c[2];
+      std::vector<std::array<int, 3>>& same_hash = seen[h];
+      if (std::find(same_hash.begin(), same_hash.end(), c) != same_hash.end()) {
+        ++report.repeated_triangles;
+        continue;
+      }
+      same_hash.push_back(c);
+      distinct.push_back(t);
+    }
+    mesh.triangles = std::move(distinct);
+  }
   const int nt = static_cast<int>(mesh.triangles.size());
   auto wid = [&](int t, int k) { return welded[mesh.triangles[t][k]]; };
 
@@ -383,9 +379,12 @@ SolidMesh make_solid_mesh(const TriangleMesh& input) {
   // face outward).
   struct Result {
     std::vector<Piece> pieces, kept;
-    std::vector<Piece> unjudged;  // left uncut at the split cap: kept, but not trusted
-    bool whole = false, capped = false;
+    // Left uncut at the split cap, or with solid on one side and an unclear winding number on
+    // the other: kept, but not trusted to sign.
+    std::vector<Piece> unjudged;
+    bool whole = false, capped = false, unclear = false;
     bool self_cut = false;  // a face of its own component crosses it
+    bool air_only = false;  // no piece has solid on either side (a dangling fin)
   };
   std::vector<Result> results(nt);
   tbb::parallel_for(0, nt, [&](int t) {
@@ -500,16 +499,29 @@ SolidMesh make_solid_mesh(const TriangleMesh& input) {
     const Piece& face = faces[t];
     const Vec normal = (face[1] - face[0]).cross(face[2] - face[0]).normalized();
     const bool split = r.pieces.size() + r.unjudged.size() > 1;
+    // +1 solid, -1 air, 0 unclear.
+    auto side = [](double winding) {
+      return winding > 0.5 + kUnclearWinding ? 1 : winding < 0.5 - kUnclearWinding ? -1 : 0;
+    };
+    r.air_only = !r.capped;
     for (const Piece& piece : r.pieces) {
       const Vec centroid = (piece[0] + piece[1] + piece[2]) / 3.0;
       const bool own = by_components(t);
-      const bool front = own ? others_winding(centroid + hair * normal, component[t]) > 0.5
-                             : w.inside(centroid + hair * normal);
-      const bool back = own ? others_winding(centroid - hair * normal, component[t]) + 1.0 > 0.5
-                            : w.inside(centroid - hair * normal);
+      const int front = side(own ? others_winding(centroid + hair * normal, component[t])
+                                 : w(centroid + hair * normal));
+      const int back = side(own ? others_winding(centroid - hair * normal, component[t]) + 1.0
+                                : w(centroid - hair * normal));
+      if (front > 0 || back > 0) r.air_only = false;
       if (front == back) continue;
-      if (!split && !front) r.whole = true;  // the face as it is
-      r.kept.push_back(front ? Piece{piece[0], piece[2], piece[1]} : piece);
+      const Piece flipped{piece[0], piece[2], piece[1]};
+      if (front == 0 || back == 0) {  // solid beside an unclear side: distance, not sign
+        if (front < 0 || back < 0) continue;  // air beside unclear: no solid to bound
+        r.unclear = true;
+        r.unjudged.push_back(front > 0 ? flipped : piece);
+        continue;
+      }
+      if (!split && front < 0) r.whole = true;  // the face as it is
+      r.kept.push_back(front > 0 ? flipped : piece);
     }
   });
   // Whole faces keep their vertices; pieces get vertices of their own.
@@ -517,9 +529,10 @@ SolidMesh make_solid_mesh(const TriangleMesh& input) {
   surface.vertices = mesh.vertices;
   for (int t = 0; t < nt; ++t) {
     const Result& r = results[t];
-    if (r.kept.empty()) ++report.dropped_triangles;
+    if (r.kept.empty() && r.unjudged.empty()) ++report.dropped_triangles;
     if (r.pieces.size() > 1) ++report.split_triangles;
     if (r.capped) ++report.capped_triangles;
+    if (r.unclear) ++report.unclear_triangles;
     if (r.whole) {
       surface.triangles.push_back(mesh.triangles[t]);
       out.judged_faces.push_back(1);
@@ -536,6 +549,22 @@ SolidMesh make_solid_mesh(const TriangleMesh& input) {
     // boundary; one wrongly kept only makes depths shallower, and the sign never reads it.
     for (const Piece& piece : r.unjudged) add(piece, 0);
   }
+  // What is left open once faces with air on both sides are set aside: a grid signed by flood
+  // fill leaks through these.
+  {
+    std::map<std::uint64_t, int> count;
+    for (int t = 0; t < nt; ++t) {
+      if (results[t].air_only) continue;
+      for (int k = 0; k < 3; ++k) {
+        const int u = wid(t, k), v = wid(t, (k + 1) % 3);
+        if (u == v) continue;
+        const std::uint64_t key = (static_cast<std::uint64_t>(std::min(u, v)) << 32) |
+                                  static_cast<std::uint32_t>(std::max(u, v));
+        count[key] += u < v ? 1 : -1;
+      }
+    }
+    for (const auto& [key, c] : count) report.open_rim_edges += static_cast<std::size_t>(std::abs(c));
+  }
   report.surface_triangles = surface.triangles.size();
   if (surface.triangles.empty())
     throw std::invalid_argument(where(input) +
@@ -546,14 +575,28 @@ SolidMesh make_solid_mesh(const TriangleMesh& input) {
 
 std::string SolidMeshReport::summary() const {
   std::ostringstream s;
-  s << components << " components (" << open_components << " open, " << flipped_components
-    << " flipped to face outward), " << rim_loops << " rim loops (" << curtained_loops
-    << " closed by a curtain down to -infinity)";
+  s << topology.num_triangles << " triangles";
+  // What is odd about the input, in the order a person would fix it.
+  if (repeated_triangles) s << ", " << repeated_triangles << " repeated (counted once)";
+  if (topology.degenerate_triangles)
+    s << ", " << topology.degenerate_triangles << " of zero area";
+  if (topology.non_manifold_edges)
+    s << ", " << topology.non_manifold_edges << " edges shared by more than two faces";
+  if (topology.boundary_edges) s << ", " << topology.boundary_edges << " open edges";
+  if (topology.inconsistent_edges)
+    s << ", " << topology.inconsistent_edges << " edges between faces turned opposite ways";
+  s << "; " << components << " components (" << open_components << " open, "
+    << flipped_components << " flipped to face outward), " << rim_loops << " rim loops ("
+    << curtained_loops << " closed by a curtain down to -infinity)";
   if (judged)
     s << "; union surface " << surface_triangles << " triangles: " << dropped_triangles
       << " faces inside the solid or in air dropped, " << split_triangles
       << " split where other faces cross them" << (capped_triangles ? ", " : "")
-      << (capped_triangles ? std::to_string(capped_triangles) + " at the split cap" : "");
+      << (capped_triangles ? std::to_string(capped_triangles) + " at the split cap" : "")
+      << (unclear_triangles ? ", " + std::to_string(unclear_triangles) +
+                                  " beside an unclear side (distance only, signed by winding "
+                                  "number)"
+                            : "");
   else
     s << "; one closed component: every face is surface";
   return s.str();

@@ -3,6 +3,8 @@
 // boundary of that solid. Built once at load; it repairs nothing in the input file, it only
 // decides how to read it, and reports what it found.
 //
+// - A face repeated with the same corners in the same turn counts once (a duplicated face of a
+//   box would otherwise leave a rim around it, and a column under it).
 // - Components (triangles sharing a vertex, vertices welded by position) that are closed but
 //   oriented inward (negative volume) are flipped: a person means the solid either way.
 // - Open components: each rim loop of the algebraic boundary whose vector area points
@@ -14,8 +16,10 @@
 //   a column down to -infinity (indistinguishable from a terrain sheet's rim).
 // - Union surface: a face lies on the boundary only where w changes from inside to
 //   outside across it. Faces with solid on both sides (a box's face inside another box, the
-//   touching faces of stairs) or air on both sides are dropped, so depths inside overlaps
-//   are distances to the union's boundary. A face crossed by other faces is first cut
+//   touching faces of stairs) or air on both sides (a dangling fin: w is -0.5 in front and
+//   0.5 behind, counted as air within 0.05 of 0.5) are dropped, so depths inside overlaps
+//   are distances to the union's boundary. A piece with solid on one side and an unclear w
+//   (within 0.05 of 0.5) on the other is kept for distances, unjudged (signed by w). A face crossed by other faces is first cut
 //   exactly along the other's plane (or, where they are coplanar, along its edges; a piece
 //   crossed by more than three is halved first, up to 8 times, so that cuts stay local), then each
 //   piece is judged by w a hair (1e-6 of the mesh size) in front of and behind its centroid
@@ -38,7 +42,7 @@
 namespace motionopt {
 
 struct SolidMeshReport {
-  MeshReport topology;  // of the input
+  MeshReport topology;  // of the input, vertices welded by position
   std::size_t components = 0, open_components = 0, flipped_components = 0;
   std::size_t rim_loops = 0, curtained_loops = 0;
   bool judged = false;                // faces were judged (more than one closed component)
@@ -46,11 +50,19 @@ struct SolidMeshReport {
   std::size_t split_triangles = 0;    // faces split where other faces cross them
   std::size_t capped_triangles = 0;   // split cap reached: remainder kept whole
   std::size_t surface_triangles = 0;  // triangles of the union surface
-  std::string summary() const;        // one line, for logs
+  std::size_t repeated_triangles = 0;  // same corners, same turn as an earlier face: counted once
+  std::size_t unclear_triangles = 0;   // with a piece kept unjudged beside an unclear side
+  // Rim edges (with multiplicity) of the faces that have solid on some side: 0 when what is
+  // open is only faces with air on both sides (fins), so a flood-filled grid cannot leak.
+  std::size_t open_rim_edges = 0;
+  // One line, for logs and terrain_report: what is odd about the input (repeated, zero-area
+  // faces, edges of more than two faces, open edges), then how it was read.
+  std::string summary() const;
 };
 
 struct SolidMesh {
-  TriangleMesh oriented;                         // the input with inward closed components flipped
+  // The input with repeated faces left out and inward closed components flipped.
+  TriangleMesh oriented;
   TriangleMesh surface;                          // the union's boundary, faces oriented outward
   std::shared_ptr<const WindingNumber> winding;  // of `oriented` with its rim curtains
   // Per surface triangle: 1 where it was judged to have solid behind and air in front (the

@@ -84,12 +84,16 @@ Terrain load_terrain_file(const std::string& path, bool include_visual_geoms) {
     MeshLoadNotes notes;
     terrain.mesh = load_mesh(path, &notes);
     terrain.source = path;
-    // OpenMesh's lines are captured; the user gets one of ours, in our words.
-    if (notes.library_lines > 0)
-      std::cerr << "motionopt: note: terrain " << path
-                << ": some faces could not be joined to their neighbours (non-manifold vertices "
-                   "or edges; "
-                << notes.library_lines << " reader message(s)) and are left out of the terrain\n";
+    // Every face is kept; what is odd about them is said once (open edges alone are a
+    // terrain sheet's rim: nothing to say).
+    const MeshReport topology = check_mesh_by_position(terrain.mesh);
+    if (!notes.faces.clean() || topology.non_manifold_edges > 0)
+      std::cerr << "motionopt: note: terrain " << path << ": every face is kept ("
+                << notes.faces.duplicate << " repeated, " << notes.faces.degenerate
+                << " of zero area, " << topology.non_manifold_edges
+                << " edges shared by more than two faces, " << topology.boundary_edges
+                << " open edges); the mesh backends read it by winding number (how: the sdf "
+                   "command's terrain_report)\n";
     return terrain;
   }
   if (ext == ".xml") {

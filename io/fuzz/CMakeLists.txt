@@ -43,12 +43,13 @@ file(GLOB MOTIONOPT_FUZZ_KINEMATICS_SOURCES ${PROJECT_SOURCE_DIR}/kinematics/*.c
 add_executable(motionopt_mjcf_fuzzer mjcf_loader_fuzzer.cpp ${MOTIONOPT_FUZZ_KINEMATICS_SOURCES})
 motionopt_fuzz_target(motionopt_mjcf_fuzzer Eigen3::Eigen TBB::tbb pugixml::pugixml motionopt_warnings)
 
-# Mesh files through our precheck and OpenMesh's readers. Not run by .ci/fuzz.sh: a finding
-# may sit inside OpenMesh (uninstrumented); run it by hand for campaigns.
+# Terrain mesh files (load_mesh: the soup parsers keeping every face, STL corners welded).
+# Not run by .ci/fuzz.sh (the soup fuzzer covers the parsers); run it by hand for campaigns.
 add_executable(motionopt_mesh_file_fuzzer mesh_file_fuzzer.cpp
-  ${PROJECT_SOURCE_DIR}/geometry/mesh_io.cpp ${PROJECT_SOURCE_DIR}/geometry/mesh_file_precheck.cpp
+  ${PROJECT_SOURCE_DIR}/geometry/mesh_io.cpp ${PROJECT_SOURCE_DIR}/geometry/mesh_soup.cpp
+  ${PROJECT_SOURCE_DIR}/geometry/mesh_check.cpp ${PROJECT_SOURCE_DIR}/geometry/mesh_file_precheck.cpp
   ${PROJECT_SOURCE_DIR}/geometry/mesh_file_extension.cpp)
-motionopt_fuzz_target(motionopt_mesh_file_fuzzer Eigen3::Eigen OpenMeshCore motionopt_warnings)
+motionopt_fuzz_target(motionopt_mesh_file_fuzzer Eigen3::Eigen motionopt_warnings)
 
 # The character mesh soup reader (our own parsers, all instrumented), run by .ci/fuzz.sh.
 add_executable(motionopt_mesh_soup_fuzzer mesh_soup_fuzzer.cpp
@@ -65,9 +66,11 @@ add_executable(motionopt_scene_fuzzer mjcf_scene_fuzzer.cpp
   ${PROJECT_SOURCE_DIR}/geometry/primitive_distance.cpp
   ${PROJECT_SOURCE_DIR}/geometry/ellipsoid_distance.cpp
   ${PROJECT_SOURCE_DIR}/geometry/mesh_io.cpp
+  ${PROJECT_SOURCE_DIR}/geometry/mesh_soup.cpp
+  ${PROJECT_SOURCE_DIR}/geometry/mesh_check.cpp
   ${PROJECT_SOURCE_DIR}/geometry/mesh_file_precheck.cpp
   ${PROJECT_SOURCE_DIR}/geometry/mesh_file_extension.cpp
   ${PROJECT_SOURCE_DIR}/kinematics/mjcf_attributes.cpp
   ${PROJECT_SOURCE_DIR}/kinematics/rotation.cpp)
 motionopt_fuzz_target(motionopt_scene_fuzzer Eigen3::Eigen pugixml::pugixml PNG::PNG
-  OpenMeshCore motionopt_warnings)
+  motionopt_warnings)

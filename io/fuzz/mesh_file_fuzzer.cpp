@@ -1,7 +1,7 @@
 // libFuzzer target for terrain/geom mesh files: the first byte picks the format (OBJ, PLY,
 // STL, OFF), the rest is the file. Any input either loads into a mesh whose vertices are
-// finite and whose triangles index them, or gives a runtime_error — OpenMesh's readers
-// included, which is why this goes through a real file as users' meshes do.
+// finite and whose triangles index them, or gives a runtime_error; through a real file, as
+// users' meshes come.
 #include <unistd.h>
 
 #include <cstdint>

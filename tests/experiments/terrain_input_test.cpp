@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -68,6 +69,32 @@ TEST(TerrainInputTest, AnOpenSheetIsClosedOnRequest) {
       EXPECT_NEAR(value, expected[k], backend == "vdb" ? 0.02 : 1e-6) << backend << " " << k;
     }
   }
+}
+
+// A non-manifold file keeps every face, and one note says what is odd: the box of
+// write_box_obj with its top quad listed twice and a fin standing on its top edge.
+TEST(TerrainInputTest, ANonManifoldMeshKeepsEveryFaceAndSaysSoOnce) {
+  const fs::path dir = test_dir();
+  write_box_obj(dir / "sloppy.obj");
+  {
+    std::ofstream out(dir / "sloppy.obj", std::ios::app);
+    out << "f 5 6 8 7\nv 0 0.8 0.2\nv 1 0.8 0.2\nv 0.5 1.0 0.9\nf 9 10 11\n";
+  }
+  ::testing::internal::CaptureStderr();
+  const Terrain terrain = load_terrain_file((dir / "sloppy.obj").string());
+  const std::string note = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(terrain.mesh.triangles.size(), 15u);  // 6 quads, the repeated quad, the fin
+  EXPECT_NE(note.find("every face is kept (2 repeated, 0 of zero area, 5 edges shared by more "
+                      "than two faces, 2 open edges)"),
+            std::string::npos)
+      << note;
+  EXPECT_EQ(std::count(note.begin(), note.end(), '\n'), 1) << note;
+  // vdb builds it (the fin bounds no solid), and signs under the top as inside.
+  TerrainConfig config;
+  config.backend = "vdb";
+  const auto sdf = make_terrain_sdf(terrain, config).sdf;
+  EXPECT_LT(sdf->value(Eigen::Vector3d(0.5, 0.4, 0.1)), 0.0);
+  EXPECT_GT(sdf->value(Eigen::Vector3d(0.5, 0.4, 0.3)), 0.0);
 }
 
 // The vdb backend's grid for the box, cached under dir/cache; returns the grid file.

@@ -48,7 +48,7 @@ TEST(MeshIo, ObjAndPlyRoundTripAClosedMesh) {
     for (size_t k = 0; k < mesh.vertices.size(); ++k) {
       worst = std::max(worst, (back.vertices[k] - mesh.vertices[k]).norm());
     }
-    EXPECT_LT(worst, 1e-6) << ext;  // OpenMesh's OBJ reader parses single precision
+    EXPECT_EQ(worst, 0.0) << ext;  // 17 significant digits, read back in double precision
     const MeshReport r = check_mesh(back);
     EXPECT_TRUE(r.watertight()) << ext << ": " << r.summary();
     EXPECT_NEAR(r.signed_volume, mesh_signed_volume(mesh), 1e-5);

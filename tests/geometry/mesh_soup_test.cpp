@@ -9,6 +9,7 @@
 #include <limits>
 #include <string>
 
+#include "geometry/mesh_check.h"
 #include "geometry/mesh_io.h"
 
 namespace motionopt {
@@ -154,21 +155,32 @@ TEST(MeshSoup, MalformedFilesAreOneErrorNamingTheFile) {
   expect_error(write_file("x.dae", "<COLLADA/>"), "unsupported mesh file extension");
 }
 
-TEST(MeshSoup, TerrainReaderKeepsOpenMeshQuiet) {
-  // OpenMesh's half-edge reader complains about a complex edge; none of it reaches stderr.
-  TriangleMesh fin = sloppy_cad_mesh();
-  fin.triangles.resize(3);
-  const std::string path = temp_path("fin.obj");
-  save_mesh(fin, path);
-  MeshLoadNotes notes;
-  testing::internal::CaptureStderr();
-  testing::internal::CaptureStdout();
-  load_mesh(path, &notes);
-  EXPECT_EQ(testing::internal::GetCapturedStdout(), "");
-  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
-  EXPECT_GT(notes.library_lines, 0);
-  EXPECT_NE(notes.first_library_line.find("complex"), std::string::npos)
-      << notes.first_library_line;
+// Terrain meshes (load_mesh) keep every face of the same file, duplicate and degenerate ones
+// too, in every format, and print nothing; STL corners are welded so faces share edges.
+TEST(MeshSoup, TerrainReaderKeepsEveryFace) {
+  const TriangleMesh cad = sloppy_cad_mesh();
+  for (const std::string ext : {"obj", "ply", "stl"}) {
+    const std::string path = temp_path("terrain_cad." + ext);
+    save_mesh(cad, path);
+    MeshLoadNotes notes;
+    testing::internal::CaptureStderr();
+    testing::internal::CaptureStdout();
+    const TriangleMesh mesh = load_mesh(path, &notes);
+    EXPECT_EQ(testing::internal::GetCapturedStdout(), "");
+    EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+    ASSERT_EQ(mesh.triangles.size(), cad.triangles.size()) << ext;
+    EXPECT_EQ(mesh.vertices.size(), cad.vertices.size()) << ext;
+    for (std::size_t t = 0; t < cad.triangles.size(); ++t)
+      for (int k = 0; k < 3; ++k)
+        EXPECT_EQ(mesh.vertices[mesh.triangles[t][k]], cad.vertices[cad.triangles[t][k]])
+            << ext << " face " << t;
+    EXPECT_EQ(notes.faces.faces_in_file, 7) << ext;
+    EXPECT_EQ(notes.faces.duplicate, 1) << ext;
+    EXPECT_EQ(notes.faces.degenerate, 1) << ext;
+  }
+  // The fin's edge joins its three faces once the STL corners are welded.
+  const TriangleMesh stl = load_mesh(temp_path("terrain_cad.stl"));
+  EXPECT_EQ(check_mesh(stl).non_manifold_edges, 1u);
 }
 
 }  // namespace

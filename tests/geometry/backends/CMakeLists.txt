@@ -19,6 +19,7 @@ if(TARGET motionopt_sdf)
   motionopt_test(motionopt_sdf_accuracy_tests
     SOURCES ${BACKEND_TEST_DIR}/sdf_backend_accuracy_test.cpp
             ${BACKEND_TEST_DIR}/overlapping_solids_test.cpp
+            ${BACKEND_TEST_DIR}/sloppy_meshes_test.cpp
     LIBS motionopt_sdf motionopt_geometry_vdb motionopt_geometry_embree motionopt_geometry_cgal
          motionopt_io)
 endif()
