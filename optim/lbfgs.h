@@ -18,9 +18,10 @@
 // 0.0096 rad against Adam's 0.027): their gradients are 8x smaller than the root's, so one
 // scalar steps them 8x too short. One Barzilai-Borwein factor per block or per dof column
 // reached 1.01 x PARC in 459 to 668 evaluations; Adam's per-coordinate gradient rms as H0's
-// diagonal (LbfgsScaling::kGradientRms) in 105. Smoothing the kinks instead (JERK's hinge,
-// PENETRATION's and CONTACT's clamps, 3 widths of continuation then the exact loss) never
-// reached 1.01 x PARC in 1650 to 2350 evaluations (75.3 to 76.8 at the end).
+// diagonal (LbfgsScaling::kGradientRms) in 94, and PARC's TOTAL in 122 (1 / rms^0.75: 173,
+// 1 / rms^1.25: 155). Smoothing the kinks with the scalar H0 (JERK's hinge, PENETRATION's
+// and CONTACT's clamps, 3 widths of continuation then the exact loss) never reached 1.01 x
+// PARC in 1650 to 2350 evaluations (75.3 to 76.8 at the end).
 #pragma once
 
 #include <functional>
@@ -64,8 +65,9 @@ struct LbfgsOptions {
   // kGradientRms: PARC's variables mix metres and radians and their gradients differ by 10x
   // per block and more per coordinate; a scalar H0 left the joints nearly still on TEASER.
   LbfgsScaling scaling = LbfgsScaling::kGradientRms;
-  // The rms is a running mean over accepted iterates with this decay (Adam's beta2).
-  double scaling_decay = 0.999;
+  // The rms is a running mean over accepted iterates with this decay. Measured to PARC's
+  // TOTAL: 0.99 took 122 evaluations on TEASER, 32 on SFU; Adam's beta2 0.999 took 140, 35.
+  double scaling_decay = 0.99;
   // Stop when |f_k - f_{k+1}| < function_tolerance * f_k, or the max-norm of the gradient is
   // below gradient_tolerance, or the step is below parameter_tolerance * (|x| + tol).
   double function_tolerance = 1e-12;

@@ -106,7 +106,7 @@ TEST(Lbfgs, GradientRmsScalingCopesWithMixedUnits) {
     return s;
   };
   // Measured: scalar H0 stalls 1e-6 above the minimum after 6996 evaluations (its steps stop
-  // changing the cost); the diagonal gets there in 73.
+  // changing the cost); the diagonal gets there in 76.
   const LbfgsSummary scalar = run(LbfgsScaling::kScalar);
   const LbfgsSummary rms = run(LbfgsScaling::kGradientRms);
   EXPECT_EQ(rms.termination, LbfgsTermination::kUserStop) << "reached the minimum";

@@ -75,8 +75,8 @@ TEST_P(ParcOptimizationLbfgs, ReachesPARCsLoss) {
   EXPECT_NEAR(again.total, report.final_losses.total(), 1e-6 * again.total);
 }
 
-// PARC's num_iters as L-BFGS steps. Measured: TEASER 73.14 after 200 steps and 233
-// evaluations (PARC 74.05), SFU 16.15 after 100 and 122 (PARC 23.05). With a scalar H0 TEASER
+// PARC's num_iters as L-BFGS steps. Measured: TEASER 72.88 after 200 steps and 219
+// evaluations (PARC 74.05), SFU 16.16 after 100 and 118 (PARC 23.05). With a scalar H0 TEASER
 // was at 81.86 after 200 steps and needed 2154 evaluations to reach 1.01 x PARC.
 INSTANTIATE_TEST_SUITE_P(Cases, ParcOptimizationLbfgs, ::testing::Values("teaser", "sfu"));
 
