@@ -82,13 +82,13 @@ void validate_motion(const Model& model, const MotionFrames& motion, const std::
   }
 }
 
-void validate_params(const Model& model, const MotionParams& params, const std::string& what) {
+void validate_params(const Model& model, const MotionParams& params, const char* what) {
   const int frames = params.num_frames();
   if (params.root_pos.cols() != 3 || params.root_exp_map.rows() != frames ||
       params.root_exp_map.cols() != 3 || params.joint_dof.rows() != frames ||
       params.joint_dof.cols() != model.num_dofs())
     throw std::invalid_argument(
-        what + ": params: expected root_pos T by 3, root_exp_map T by 3, joint_dof T by " +
+        std::string(what) + ": params: expected root_pos T by 3, root_exp_map T by 3, joint_dof T by " +
         std::to_string(model.num_dofs()) + " (T = " + std::to_string(frames) + "), got " +
         std::to_string(params.root_pos.cols()) + " columns, " +
         std::to_string(params.root_exp_map.rows()) + " by " +

@@ -49,6 +49,7 @@ MotionFrames motion_from_params(const Model& model, const MotionParams& params,
 void validate_motion(const Model& model, const MotionFrames& motion, const std::string& what);
 // Checks the shapes of params against the model: root_pos T by 3, root_exp_map T by 3,
 // joint_dof T by num_dofs. Throws std::invalid_argument whose message starts with `what`.
-void validate_params(const Model& model, const MotionParams& params, const std::string& what);
+// `what` is a C string so that the check allocates nothing when the params are valid.
+void validate_params(const Model& model, const MotionParams& params, const char* what);
 
 }  // namespace motionopt

@@ -104,7 +104,7 @@ MotionParams params_argument(py::handle obj, const Model& model, const std::stri
   p.joint_dof = read_matrix(float_array(s[2], name + " joint_dof", {T, model.num_dofs()}),
                             name + " joint_dof", model.num_dofs());
   if (T == 0) throw std::invalid_argument(name + ": a motion needs at least one frame");
-  validate_params(model, p, name);
+  validate_params(model, p, name.c_str());
   return p;
 }
 
