@@ -98,6 +98,17 @@ Vec3 angle_between_grad_b(const Quat& a, const Quat& b) {
   return d.vec() / v_norm;
 }
 
+double angle_between_and_grad_b(const Quat& a, const Quat& b, Vec3* grad_b) {
+  const Quat d = positive_hemisphere(b * a.conjugate());
+  const double v_norm = d.vec().norm();
+  if (v_norm <= kSmallAngle) {
+    grad_b->setZero();
+    return 0.0;
+  }
+  *grad_b = d.vec() / v_norm;
+  return 2.0 * std::atan2(v_norm, d.w());
+}
+
 Quat hinge_rotation(const Vec3& unit_axis, double theta) {
   return quat_from_axis_angle(unit_axis, theta);
 }

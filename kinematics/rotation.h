@@ -37,6 +37,8 @@ double angle_between(const Quat& a, const Quat& b);
 // b' = exp([delta]x) * b  =>  d angle = grad . delta. The gradient for a is its negative.
 // Zero where angle_between returns 0.
 Vec3 angle_between_grad_b(const Quat& a, const Quat& b);
+// Both at once (one product b * conj(a)): the same bits as the two calls.
+double angle_between_and_grad_b(const Quat& a, const Quat& b, Vec3* grad_b);
 
 // Hinge joint: rotation about the joint axis; back (SPEC): the axis-angle angle of q, negated
 // where its axis points against the joint axis (0 when perpendicular, as torch.sign). Any

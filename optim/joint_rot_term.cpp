@@ -30,10 +30,11 @@ double joint_rot_term(const TermInputs& in, double weight, TermScratch& scratch,
       if (body.num_dofs == 0) continue;  // fixed: identity on both sides
       const Quat& src = in.source.states.joint_rot[t * B + j];
       const Quat& cur = in.states.joint_rot[t * B + j];
-      const double a = angle_between(src, cur);
+      Vec3 axis;
+      const double a = angle_between_and_grad_b(src, cur, &axis);
       sum += a * a;
       if (!adjoints || a == 0.0) continue;
-      const Vec3 u = (2.0 * weight * a) * angle_between_grad_b(src, cur);
+      const Vec3 u = (2.0 * weight * a) * axis;
       double* g = &adjoints->params.joint_dof(t, body.dof_offset);
       if (body.joint == JointType::kHinge) {
         g[0] += u.dot(body.hinge_axis);

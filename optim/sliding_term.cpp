@@ -37,8 +37,7 @@ double sliding_term(const TermInputs& in, double weight, TermScratch& scratch,
         e = (in.states.position(t + 1, b) - in.states.position(t, b)) - in.source.body_vel[i];
         const Quat& r0 = in.states.rotation(t, b);
         const Quat& r1 = in.states.rotation(t + 1, b);
-        g = angle_between(r0, r1) - in.source.body_rot_vel[i];
-        if (adjoints) u = angle_between_grad_b(r0, r1);
+        g = angle_between_and_grad_b(r0, r1, &u) - in.source.body_rot_vel[i];
       }
       const PseudoHuber he = pseudo_huber(e.squaredNorm(), k);
       const PseudoHuber hg = pseudo_huber(g * g, k);

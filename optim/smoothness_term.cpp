@@ -24,11 +24,12 @@ double smoothness_term(const TermInputs& in, double weight, TermScratch& scratch
           (in.states.position(t + 1, b) - in.states.position(t, b)) - in.source.body_vel[i];
       const Quat& r0 = in.states.rotation(t, b);
       const Quat& r1 = in.states.rotation(t + 1, b);
-      const double g = angle_between(r0, r1) - in.source.body_rot_vel[i];
+      Vec3 axis;
+      const double g = angle_between_and_grad_b(r0, r1, &axis) - in.source.body_rot_vel[i];
       sum += e.squaredNorm() + g * g;
       if (adjoints) {
         scratch.vec_coef[i] = (2.0 * weight) * e;
-        scratch.rot_coef[i] = (2.0 * weight * g) * angle_between_grad_b(r0, r1);
+        scratch.rot_coef[i] = (2.0 * weight * g) * axis;
       }
     }
     scratch.frame_sum[t] = sum;

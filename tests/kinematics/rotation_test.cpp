@@ -166,6 +166,21 @@ TEST(AngleBetween, GradientMatchesFiniteDifferences) {
   }
 }
 
+TEST(AngleBetween, BothAtOnceGiveTheBitsOfTheTwoCalls) {
+  std::mt19937 rng(8);
+  for (int i = 0; i < 200; ++i) {
+    const Quat a = random_quat(rng);
+    // Random pairs, and pairs near the small-angle cut-off on both sides.
+    const Quat b = i % 3 == 0   ? random_quat(rng)
+                   : i % 3 == 1 ? small_rotation(Vec3(1.9e-5, 0.4e-5 * (i % 7), 0)) * a
+                                : small_rotation(Vec3(0, 2.1e-5, 0)) * a;
+    Vec3 grad;
+    const double angle = angle_between_and_grad_b(a, b, &grad);
+    EXPECT_EQ(angle, angle_between(a, b)) << i;
+    EXPECT_EQ(grad, angle_between_grad_b(a, b)) << i;
+  }
+}
+
 TEST(Hinge, AngleRoundTripsAndFollowsTheSignRule) {
   const Vec3 axis = Vec3(1, -2, 2).normalized();
   for (double theta : {-3.0, -1.0, -0.01, 0.3, 2.0, 3.1}) {
