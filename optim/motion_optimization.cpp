@@ -86,9 +86,9 @@ MotionFrames optimize(MotionProblem& problem, const MotionFrames& source,
     };
     r.adam = adam_minimize(objective, adam, x);
     r.iterations = r.adam.iterations;
-    r.evaluations = r.adam.termination == AdamTermination::kNumericalFailure
-                        ? r.adam.iterations + 1
-                        : r.adam.iterations;
+    // Stopped at iterate k (a NaN, the callback, stop_at_total): k + 1 evaluations, k steps.
+    r.evaluations = r.adam.termination == AdamTermination::kMaxIterations ? r.adam.iterations
+                                                                           : r.adam.iterations + 1;
     r.error =
         r.adam.termination == AdamTermination::kNumericalFailure ? r.adam.message : std::string();
   }

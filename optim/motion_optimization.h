@@ -73,7 +73,7 @@ struct OptimizationReport {
   AdamSummary adam;    // when optimizer == kAdam
   LbfgsSummary lbfgs;  // when optimizer == kLbfgs
   int iterations = 0;   // steps taken by the optimizer that ran
-  int evaluations = 0;  // loss + gradient evaluations (Adam: one per step)
+  int evaluations = 0;  // loss + gradient evaluations (Adam: one per step, +1 when stopped early)
   LossValues initial_losses;  // at the source
   LossValues final_losses;    // at the returned motion
   MotionParams params;        // the returned motion's params

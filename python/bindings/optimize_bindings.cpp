@@ -217,8 +217,8 @@ void bind_optimize(py::module_& m) {
                              [](const OptimizeResult& r) { return losses_dict(r.after, r.terms); })
       .def_readonly("iterations", &OptimizeResult::iterations)
       .def_readonly("evaluations", &OptimizeResult::evaluations,
-                    "Loss and gradient evaluations (Adam: one per iteration; L-BFGS: line-search "
-                    "trials too)")
+                    "Loss and gradient evaluations (Adam: one per iteration, plus the iterate it "
+                    "stopped at; L-BFGS: line-search trials too)")
       .def_readonly("seconds", &OptimizeResult::seconds)
       .def_property_readonly(
           "seconds_per_iter",

@@ -171,6 +171,8 @@ TEST(SimplifiedMotionOptimization, OnIterationSeesEveryEvaluationAndCanStop) {
   simplified_motion_optimization(source, model, o, &report);
   EXPECT_EQ(seen, (std::vector<int>{0, 1, 2, 3}));
   EXPECT_EQ(report.adam.termination, AdamTermination::kUserStop);
+  EXPECT_EQ(report.adam.iterations, 3);
+  EXPECT_EQ(report.evaluations, 4) << "iterates 0 to 3 were evaluated";
   EXPECT_TRUE(report.ok());
   EXPECT_DOUBLE_EQ(totals.front(), report.initial_losses.total());
   // Stopped after evaluating iterate 3 and before stepping: that iterate is returned.
