@@ -59,7 +59,7 @@ foreach(program nonheightfield_terrain scaling)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${program}.cpp)
     motionopt_experiment(${program}
       SOURCES ${program}.cpp ${TERRAIN_SOURCES} experiment_motions.cpp
-      LIBS motionopt_sdf motionopt_io ${MOTION_LIBS}
+      LIBS motionopt_sdf motionopt_io motionopt_geometry_scene ${MOTION_LIBS}
       HEADERS ${TERRAIN_HEADERS})
   endif()
 endforeach()

@@ -8,12 +8,24 @@
 // the ledge, tunnel roof or deck filled down to the ground). Penetration, contact gap and
 // sliding are measured before and after with an exact SDF of the true mesh. "bridge-deck"
 // (walking on the deck) is the control a heightfield represents correctly.
+//
+// Then the signs table: every mesh backend on sloppy and damaged files (tests/common/
+// sloppy_meshes.h: non-manifold, duplicated, open, flipped) and on the generated MJCF level
+// of overlapping solids (geometry/scene/generated_level.h), against the expected answer:
+// wrong signs off the surface (beyond 1 mm, vdb beyond a voxel) and away from each file's
+// defect, and the largest error outside (the primitives backend, the analytic union, is the
+// level's reference; the curved solids are inscribed within 0.5 mm).
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <functional>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 
@@ -22,9 +34,12 @@
 #include "experiments/programs/experiment_terrains.h"
 #include "geometry/heightfield_sdf.h"
 #include "geometry/procedural_terrain.h"
+#include "geometry/scene/generated_level.h"
+#include "geometry/scene/mjcf_scene.h"
 #include "geometry/sdf_factory.h"
 #include "kinematics/forward_kinematics.h"
 #include "optim/motion_problem.h"
+#include "tests/common/sloppy_meshes.h"
 
 namespace motionopt::experiments {
 namespace {
@@ -37,6 +52,8 @@ struct Options {
   double envelope_dx = 0.05;
   double vdb_voxel = 0.05;
   std::vector<std::string> backends;
+  int sign_points = 0;
+  int level_rubble = 0;
 };
 
 struct Scene {
@@ -84,6 +101,79 @@ std::vector<Scene> scenes(double height) {
   s.push_back({"bridge-deck", bridge_mesh(o, clearance, deck, 1.5), -M_PI / 2, {-1.2, 0.0},
                clearance + deck});
   return s;
+}
+
+// A terrain whose signs are checked: the expected signed distance at a point, and where
+// no answer is expected (a file's defect).
+struct SignCheck {
+  std::string name;
+  Terrain terrain;
+  std::function<double(const Eigen::Vector3d&)> expected;
+  std::function<bool(const Eigen::Vector3d&)> near_defect;
+  Eigen::Vector3d lo, hi;
+  bool open = false;  // vdb refuses it (an open rim that bounds solid)
+};
+
+std::vector<SignCheck> sign_checks(const std::string& level_dir, int rubble) {
+  std::vector<SignCheck> out;
+  std::vector<testing::SloppyMesh> meshes = testing::sloppy_meshes();
+  for (testing::SloppyMesh& m : testing::damaged_meshes()) meshes.push_back(std::move(m));
+  for (const testing::SloppyMesh& m : meshes) {
+    const std::shared_ptr<const testing::SloppyMesh> mesh =
+        std::make_shared<testing::SloppyMesh>(m);
+    out.push_back({m.name, mesh_terrain(m.mesh, m.name),
+                   [mesh](const Eigen::Vector3d& p) {
+                     return testing::expected_signed_distance(*mesh, p);
+                   },
+                   m.near_defect, m.lo, m.hi, m.open});
+  }
+  LevelOptions level_options;
+  level_options.rubble = rubble;
+  level_options.hfield_and_mesh = false;  // analytic solids: primitives is the reference
+  const GeneratedLevel level = write_generated_level(level_dir, level_options);
+  motionopt::Scene scene = read_mjcf_scene(level.xml_path);
+  const Terrain terrain = terrain_from_solids(std::move(scene.solids), "generated level");
+  SdfOptions reference;
+  reference.backend = "primitives";
+  const std::shared_ptr<const SignedDistance> exact = make_signed_distance(terrain, reference);
+  out.push_back({"generated level (" + std::to_string(rubble) + " rubble solids)", terrain,
+                 [exact](const Eigen::Vector3d& p) { return exact->value(p); },
+                 [](const Eigen::Vector3d&) { return false; }, Eigen::Vector3d(-6, -6, -0.3),
+                 Eigen::Vector3d(6, 6, 1.5), false});
+  return out;
+}
+
+void check_signs(const SignCheck& check, const std::string& backend, double voxel, int count,
+                 Table& table) {
+  Stopwatch build;
+  std::unique_ptr<SignedDistance> sdf;
+  try {
+    sdf = make_signed_distance(check.terrain, backend_options(backend, voxel));
+  } catch (const std::invalid_argument& e) {
+    if (!(check.open && backend == "vdb")) throw;
+    table.add_row({check.name, backend, std::string("refused: needs a closed mesh"),
+                   std::int64_t{0}, std::int64_t{0}, std::int64_t{0}, 0.0, build.seconds()});
+    return;
+  }
+  const double seconds = build.seconds();
+  const double margin = backend == "vdb" ? voxel : 1e-3;
+  std::int64_t points = 0, inside = 0, wrong = 0;
+  double outside_max = 0.0;
+  for (const Eigen::Vector3d& p : testing::random_points(check.lo, check.hi, 4 * count, 31)) {
+    if (points == count) break;
+    if (check.near_defect(p)) continue;
+    const double expected = check.expected(p);
+    if (std::abs(expected) <= margin) continue;
+    const double v = sdf->value(p);
+    ++points;
+    inside += expected < 0;
+    wrong += (v < 0) != (expected < 0);
+    if (expected > 0) outside_max = std::max(outside_max, std::abs(v - expected));
+  }
+  table.add_row({check.name, backend, std::string("ok"), points, inside, wrong, outside_max,
+                 seconds});
+  std::cerr << "  " << check.name << " / " << backend << ": " << wrong << " wrong signs of "
+            << points << " points, outside max error " << outside_max << " m\n";
 }
 
 int run(const Options& o) {
@@ -169,8 +259,39 @@ int run(const Options& o) {
       "max(0, min_p phi) (m); sliding: summed horizontal travel (m) of bodies in contact on "
       "consecutive frames. heightfield-envelope optimizes against the mesh's upper envelope "
       "(cells " + std::to_string(o.envelope_dx) + " m), the others against the mesh itself.";
-  write_results(o.out, "nonheightfield_terrain", config, {summary, per_frame}, notes);
-  std::cout << summary.to_markdown();
+
+  Table signs{"signs",
+              "Signs and outside distances against the expected answer, off the surface and "
+              "away from each file's defect",
+              {"terrain", "backend", "status", "points", "inside", "sign_errors",
+               "outside_max_error", "build_s"},
+              {"build_s"}};
+  const int sign_points = o.sign_points > 0 ? o.sign_points : (o.quick ? 2000 : 20000);
+  const int rubble = o.level_rubble > 0 ? o.level_rubble : (o.quick ? 12 : 110);
+  config["sign_points"] = sign_points;
+  config["level_rubble"] = rubble;
+  const std::string level_dir =
+      (std::filesystem::temp_directory_path() /
+       ("motionopt_nonheightfield_level_" + std::to_string(::getpid())))
+          .string();
+  const std::vector<SignCheck> checks = sign_checks(level_dir, rubble);
+  std::filesystem::remove_all(level_dir);
+  for (const SignCheck& check : checks) {
+    for (const std::string backend : {"embree", "mesh-exact", "vdb"}) {
+      if (!o.backends.empty() &&
+          std::find(o.backends.begin(), o.backends.end(), backend) == o.backends.end())
+        continue;
+      check_signs(check, backend, o.vdb_voxel, sign_points, signs);
+    }
+  }
+  write_results(o.out, "nonheightfield_terrain", config, {summary, per_frame, signs},
+                notes + " signs: points off the surface (beyond 1 mm, vdb beyond a voxel) and "
+                        "away from each file's defect; sign_errors against the solid the file "
+                        "means; outside_max_error against the exact distance to the faces that "
+                        "bound it (the generated level: the primitives backend, exact; its "
+                        "curved solids are inscribed within 0.5 mm); vdb refuses open rims "
+                        "that bound solid.");
+  std::cout << summary.to_markdown() << signs.to_markdown();
   return 0;
 }
 
@@ -188,6 +309,10 @@ int main(int argc, char** argv) {
   app.add_option("--vdb-voxel", o.vdb_voxel, "vdb voxel size in metres");
   app.add_option("--backends", o.backends,
                  "backends: heightfield-envelope, vdb, embree, mesh-exact");
+  app.add_option("--sign-points", o.sign_points,
+                 "points per terrain in the signs table (default 20000, quick 2000)");
+  app.add_option("--level-rubble", o.level_rubble,
+                 "rubble solids of the generated level (default 110, quick 12)");
   CLI11_PARSE(app, argc, argv);
   return motionopt::experiments::run_reporting_errors(
       "nonheightfield_terrain", [&] { return motionopt::experiments::run(o); });

@@ -13,6 +13,7 @@ EmbreeSignedDistance::EmbreeSignedDistance(const TriangleMesh& mesh)
     : solid_(make_solid_mesh(mesh)),
       mesh_query_(std::make_unique<EmbreeMeshQuery>(solid_.surface)) {
   const TriangleMesh& surface = solid_.surface;
+  curtained_ = solid_.winding->num_curtain_edges() > 0;
   face_normals_.reserve(surface.triangles.size());
   for (const Eigen::Vector3i& t : surface.triangles) {
     const Eigen::Vector3d n = (surface.vertices[t[1]] - surface.vertices[t[0]])
@@ -58,12 +59,16 @@ void EmbreeSignedDistance::query(const Eigen::Vector3d* points, std::size_t coun
     // A closest point inside a face of the union surface: nothing of the surface lies
     // between p and it, so p is on the side of that face it sees (the face has solid behind
     // it and air in front). At edges and vertices, where faces may meet non-manifoldly, the
-    // winding number decides.
-    const double sign =
-        c.feature == TriangleFeature::kFace && distance > 1e-9 &&
-                solid_.judged_faces[c.triangle] && face_normals_[c.triangle].squaredNorm() > 0.0
-            ? ((p - c.point).dot(face_normals_[c.triangle]) < 0.0 ? -1.0 : 1.0)
-            : (solid_.winding->inside(p) ? -1.0 : 1.0);
+    // winding number decides. So it does behind a face of a mesh with rim curtains: a
+    // curtain bounds the solid without being a face (below a sheet's tilted rim, a point
+    // beyond the curtain still has its closest point inside a face above it).
+    const bool face = c.feature == TriangleFeature::kFace && distance > 1e-9 &&
+                      solid_.judged_faces[c.triangle] &&
+                      face_normals_[c.triangle].squaredNorm() > 0.0;
+    const bool behind = face && (p - c.point).dot(face_normals_[c.triangle]) < 0.0;
+    const double sign = face && !(behind && curtained_)
+                            ? (behind ? -1.0 : 1.0)
+                            : (solid_.winding->inside(p) ? -1.0 : 1.0);
     values[i] = distance > 0.0 ? sign * distance : 0.0;
     if (gradients)
       gradients[i] = distance > 1e-12 ? Eigen::Vector3d(sign * (p - c.point) / distance)

@@ -67,23 +67,44 @@ inline void append_triangle(TriangleMesh& m, const Eigen::Vector3d& a, const Eig
   m.triangles.emplace_back(base, base + 1, base + 2);
 }
 
-// The unit box [0, 1]^3 and a triangle of extra faces meeting it; only the box is solid.
-inline SloppyMesh box_with_fin(const std::string& name, const Eigen::Vector3d& a,
-                               const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+// The unit box [0, 1]^3 is the solid meant; `mesh` is how the file holds it.
+inline SloppyMesh unit_box_case(const std::string& name, TriangleMesh mesh) {
   SloppyMesh m;
   m.name = name;
-  m.surface = box_mesh(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones());
-  m.mesh = m.surface;
-  append_triangle(m.mesh, a, b, c);
+  m.mesh = std::move(mesh);
   m.mesh.source = name;
+  m.surface = box_mesh(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones());
   m.inside = [](const Eigen::Vector3d& p) {
     return in_box(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones(), p);
   };
+  m.near_defect = [](const Eigen::Vector3d&) { return false; };
+  m.lo = Eigen::Vector3d::Constant(-0.5);
+  m.hi = Eigen::Vector3d::Constant(1.5);
+  return m;
+}
+
+// The indices of the unit box's two top triangles (z = 1).
+inline std::vector<int> top_triangles(const TriangleMesh& box) {
+  std::vector<int> top;
+  for (int t = 0; t < static_cast<int>(box.triangles.size()); ++t) {
+    const Eigen::Vector3i& tri = box.triangles[t];
+    if (box.vertices[tri[0]].z() == 1 && box.vertices[tri[1]].z() == 1 &&
+        box.vertices[tri[2]].z() == 1)
+      top.push_back(t);
+  }
+  return top;
+}
+
+// The unit box and a triangle of extra faces meeting it; only the box is solid.
+inline SloppyMesh box_with_fin(const std::string& name, const Eigen::Vector3d& a,
+                               const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
   TriangleMesh fin;
   append_triangle(fin, a, b, c);
+  TriangleMesh mesh = box_mesh(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones());
+  append_triangle(mesh, a, b, c);
+  SloppyMesh m = unit_box_case(name, mesh);
   // Right beside the fin w is 0.5 less a hair on one side.
   m.near_defect = [fin](const Eigen::Vector3d& p) { return distance_to_faces(fin, p) < 0.01; };
-  m.lo = Eigen::Vector3d::Constant(-0.5);
   m.hi = Eigen::Vector3d::Constant(2.0);
   return m;
 }
@@ -109,22 +130,12 @@ inline std::vector<SloppyMesh> sloppy_meshes() {
     out.push_back(m);
   }
   {
-    SloppyMesh m;
-    m.name = "a duplicated face";
-    m.surface = box_mesh(Vector3d::Zero(), Vector3d::Ones());
-    m.mesh = m.surface;
-    m.mesh.source = m.name;
-    for (int t = 0; t < 12; ++t) {  // the top's two triangles, repeated
-      const Eigen::Vector3i tri = m.mesh.triangles[t];
-      if (m.mesh.vertices[tri[0]].z() == 1 && m.mesh.vertices[tri[1]].z() == 1 &&
-          m.mesh.vertices[tri[2]].z() == 1)
-        m.mesh.triangles.push_back(tri);
+    TriangleMesh mesh = box_mesh(Vector3d::Zero(), Vector3d::Ones());
+    for (int t : top_triangles(mesh)) {
+      const Eigen::Vector3i repeated = mesh.triangles[t];
+      mesh.triangles.push_back(repeated);
     }
-    m.inside = [](const Vector3d& p) { return in_box(Vector3d::Zero(), Vector3d::Ones(), p); };
-    m.near_defect = [](const Vector3d&) { return false; };
-    m.lo = Vector3d::Constant(-0.5);
-    m.hi = Vector3d::Constant(1.5);
-    out.push_back(m);
+    out.push_back(unit_box_case("a duplicated face", mesh));
   }
   // Standing upright (in the plane x = y), hung on the corner (1, 1, 1) only.
   out.push_back(box_with_fin("a dangling triangle", Vector3d(1, 1, 1), Vector3d(1.5, 1.5, 1),
@@ -175,43 +186,22 @@ inline std::vector<SloppyMesh> damaged_meshes() {
     out.push_back(m);
   }
   {
-    SloppyMesh m;
-    m.name = "a closed mesh with one face missing";
-    m.mesh = box_mesh(Vector3d::Zero(), Vector3d::Ones());
-    for (int t = 0; t < 12; ++t) {
-      const Eigen::Vector3i& tri = m.mesh.triangles[t];
-      if (m.mesh.vertices[tri[0]].z() == 1 && m.mesh.vertices[tri[1]].z() == 1 &&
-          m.mesh.vertices[tri[2]].z() == 1) {
-        m.mesh.triangles.erase(m.mesh.triangles.begin() + t);
-        break;
-      }
-    }
-    m.mesh.source = m.name;
+    TriangleMesh mesh = box_mesh(Vector3d::Zero(), Vector3d::Ones());
+    mesh.triangles.erase(mesh.triangles.begin() + top_triangles(mesh)[0]);
+    SloppyMesh m = unit_box_case("a closed mesh with one face missing", mesh);
     m.surface = m.mesh;
-    m.inside = [](const Vector3d& p) { return in_box(Vector3d::Zero(), Vector3d::Ones(), p); };
     // The solid is cut near the missing triangle's plane, within the hole's size of it.
     m.near_defect = [](const Vector3d& p) { return (p - Vector3d(0.5, 0.5, 1.0)).norm() < 0.75; };
-    m.lo = Vector3d::Constant(-0.5);
-    m.hi = Vector3d::Constant(1.5);
     m.open = true;
     out.push_back(m);
   }
   {
-    SloppyMesh m;
-    m.name = "duplicated triangles";
-    m.surface = box_mesh(Vector3d::Zero(), Vector3d::Ones());
-    m.mesh = m.surface;
-    m.mesh.source = m.name;
-    for (int t = 0; t < 12; ++t) {  // every face twice, the copies with vertices of their own
-      const Eigen::Vector3i tri = m.surface.triangles[t];
-      append_triangle(m.mesh, m.surface.vertices[tri[0]], m.surface.vertices[tri[1]],
-                      m.surface.vertices[tri[2]]);
-    }
-    m.inside = [](const Vector3d& p) { return in_box(Vector3d::Zero(), Vector3d::Ones(), p); };
-    m.near_defect = [](const Vector3d&) { return false; };
-    m.lo = Vector3d::Constant(-0.5);
-    m.hi = Vector3d::Constant(1.5);
-    out.push_back(m);
+    // Every face twice, the copies with vertices of their own.
+    const TriangleMesh box = box_mesh(Vector3d::Zero(), Vector3d::Ones());
+    TriangleMesh mesh = box;
+    for (const Eigen::Vector3i& t : box.triangles)
+      append_triangle(mesh, box.vertices[t[0]], box.vertices[t[1]], box.vertices[t[2]]);
+    out.push_back(unit_box_case("duplicated triangles", mesh));
   }
   {
     SloppyMesh m;

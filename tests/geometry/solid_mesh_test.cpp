@@ -4,8 +4,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
+#include <string>
 
 #include "tests/common/overlapping_solids.h"
+#include "tests/common/sloppy_meshes.h"
 #include "tests/geometry/backends/backend_test_meshes.h"
 
 namespace motionopt {
@@ -93,65 +96,55 @@ TEST(SolidMesh, InwardClosedComponentIsFlipped) {
   EXPECT_EQ(solid.surface.triangles.size(), 24u);
 }
 
-// An open terrain sheet with a hole: solid below, air above; its outer rim gets a curtain,
-// the hole none, so the hole is spanned near its own plane.
-TEST(SolidMesh, OpenSheetWithHoleIsSolidBelow) {
-  TriangleMesh sheet;
-  sheet.source = "sheet with hole";
-  const int n = 10;  // 0.4 m cells over 4 m
-  auto height = [](double x, double y) { return 0.1 * std::sin(x) + 0.05 * y; };
-  for (int i = 0; i <= n; ++i)
-    for (int j = 0; j <= n; ++j)
-      sheet.vertices.emplace_back(0.4 * i, 0.4 * j, height(0.4 * i, 0.4 * j));
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      if ((i == 4 || i == 5) && (j == 4 || j == 5)) continue;  // a 0.8 m hole at (2, 2)
-      const int a = i * (n + 1) + j, b = (i + 1) * (n + 1) + j;
-      sheet.triangles.emplace_back(a, b, b + 1);
-      sheet.triangles.emplace_back(a, b + 1, a + 1);
-    }
-  const SolidMesh solid = make_solid_mesh(sheet);
-  EXPECT_EQ(solid.report.open_components, 1u);
-  EXPECT_EQ(solid.report.rim_loops, 2u);
-  EXPECT_EQ(solid.report.curtained_loops, 1u);
-  EXPECT_EQ(solid.surface.triangles.size(), sheet.triangles.size()) << solid.report.summary();
+testing::SloppyMesh damaged(const std::string& name) {
+  for (const testing::SloppyMesh& m : testing::damaged_meshes())
+    if (m.name == name) return m;
+  throw std::logic_error("no damaged mesh " + name);
+}
+
+// The expected sign at random points off the surface and away from the defect.
+void expect_signs_away_from_the_defect(const testing::SloppyMesh& m, const SolidMesh& solid) {
   int checked = 0;
-  for (const Vector3d& p :
-       testing::random_points(Vector3d(-1, -1, -1.5), Vector3d(5, 5, 1.5), 3000, 9)) {
-    const bool over_sheet = p.x() > 0 && p.x() < 4 && p.y() > 0 && p.y() < 4;
-    const double dz = p.z() - height(p.x(), p.y());
-    const double hole = std::max(std::abs(p.x() - 2.0), std::abs(p.y() - 2.0)) - 0.4;
-    if (std::abs(dz) < 1e-3) continue;
-    if (hole < 0.3 && std::abs(dz) < 0.3) continue;  // near the defect
-    const bool expected = over_sheet && dz < 0;
-    EXPECT_EQ(solid.winding->inside(p), expected) << p.transpose();
+  for (const Vector3d& p : testing::random_points(m.lo, m.hi, 3000, 9)) {
+    if (m.near_defect(p) || testing::distance_to_faces(m.surface, p) < 1e-3) continue;
+    EXPECT_EQ(solid.winding->inside(p), m.inside(p)) << m.name << ": " << p.transpose();
     ++checked;
   }
-  EXPECT_GT(checked, 2000);
+  EXPECT_GT(checked, 1500) << m.name;
+}
+
+// An open terrain sheet with holes: solid below, air above; its outer rim gets a curtain,
+// the holes none, so each hole is spanned near its own plane.
+TEST(SolidMesh, OpenSheetWithHolesIsSolidBelow) {
+  const testing::SloppyMesh sheet = damaged("a terrain sheet with holes");
+  const SolidMesh solid = make_solid_mesh(sheet.mesh);
+  EXPECT_EQ(solid.report.open_components, 1u);
+  EXPECT_EQ(solid.report.rim_loops, 3u);
+  EXPECT_EQ(solid.report.curtained_loops, 1u);
+  EXPECT_GT(solid.report.open_rim_edges, 0u);
+  EXPECT_EQ(solid.surface.triangles.size(), sheet.mesh.triangles.size())
+      << solid.report.summary();
+  expect_signs_away_from_the_defect(sheet, solid);
 }
 
 // A closed box missing one triangle of its top: the expected sign everywhere but within
 // the hole's size of it, where the solid is cut near the missing triangle's plane.
 TEST(SolidMesh, ClosedMeshWithOneFaceMissing) {
-  TriangleMesh box = testing::box_mesh(Vector3d(0, 0, 0), Vector3d(1, 1, 1));
-  int top = -1;
-  for (int t = 0; t < 12; ++t) {
-    const Eigen::Vector3i& tri = box.triangles[t];
-    if (box.vertices[tri[0]].z() == 1 && box.vertices[tri[1]].z() == 1 &&
-        box.vertices[tri[2]].z() == 1)
-      top = t;
-  }
-  ASSERT_GE(top, 0);
-  box.triangles.erase(box.triangles.begin() + top);
-  const SolidMesh solid = make_solid_mesh(box);
+  const testing::SloppyMesh box = damaged("a closed mesh with one face missing");
+  const SolidMesh solid = make_solid_mesh(box.mesh);
   EXPECT_EQ(solid.report.curtained_loops, 0u) << solid.report.summary();
-  for (const Vector3d& p :
-       testing::random_points(Vector3d::Constant(-0.5), Vector3d::Constant(1.5), 3000, 11)) {
-    const double sdf = testing::box_sdf(Vector3d::Zero(), Vector3d::Ones(), p);
-    if (std::abs(sdf) < 1e-3) continue;
-    if ((p - Vector3d(0.5, 0.5, 1.0)).norm() < 0.75) continue;  // near the hole
-    EXPECT_EQ(solid.winding->inside(p), sdf < 0) << p.transpose();
-  }
+  expect_signs_away_from_the_defect(box, solid);
+}
+
+// Every face twice (the copies with vertices of their own) counts once: the box's own 12
+// faces, no rim, nothing dropped.
+TEST(SolidMesh, RepeatedFacesCountOnce) {
+  const testing::SloppyMesh box = damaged("duplicated triangles");
+  const SolidMesh solid = make_solid_mesh(box.mesh);
+  EXPECT_EQ(solid.report.repeated_triangles, 12u);
+  EXPECT_EQ(solid.report.rim_loops, 0u);
+  EXPECT_EQ(solid.surface.triangles.size(), 12u) << solid.report.summary();
+  expect_signs_away_from_the_defect(box, solid);
 }
 
 TEST(SolidMesh, OverlappingSceneSignsMatchTheExactUnion) {

@@ -83,5 +83,44 @@ TEST_F(NonheightfieldTerrain, HeightfieldEnvelopeGoesWrongUnderOverhangs) {
               1e-3);
 }
 
+// The signs table: every mesh backend on every sloppy and damaged file and on the generated
+// level, off the surface and away from each file's defect.
+TEST_F(NonheightfieldTerrain, SignsTableHasNoWrongSign) {
+  const std::set<std::string> open = {"a terrain sheet with holes",
+                                      "a closed mesh with one face missing"};
+  const std::set<std::string> terrains = {"two boxes sharing an edge",
+                                          "a duplicated face",
+                                          "a dangling triangle",
+                                          "a fan of three faces on an edge",
+                                          "a terrain sheet with holes",
+                                          "a closed mesh with one face missing",
+                                          "duplicated triangles",
+                                          "one component with flipped faces",
+                                          "generated level (12 rubble solids)"};
+  std::map<std::pair<std::string, std::string>, std::map<std::string, nlohmann::json>> rows;
+  for (const auto& r : testing::table_rows(*results_, "signs"))
+    rows[{r.at("terrain"), r.at("backend")}] = r;
+  const double voxel = 0.05;  // the program's default
+  for (const std::string& t : terrains) {
+    for (const std::string b : {"embree", "mesh-exact", "vdb"}) {
+      ASSERT_TRUE(rows.count({t, b})) << t << " " << b;
+      const auto& r = rows.at({t, b});
+      const std::string status = r.at("status");
+      if (b == "vdb" && open.count(t)) {  // an open rim that bounds solid: flood fill leaks
+        EXPECT_EQ(status.rfind("refused", 0), 0u) << t;
+        continue;
+      }
+      ASSERT_EQ(status, "ok") << t << " " << b;
+      EXPECT_GT(r.at("points").get<int>(), 1000) << t << " " << b;
+      EXPECT_GT(r.at("inside").get<int>(), 50) << t << " " << b;
+      EXPECT_EQ(r.at("sign_errors").get<int>(), 0) << t << " " << b;
+      const bool level = t.rfind("generated level", 0) == 0;
+      // The level's curved solids are inscribed within 0.5 mm; vdb: within 1.5 voxels.
+      const double bound = b == "vdb" ? 1.5 * voxel : level ? 5e-4 + 1e-9 : 1e-9;
+      EXPECT_LT(r.at("outside_max_error").get<double>(), bound) << t << " " << b;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace motionopt::experiments
