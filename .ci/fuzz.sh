@@ -5,7 +5,8 @@
 # io/fuzz/mjcf_corpus for FUZZ_MJCF_SECONDS (default 30; 0 skips), then the character mesh soup
 # reader from io/fuzz/soup_corpus and io/fuzz/mesh_corpus for FUZZ_SOUP_SECONDS (default 20),
 # then the MJCF scene reader from io/fuzz/scene_corpus for FUZZ_SCENE_SECONDS (default 20; 0
-# skips). New inputs go to a scratch
+# skips), then the terrain mesh reader (load_mesh) from io/fuzz/mesh_corpus for
+# FUZZ_MESH_SECONDS (default 20; 0 skips). New inputs go to a scratch
 # folder, never into the repository; crash inputs are written to FUZZ_ARTIFACTS. The mutation
 # seed is fixed (FUZZ_SEED, default 1) so a CI run is repeatable; long local campaigns should
 # vary it (FUZZ_SEED=0 lets libFuzzer pick one).
@@ -18,13 +19,14 @@ motion_seconds=${FUZZ_MOTION_SECONDS:-30}
 mjcf_seconds=${FUZZ_MJCF_SECONDS:-30}
 soup_seconds=${FUZZ_SOUP_SECONDS:-20}
 scene_seconds=${FUZZ_SCENE_SECONDS:-20}
+mesh_seconds=${FUZZ_MESH_SECONDS:-20}
 artifacts=${FUZZ_ARTIFACTS:-$build/fuzz-artifacts}
 seed=${FUZZ_SEED:-1}
 
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DMOTIONOPT_BUILD_FUZZERS=ON -DMOTIONOPT_BUILD_TESTS=OFF -DMOTIONOPT_BUILD_BENCHMARKS=OFF
 cmake --build "$build" --target motionopt_pickle_fuzzer motionopt_motion_file_fuzzer motionopt_mjcf_fuzzer \
-  motionopt_mesh_soup_fuzzer motionopt_scene_fuzzer -j2
+  motionopt_mesh_soup_fuzzer motionopt_scene_fuzzer motionopt_mesh_file_fuzzer -j2
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -52,4 +54,7 @@ if [ "$soup_seconds" -gt 0 ]; then
 fi
 if [ "$scene_seconds" -gt 0 ]; then
   run motionopt_scene_fuzzer "$scene_seconds" "$root/io/fuzz/scene_corpus" -dict="$root/io/fuzz/mjcf.dict"
+fi
+if [ "$mesh_seconds" -gt 0 ]; then
+  run motionopt_mesh_file_fuzzer "$mesh_seconds" "$root/io/fuzz/mesh_corpus"
 fi
