@@ -21,6 +21,9 @@ namespace {
 // Nesting of <body> and of <default> elements; the parser recurses, so a hostile file
 // nested far deeper would overflow the stack. Real characters nest a few tens deep.
 constexpr int kMaxNesting = 1000;
+// No character is a billion metres long; beyond this, sums of lengths (fromto, nested body
+// offsets) could overflow to inf.
+constexpr double kMaxLength = 1e9;
 
 struct MeshAsset {
   std::string file;
@@ -88,6 +91,20 @@ class MjcfParser {
 
   Vec3 vec3(const std::string& text, const std::string& context, const std::string& name) const {
     return mjcf_vec3(text, source_ + ": " + context, name);
+  }
+
+  // A position or size in metres, within kMaxLength.
+  void check_lengths(const std::vector<double>& v, const std::string& context,
+                     const std::string& name) const {
+    for (double x : v)
+      if (!(std::abs(x) <= kMaxLength))
+        fail(context, name, "expected lengths within 1e9 m, got " + std::to_string(x));
+  }
+  Vec3 position(const std::string& text, const std::string& context,
+                const std::string& name) const {
+    const Vec3 p = vec3(text, context, name);
+    check_lengths({p.x(), p.y(), p.z()}, context, name);
+    return p;
   }
 
   double to_radians(double angle) const { return angles_.to_radians(angle); }
@@ -227,7 +244,7 @@ class MjcfParser {
       require_class(childclass, context);
     }
     if (const pugi::xml_attribute a = node.attribute("pos"))
-      body.local_pos = vec3(a.value(), context, "pos");
+      body.local_pos = position(a.value(), context, "pos");
     // Body orientation is not defaultable in MJCF: read only the body's own attributes.
     body.local_rot = orientation(node, "", context);
 
@@ -381,6 +398,7 @@ class MjcfParser {
     auto size = [&](size_t min_count) {
       if (!size_text) fail(context, "size", "missing (a " + type + " needs it)");
       const std::vector<double> v = numbers(*size_text, min_count, 3, context, "size");
+      check_lengths(v, context, "size");
       for (size_t i = 0; i < min_count; ++i)
         if (!(v[i] > 0.0))
           fail(context, "size", "expected positive sizes, got " + in_quotes(*size_text));
@@ -401,6 +419,7 @@ class MjcfParser {
       geom.type = type == "capsule" ? GeomType::kCapsule : GeomType::kCylinder;
       if (fromto) {
         const std::vector<double> v = numbers(*fromto, 6, 6, context, "fromto");
+        check_lengths(v, context, "fromto");
         const Vec3 a(v[0], v[1], v[2]), b(v[3], v[4], v[5]);
         const Vec3 d = b - a;
         if (d.norm() < 1e-12) fail(context, "fromto", "the two end points coincide");
@@ -431,7 +450,7 @@ class MjcfParser {
                "; expected sphere, box, capsule, cylinder or mesh");
     }
     if (const std::optional<std::string> pos = attribute(node, "pos", cls))
-      geom.pos = vec3(*pos, context, "pos");
+      geom.pos = position(*pos, context, "pos");
     geom.quat = orientation(node, cls, context);
     read_collision_bits(node, cls, context, geom);
     body.geoms.push_back(geom);

@@ -329,6 +329,18 @@ INSTANTIATE_TEST_SUITE_P(
         MalformedCase{"bad_autolimits",
                       mjcf("", "<compiler autolimits=\"yes\"/>"),
                       {"<compiler>", "'autolimits'", "yes"}},
+        // Finite numbers whose sums overflow (found by the MJCF fuzzer): refused by size.
+        MalformedCase{"huge_fromto",
+                      mjcf("<geom name=\"g\" type=\"capsule\" size=\"0.05\" "
+                           "fromto=\"0 1e308 0 0 0 -0.4\"/>"),
+                      {"geom 'g'", "'fromto'", "within 1e9 m"}},
+        MalformedCase{"huge_body_pos",
+                      mjcf("<body name=\"b\" pos=\"1e308 0 0\"><body name=\"c\" "
+                           "pos=\"1e308 0 0\"/></body>"),
+                      {"body 'b'", "'pos'", "within 1e9 m"}},
+        MalformedCase{"huge_geom_size",
+                      mjcf("<geom name=\"g\" type=\"box\" size=\"1 1e300 1\"/>"),
+                      {"geom 'g'", "'size'", "within 1e9 m"}},
         MalformedCase{"inverted_range",
                       mjcf("<body name=\"b\"><joint name=\"j\" range=\"10 -10\"/></body>"),
                       {"joint 'j'", "'range'", "lower <= upper"}}),
