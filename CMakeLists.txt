@@ -26,7 +26,12 @@ list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB /usr/lib/c
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
+# Debian's FindOpenVDB.cmake prints a debugging line ("COMPONENT = openvdb") as a plain
+# message; errors and warnings still show.
+set(MOTIONOPT_SAVED_LOG_LEVEL "${CMAKE_MESSAGE_LOG_LEVEL}")
+set(CMAKE_MESSAGE_LOG_LEVEL WARNING)
 find_package(OpenVDB REQUIRED)
+set(CMAKE_MESSAGE_LOG_LEVEL "${MOTIONOPT_SAVED_LOG_LEVEL}")
 find_package(embree 3 REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(pugixml REQUIRED)
