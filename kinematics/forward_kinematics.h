@@ -9,7 +9,6 @@
 // and no 4-vector projection, and matches how angle gradients come out of the loss terms.
 #pragma once
 
-#include <tbb/enumerable_thread_specific.h>
 
 #include <vector>
 
@@ -42,12 +41,12 @@ struct BodyAdjoints {
 };
 
 // Scratch of forward_kinematics_vjp, kept by the caller and passed to every call so that
-// repeated calls allocate nothing after the first. The scratch is per thread (one frame's
-// accumulated adjoints, 2 B vectors) and is overwritten at the start of every frame, so
-// results do not depend on which thread ran which frame, and one workspace may serve calls
-// from several threads.
+// repeated calls allocate nothing after the first. It holds each frame's accumulated
+// adjoints (2 B vectors per frame), sized by the calling thread before the parallel loop:
+// per-thread scratch would be allocated lazily by whichever worker first joins a loop,
+// which may be any later call.
 struct KinematicsWorkspace {
-  tbb::enumerable_thread_specific<std::vector<Vec3>> frame_adjoints;
+  std::vector<Vec3> frame_adjoints;
 };
 
 // Parallel over frames (TBB); results do not depend on the thread count.

@@ -59,14 +59,13 @@ void forward_kinematics_vjp(const Model& model, const MotionParams& params,
   // Every dof belongs to exactly one joint and is written below: no zeroing needed.
 
   const std::vector<KinematicLink>& links = model.links();
+  if (workspace.frame_adjoints.size() < 2 * size) workspace.frame_adjoints.resize(2 * size);
   tbb::parallel_for(
       tbb::blocked_range<int>(0, frames, 8), [&](const tbb::blocked_range<int>& range) {
-        std::vector<Vec3>& scratch = workspace.frame_adjoints.local();
-        scratch.resize(2 * static_cast<size_t>(bodies));
-        Vec3* g_pos = scratch.data();
-        Vec3* g_rot = g_pos + bodies;
         for (int t = range.begin(); t != range.end(); ++t) {
           const size_t base = static_cast<size_t>(t) * bodies;
+          Vec3* g_pos = workspace.frame_adjoints.data() + 2 * base;
+          Vec3* g_rot = g_pos + bodies;
           const Vec3* pos = states.pos.data() + base;
           const Quat* rot = states.rot.data() + base;
           const Quat* joint_rot = states.joint_rot.data() + base;

@@ -283,19 +283,18 @@ TEST(MotionProblem, KeepsTheFkWorkspaceAcrossEvaluations) {
   EXPECT_EQ(problem.fk_workspace().frame_adjoints.size(), 0u);  // no VJP without a gradient
   MotionParams g1, g2, g3;
   problem.evaluate(target, &g1);
-  const size_t slots = problem.fk_workspace().frame_adjoints.size();
-  EXPECT_GE(slots, 1u);
-  const std::vector<Vec3>* slot = &*problem.fk_workspace().frame_adjoints.begin();
-  const size_t capacity = slot->capacity();
-  EXPECT_GT(capacity, 0u);
+  const std::vector<Vec3>& scratch = problem.fk_workspace().frame_adjoints;
+  EXPECT_EQ(scratch.size(), 2u * 12 * model.num_bodies());  // both adjoints of every frame
+  const Vec3* data = scratch.data();
+  const size_t capacity = scratch.capacity();
   problem.evaluate(target, &g2);
   {
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
     problem.evaluate(target, &g3);
   }
-  // The scratch served again without growing, and reuse changes no bit.
-  EXPECT_EQ(&*problem.fk_workspace().frame_adjoints.begin(), slot);
-  EXPECT_EQ(slot->capacity(), capacity);
+  // The scratch served again without moving or growing, and reuse changes no bit.
+  EXPECT_EQ(scratch.data(), data);
+  EXPECT_EQ(scratch.capacity(), capacity);
   for (const MotionParams* g : {&g2, &g3})
     EXPECT_TRUE(g1.root_pos == g->root_pos && g1.root_exp_map == g->root_exp_map &&
                 g1.joint_dof == g->joint_dof);
