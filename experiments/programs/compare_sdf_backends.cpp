@@ -12,11 +12,18 @@
 // voxel only (the library default; --coarse-voxel-sizes): inside its band it answers exactly
 // like the vdb row at that voxel, so a sweep would repeat those numbers and rebuild the
 // costliest fine grids (0.025 m) a second time; what differs is the 0.2-1m band.
+//
+// Sloppy and damaged files (tests/common/sloppy_meshes.h: non-manifold, duplicated, open,
+// flipped) are measured against the solid each file means, on points away from its defect;
+// the generated MJCF level against the primitives backend (the analytic union). A backend
+// that refuses a terrain (vdb on an open rim that bounds solid) gets a row saying why.
 #include <algorithm>
 #include <numeric>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <map>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -30,6 +37,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "experiments/programs/expected_sdf.h"
 #include "experiments/programs/experiment_output.h"
 #include "experiments/programs/experiment_terrains.h"
 #include "experiments/programs/sample_points.h"
@@ -52,6 +60,13 @@ struct Options {
   std::uint64_t seed = 7;
   std::vector<std::string> only_terrains;
   double max_voxels = 1e8;  // skip a vdb grid estimated to hold more active voxels
+  int level_rubble = 0;     // 0: 110 (quick 12)
+};
+
+// A terrain measured against the solid a sloppy file means rather than against a backend.
+struct SloppyReference {
+  std::shared_ptr<const ExpectedSignedDistance> expected;
+  std::function<bool(const Eigen::Vector3d&)> near_defect;
 };
 
 double surface_area(const TriangleMesh& mesh) {
@@ -155,7 +170,8 @@ ErrorStats error_stats(const Evaluation& test, const Evaluation& ref, double lo,
   return s;
 }
 
-std::vector<NamedTerrain> terrains_for(const Options& o) {
+std::vector<NamedTerrain> terrains_for(const Options& o,
+                                       std::map<std::string, SloppyReference>& sloppy) {
   std::vector<NamedTerrain> all;
   auto add = [&](NamedTerrain t) {
     if (o.only_terrains.empty() ||
@@ -188,22 +204,42 @@ std::vector<NamedTerrain> terrains_for(const Options& o) {
     add({"overlap-scene", "mesh",
          mesh_terrain(testing::overlapping_solids_scene().mesh, "overlapping solids scene")});
   // Our generated MJCF level (geometry/scene/generated_level.h), analytic solids only so that
-  // the primitives backend is the exact reference: 110 overlapping rotated boxes, cylinders,
-  // capsules and spheres, a ramp, touching stairs, a plane.
+  // the primitives backend is the exact reference: 110 (quick 12) overlapping rotated boxes,
+  // cylinders, capsules and spheres, a ramp, touching stairs, a plane.
   const bool level_asked = std::find(o.only_terrains.begin(), o.only_terrains.end(),
                                      "generated-level") != o.only_terrains.end();
-  if (o.only_terrains.empty() ? !o.quick : level_asked) {
+  if (o.only_terrains.empty() || level_asked) {
     const std::string dir = (std::filesystem::temp_directory_path() /
                              ("motionopt_compare_level_" + std::to_string(::getpid())))
                                 .string();
     LevelOptions level_options;
+    level_options.rubble = o.level_rubble > 0 ? o.level_rubble : (o.quick ? 12 : 110);
     level_options.hfield_and_mesh = false;
     const GeneratedLevel level = write_generated_level(dir, level_options);
     Scene scene = read_mjcf_scene(level.xml_path);
     add({"generated-level", "scene", terrain_from_solids(std::move(scene.solids), "generated level")});
     std::filesystem::remove_all(dir);
   }
+  // The files as they come: every sloppy and damaged mesh, each small (quick too).
+  std::vector<testing::SloppyMesh> files = testing::sloppy_meshes();
+  for (testing::SloppyMesh& m : testing::damaged_meshes()) files.push_back(std::move(m));
+  for (testing::SloppyMesh& m : files) {
+    const std::string name = m.name;
+    const size_t before = all.size();
+    add({name, "sloppy-mesh", mesh_terrain(m.mesh, name)});
+    if (all.size() == before) continue;
+    auto near_defect = m.near_defect;
+    sloppy[name] = {std::make_shared<ExpectedSignedDistance>(std::move(m)), near_defect};
+  }
   return all;
+}
+
+// Points where the reference disagrees in sign, at least `margin` from the surface.
+std::int64_t sign_errors(const Evaluation& test, const Evaluation& ref, double margin) {
+  std::int64_t wrong = 0;
+  for (size_t i = 0; i < ref.value.size(); ++i)
+    wrong += std::abs(ref.value[i]) > margin && (test.value[i] < 0) != (ref.value[i] < 0);
+  return wrong;
 }
 
 int run(const Options& o) {
@@ -226,8 +262,8 @@ int run(const Options& o) {
 
   Table summary{"backends", "SDF backends per terrain (errors over all sampled points)", {}};
   summary.columns = {"terrain",       "kind",          "triangles",     "cells",
-                     "backend",       "voxel_size",    "reference",     "points",
-                     "build_s",       "memory_mib",    "rss_delta_mib", "qps_1t",
+                     "backend",       "voxel_size",    "reference",     "status",
+                     "points",        "sign_errors",   "build_s",       "memory_mib",    "rss_delta_mib", "qps_1t",
                      "qps_2t",        "value_err_max", "value_err_p95", "value_err_mean",
                      "grad_angle_p50_deg", "grad_angle_p95_deg", "grad_angle_mean_deg",
                      "grad_angle_max_deg"};
@@ -250,23 +286,38 @@ int run(const Options& o) {
                            {"terrains", nlohmann::json::array()},
                            {"skipped", nlohmann::json::array()}};
 
-  for (const auto& named : terrains_for(o)) {
+  std::map<std::string, SloppyReference> sloppy;
+  for (const auto& named : terrains_for(o, sloppy)) {
     const Terrain& terrain = named.terrain;
     const bool is_hf = terrain.heightfield.has_value();
     const bool is_scene = named.kind == "scene";
+    const auto sloppy_it = sloppy.find(named.name);
+    const bool is_sloppy = sloppy_it != sloppy.end();
     const std::string reference_backend =
-        is_hf ? "heightfield" : (is_scene ? "primitives" : "mesh-exact");
+        is_hf ? "heightfield"
+              : (is_scene ? "primitives" : (is_sloppy ? "expected" : "mesh-exact"));
     std::cerr << "[compare_sdf_backends] " << named.name << ": "
               << terrain.mesh.triangles.size() << " triangles\n";
     config["terrains"].push_back(named.name);
 
     Stopwatch ref_clock;
-    SdfOptions ref_options;
-    ref_options.backend = reference_backend;
-    auto reference = make_signed_distance(terrain, ref_options);
+    std::shared_ptr<const SignedDistance> reference;
+    if (is_sloppy) {
+      reference = sloppy_it->second.expected;
+    } else {
+      SdfOptions ref_options;
+      ref_options.backend = reference_backend;
+      reference = make_signed_distance(terrain, ref_options);
+    }
     const double ref_build = ref_clock.seconds();
-    const auto points = sample_points_near_surface(terrain, *reference, num_points,
-                                                   -interior_depth, exterior_reach, o.seed);
+    // A sloppy file's bounding box is the file's own (no heightfield walls or floor to avoid);
+    // points near its defect have no expected answer.
+    auto points = sample_points_near_surface(terrain, *reference, num_points, -interior_depth,
+                                             exterior_reach, o.seed,
+                                             is_sloppy ? -2 * exterior_reach : 1.05);
+    if (is_sloppy)
+      points.erase(std::remove_if(points.begin(), points.end(), sloppy_it->second.near_defect),
+                   points.end());
     const auto ordered = morton_ordered(points);
     const Evaluation ref_eval = evaluate(*reference, points);
 
@@ -297,10 +348,10 @@ int run(const Options& o) {
     runs.push_back({"embree", 0.0});
 
     for (const auto& r : runs) {
-      std::unique_ptr<SignedDistance> sdf;
+      std::shared_ptr<const SignedDistance> sdf;
       double build_s = 0, rss_delta = 0;
       if (r.backend == reference_backend) {
-        sdf = std::move(reference);
+        sdf = reference;
         build_s = ref_build;
       } else {
         // The library's vdb defaults: thin bands, exact (vdb-coarse: coarse) far field beyond.
@@ -309,6 +360,17 @@ int run(const Options& o) {
         Stopwatch clock;
         try {
           sdf = make_signed_distance(terrain, options);
+        } catch (const std::invalid_argument& e) {
+          // Refused (vdb: an open rim that bounds solid): a row that says why.
+          std::cerr << "  " << r.backend << ": refused: " << e.what() << "\n";
+          const double nan = std::nan("");
+          summary.add_row({named.name, named.kind,
+                           static_cast<std::int64_t>(terrain.mesh.triangles.size()),
+                           std::int64_t{0}, r.backend, r.voxel_size, reference_backend,
+                           "refused: " + std::string(e.what()), std::int64_t{0},
+                           std::int64_t{0}, clock.seconds(), nan, nan, nan, nan, nan, nan, nan,
+                           nan, nan, nan, nan});
+          continue;
         } catch (const std::exception& e) {
           std::cerr << "  " << r.backend << ": not available: " << e.what() << "\n";
           continue;
@@ -324,8 +386,12 @@ int run(const Options& o) {
           is_hf ? std::int64_t{terrain.heightfield->nx} * terrain.heightfield->ny : 0;
       summary.add_row({named.name, named.kind,
                        static_cast<std::int64_t>(terrain.mesh.triangles.size()), cells,
-                       r.backend, r.voxel_size, reference_backend,
-                       static_cast<std::int64_t>(all.count), build_s,
+                       r.backend, r.voxel_size, reference_backend, std::string("ok"),
+                       static_cast<std::int64_t>(all.count),
+                       sign_errors(eval, ref_eval, r.backend.rfind("vdb", 0) == 0
+                                                       ? r.voxel_size
+                                                       : 1e-3),
+                       build_s,
                        sdf->memory_bytes() / 1048576.0, rss_delta, qps1, qps2, all.err_max,
                        all.err_p95, all.err_mean, all.angle_p50, all.angle_p95,
                        all.angle_mean, all.angle_max});
@@ -338,7 +404,6 @@ int run(const Options& o) {
       std::cerr << "  " << r.backend << (r.voxel_size > 0 ? " " + std::to_string(r.voxel_size) : "")
                 << ": build " << build_s << " s, " << qps1 << " q/s, err max " << all.err_max
                 << "\n";
-      if (r.backend == reference_backend) reference = std::move(sdf);
     }
   }
   auto fmt = [](double x) {
@@ -348,8 +413,12 @@ int run(const Options& o) {
   };
   const std::string notes =
       "Errors are |phi - phi_ref| in metres against the exact reference (heightfield "
-      "terrains: the analytic heightfield SDF; meshes: mesh-exact) on points whose reference "
-      "distance lies in [-" + std::to_string(interior_depth) + ", 1] m. Gradient angle: degrees "
+      "terrains: the analytic heightfield SDF; meshes: mesh-exact; sloppy meshes: the solid "
+      "the file means, away from its defect; the generated level: primitives, whose depth "
+      "inside overlapping solids is a lower bound) on points whose reference "
+      "distance lies in [-" + std::to_string(interior_depth) + ", 1] m. sign_errors: points "
+      "farther than 1 mm (vdb: one voxel) from the surface whose sign differs from the "
+      "reference's. A refused row names the backend's reason. Gradient angle: degrees "
       "between gradients (90 where a backend returns a zero gradient). qps: value + gradient "
       "queries per second over the points in Morton order. vdb-coarse: vdb with the coarse "
       "far field (a " + fmt(coarse_defaults.vdb_far_voxel_size) + " m level set out to " +
@@ -376,6 +445,8 @@ int main(int argc, char** argv) {
   app.add_option("--seed", o.seed, "sampling seed");
   app.add_option("--terrains", o.only_terrains, "only these terrains (names)");
   app.add_option("--max-voxels", o.max_voxels, "skip vdb grids estimated above this many voxels");
+  app.add_option("--level-rubble", o.level_rubble,
+                 "rubble solids of the generated level (default 110, quick 12)");
   CLI11_PARSE(app, argc, argv);
   return motionopt::experiments::run_reporting_errors(
       "compare_sdf_backends", [&] { return motionopt::experiments::run(o); });

@@ -1,5 +1,8 @@
 // End-to-end: compare_sdf_backends --quick, then checks on what it wrote.
+#include <cmath>
+#include <map>
 #include <set>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -27,27 +30,43 @@ TEST_F(CompareSdfBackends, CoversHeightfieldAndMeshTerrainsWithEveryBackend) {
     kinds.insert(r.at("kind").get<std::string>());
     backends.insert(r.at("backend").get<std::string>());
   }
-  EXPECT_EQ(kinds, (std::set<std::string>{"heightfield", "mesh"}));
-  EXPECT_EQ(backends, (std::set<std::string>{"heightfield", "vdb", "vdb-coarse", "mesh-exact", "embree"}));
+  EXPECT_EQ(kinds, (std::set<std::string>{"heightfield", "mesh", "scene", "sloppy-mesh"}));
+  EXPECT_EQ(backends, (std::set<std::string>{"heightfield", "primitives", "vdb", "vdb-coarse",
+                                             "mesh-exact", "embree"}));
 }
 
+bool refused(const std::map<std::string, nlohmann::json>& row) {
+  return row.at("status").get<std::string>() != "ok";
+}
+
+// A refused row (vdb on an open rim that bounds solid) has no measurements; every other row's
+// numbers are finite.
 TEST_F(CompareSdfBackends, NumbersAreFinite) {
-  testing::expect_all_finite(*results_, "backends",
-                             {"points", "build_s", "memory_mib", "qps_1t", "qps_2t",
-                              "value_err_max", "value_err_p95", "value_err_mean",
-                              "grad_angle_p50_deg", "grad_angle_p95_deg", "grad_angle_mean_deg",
-                              "grad_angle_max_deg"});
+  int measured = 0;
   for (const auto& r : testing::table_rows(*results_, "backends")) {
+    if (refused(r)) continue;
+    ++measured;
+    for (const char* c : {"points", "sign_errors", "build_s", "memory_mib", "qps_1t", "qps_2t",
+                          "value_err_max", "value_err_p95", "value_err_mean",
+                          "grad_angle_p50_deg", "grad_angle_p95_deg", "grad_angle_mean_deg",
+                          "grad_angle_max_deg"}) {
+      ASSERT_TRUE(r.count(c)) << c;
+      EXPECT_TRUE(r.at(c).is_number() && std::isfinite(r.at(c).get<double>()))
+          << r.at("terrain") << " " << r.at("backend") << " " << c << " = " << r.at(c).dump();
+    }
     EXPECT_GT(r.at("points").get<int>(), 100) << r.at("terrain");
     EXPECT_GT(r.at("qps_1t").get<double>(), 0.0);
   }
+  EXPECT_GT(measured, 0);
 }
 
-// heightfield, mesh-exact and embree are exact: against the reference they agree to 1e-6.
+// heightfield, mesh-exact and embree are exact: against the reference they agree to 1e-6
+// (the generated level's reference is the analytic union of the solids it tessellates: below).
 TEST_F(CompareSdfBackends, ExactBackendsAgree) {
   for (const auto& r : testing::table_rows(*results_, "backends")) {
     const std::string b = r.at("backend");
-    if (b.rfind("vdb", 0) == 0) continue;  // vdb, vdb-coarse
+    if (b.rfind("vdb", 0) == 0 || r.at("kind") == "scene") continue;  // vdb, vdb-coarse
+    if (r.at("terrain") == "a terrain sheet with holes") continue;  // below
     EXPECT_LT(r.at("value_err_max").get<double>(), 1e-6) << r.at("terrain") << " " << b;
     EXPECT_LT(r.at("grad_angle_p50_deg").get<double>(), 1e-3) << r.at("terrain") << " " << b;
   }
@@ -58,7 +77,7 @@ TEST_F(CompareSdfBackends, ExactBackendsAgree) {
 TEST_F(CompareSdfBackends, VdbErrorWithinOneVoxel) {
   int vdb_rows = 0;
   for (const auto& r : testing::table_rows(*results_, "backends")) {
-    if (r.at("backend") != "vdb") continue;
+    if (r.at("backend") != "vdb" || refused(r) || r.at("kind") == "scene") continue;
     ++vdb_rows;
     const double voxel = r.at("voxel_size").get<double>();
     EXPECT_LT(r.at("value_err_max").get<double>(), voxel) << r.at("terrain") << " " << voxel;
@@ -87,8 +106,84 @@ TEST_F(CompareSdfBackends, VdbCoarseFarErrorWithinACoarseVoxel) {
     EXPECT_LT(r.at("value_err_max").get<double>(), 0.75 * coarse_voxel) << r.at("terrain");
     EXPECT_LT(r.at("value_err_p95").get<double>(), 0.4 * coarse_voxel) << r.at("terrain");
   }
-  // One per quick terrain: heightfield and mesh ones alike.
-  EXPECT_EQ(far_rows, static_cast<int>((*results_)["config"].at("terrains").size()));
+  // One per quick terrain vdb-coarse builds: heightfield and mesh ones alike.
+  int refusals = 0;
+  for (const auto& r : testing::table_rows(*results_, "backends"))
+    refusals += r.at("backend") == "vdb-coarse" && refused(r);
+  EXPECT_EQ(far_rows, static_cast<int>((*results_)["config"].at("terrains").size()) - refusals);
+}
+
+// Every sloppy and damaged file of tests/common/sloppy_meshes.h, with every backend that takes
+// it, against the solid it means (away from its defect); vdb refuses the two whose open rims
+// bound solid, in a row that says why.
+TEST_F(CompareSdfBackends, SloppyMeshesAgainstTheSolidMeant) {
+  const std::set<std::string> files = {"two boxes sharing an edge",
+                                       "a duplicated face",
+                                       "a dangling triangle",
+                                       "a fan of three faces on an edge",
+                                       "a terrain sheet with holes",
+                                       "a closed mesh with one face missing",
+                                       "duplicated triangles",
+                                       "one component with flipped faces"};
+  const std::set<std::string> open = {"a terrain sheet with holes",
+                                      "a closed mesh with one face missing"};
+  std::map<std::pair<std::string, std::string>, std::map<std::string, nlohmann::json>> rows;
+  for (const auto& r : testing::table_rows(*results_, "backends"))
+    if (r.at("kind") == "sloppy-mesh") rows[{r.at("terrain"), r.at("backend")}] = r;
+  EXPECT_EQ(rows.size(), files.size() * 4);
+  for (const std::string& f : files) {
+    for (const std::string b : {"vdb", "vdb-coarse", "mesh-exact", "embree"}) {
+      ASSERT_TRUE(rows.count({f, b})) << f << " " << b;
+      const auto& r = rows.at({f, b});
+      EXPECT_EQ(r.at("reference"), "expected");
+      const std::string status = r.at("status");
+      if (b.rfind("vdb", 0) == 0 && open.count(f)) {
+        EXPECT_EQ(status.rfind("refused: ", 0), 0u) << f << " " << b;
+        EXPECT_NE(status.find("needs a closed mesh"), std::string::npos) << status;
+        continue;
+      }
+      ASSERT_EQ(status, "ok") << f << " " << b;
+      EXPECT_GT(r.at("points").get<int>(), 1500) << f << " " << b;
+      if (f == "a terrain sheet with holes") {
+        // Known (not fixed here): 3 of 2585 points 1.2-1.4 mm under the sheet, far from
+        // its holes, are called outside by both exact backends (same closest point, sign
+        // from the winding number behind a curtained sheet's face).
+        EXPECT_LE(r.at("sign_errors").get<int>(), 5) << b;
+        EXPECT_LT(r.at("value_err_max").get<double>(), 3e-3) << b;
+        EXPECT_LT(r.at("value_err_p95").get<double>(), 1e-9) << b;
+        continue;
+      }
+      EXPECT_EQ(r.at("sign_errors").get<int>(), 0) << f << " " << b;
+    }
+  }
+}
+
+// The generated MJCF level against the primitives backend (the analytic union): no wrong
+// sign beyond 1 mm (vdb: a voxel); outside, the mesh backends are within the tessellation
+// (its curved solids are inscribed within 0.5 mm). Inside, primitives' depth is only a lower
+// bound where solids overlap, so that band is not compared.
+TEST_F(CompareSdfBackends, GeneratedLevelAgainstTheAnalyticUnion) {
+  int level_rows = 0;
+  for (const auto& r : testing::table_rows(*results_, "backends")) {
+    if (r.at("kind") != "scene") continue;
+    ++level_rows;
+    EXPECT_EQ(r.at("terrain"), "generated-level");
+    EXPECT_EQ(r.at("reference"), "primitives");
+    ASSERT_EQ(r.at("status"), "ok") << r.at("backend");
+    EXPECT_GT(r.at("points").get<int>(), 1000);
+    EXPECT_EQ(r.at("sign_errors").get<int>(), 0) << r.at("backend");
+  }
+  EXPECT_EQ(level_rows, 5);  // primitives, vdb, vdb-coarse, mesh-exact, embree
+  int outside_rows = 0;
+  for (const auto& r : testing::table_rows(*results_, "errors_by_band")) {
+    const std::string b = r.at("backend");
+    if (r.at("terrain") != "generated-level" || r.at("band") == "inside") continue;
+    if (b != "mesh-exact" && b != "embree" && b != "primitives") continue;
+    ++outside_rows;
+    EXPECT_GT(r.at("points").get<int>(), 100) << b << " " << r.at("band");
+    EXPECT_LT(r.at("value_err_max").get<double>(), 5e-4 + 1e-9) << b << " " << r.at("band");
+  }
+  EXPECT_EQ(outside_rows, 9);
 }
 
 }  // namespace
