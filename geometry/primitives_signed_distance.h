@@ -28,6 +28,8 @@ class PrimitivesSignedDistance : public SignedDistance {
   void query(const Eigen::Vector3d* points, std::size_t count, double* values,
              Eigen::Vector3d* gradients) const override;
   std::string name() const override { return "primitives"; }
+  // A minimum of the solids' exact SDFs is 1-Lipschitz.
+  bool exact() const override { return true; }
   std::size_t memory_bytes() const override;
 
  private:

@@ -180,6 +180,11 @@ std::shared_ptr<const DistanceBound> make_distance_bound(const Terrain& terrain,
                                                          const SignedDistance& sdf) {
   if (terrain.heightfield && options.backend == "vdb")
     return std::make_shared<HeightfieldDistanceBound>(*terrain.heightfield);
+  // Sampled bounds need 1-Lipschitz values. An open mesh's sign also changes away from its
+  // faces (across a hole, below a rim's curtain), where no sampled value bounds its
+  // neighbours: every point is queried there.
+  if ((options.backend == "embree" || options.backend == "mesh-exact") && !sdf.exact())
+    return nullptr;
   // The backend's mesh (terrain_mesh) without checking it again.
   const TriangleMesh mesh =
       terrain.mesh.triangles.empty() ? terrain_mesh(terrain, options) : TriangleMesh();

@@ -43,8 +43,8 @@ class SignedDistance {
     (void)hints;
     query(points, count, values, gradients);
   }
-  // True when values are the terrain's exact SDF (1-Lipschitz), so that a value computed once
-  // bounds the values nearby.
+  // True when values are 1-Lipschitz (the terrain's exact SDF, or a minimum of exact SDFs of
+  // solids), so that a value computed once bounds the values nearby.
   virtual bool exact() const { return false; }
 
   // Cheap conservative bounds on this terrain's phi for skipping queries

@@ -55,6 +55,13 @@ struct SolidMeshReport {
   // Rim edges (with multiplicity) of the faces that have solid on some side: 0 when what is
   // open is only faces with air on both sides (fins), so a flood-filled grid cannot leak.
   std::size_t open_rim_edges = 0;
+  // Every component closed: w is then an integer off the faces, the sign changes only across
+  // the union's boundary, and the signed distance is 1-Lipschitz (pieces kept unjudged at the
+  // split cap only shorten distances on the side whose sign is already right), which lets
+  // the optimizer bound values near a known one.
+  bool closed_solid() const {
+    return open_components == 0 && rim_loops == 0 && curtained_loops == 0 && open_rim_edges == 0;
+  }
   // One line, for logs and terrain_report: what is odd about the input (repeated, zero-area
   // faces, edges of more than two faces, open edges), then how it was read.
   std::string summary() const;

@@ -88,5 +88,6 @@ std::size_t CgalSignedDistance::memory_bytes() const {
 
 std::string CgalSignedDistance::report() const { return impl_->solid.report.summary(); }
 const SolidMesh& CgalSignedDistance::solid() const { return impl_->solid; }
+bool CgalSignedDistance::exact() const { return impl_->solid.report.closed_solid(); }
 
 }  // namespace motionopt

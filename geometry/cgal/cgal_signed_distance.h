@@ -29,6 +29,8 @@ class CgalSignedDistance : public SignedDistance {
   std::string name() const override { return "mesh-exact"; }
   std::size_t memory_bytes() const override;
   std::string report() const override;
+  // Where the mesh bounds a closed solid (see EmbreeSignedDistance::exact).
+  bool exact() const override;
   const SolidMesh& solid() const;
 
  private:

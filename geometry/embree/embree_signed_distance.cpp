@@ -27,53 +27,71 @@ EmbreeSignedDistance::~EmbreeSignedDistance() = default;
 
 void EmbreeSignedDistance::query(const Eigen::Vector3d* points, std::size_t count, double* values,
                                  Eigen::Vector3d* gradients) const {
-  const TriangleMesh& mesh = mesh_query_->mesh();
   // Consecutive points are usually close (one character's points): the distance to the
   // previous point's closest triangle is an upper bound that lets Embree cull from the start.
-  // The result does not depend on it (ties go to the lowest triangle index), so batches stay
-  // deterministic.
   int previous_triangle = -1;
   for (std::size_t i = 0; i < count; ++i) {
-    const Eigen::Vector3d& p = points[i];
-    if (!p.allFinite()) {  // Embree would find no triangle and report +inf
-      values[i] = std::numeric_limits<double>::quiet_NaN();
-      if (gradients) gradients[i].setConstant(values[i]);
-      continue;
-    }
-    double bound = std::numeric_limits<double>::infinity();
-    if (previous_triangle >= 0) {
-      const Eigen::Vector3i& t = mesh.triangles[previous_triangle];
-      bound = std::sqrt(closest_point_on_triangle(p, mesh.vertices[t[0]], mesh.vertices[t[1]],
-                                                  mesh.vertices[t[2]])
-                            .squared_distance);
-    }
-    ClosestPointOnMesh c = mesh_query_->closest_point(p, bound);
-    if (c.triangle < 0) c = mesh_query_->closest_point(p);
-    if (c.triangle < 0) {  // only when Embree dropped every triangle as degenerate
-      values[i] = std::numeric_limits<double>::infinity();
-      if (gradients) gradients[i].setZero();
-      continue;
-    }
-    previous_triangle = c.triangle;
-    const double distance = std::sqrt(c.squared_distance);
-    // A closest point inside a face of the union surface: nothing of the surface lies
-    // between p and it, so p is on the side of that face it sees (the face has solid behind
-    // it and air in front). At edges and vertices, where faces may meet non-manifoldly, the
-    // winding number decides. So it does behind a face of a mesh with rim curtains: a
-    // curtain bounds the solid without being a face (below a sheet's tilted rim, a point
-    // beyond the curtain still has its closest point inside a face above it).
-    const bool face = c.feature == TriangleFeature::kFace && distance > 1e-9 &&
-                      solid_.judged_faces[c.triangle] &&
-                      face_normals_[c.triangle].squaredNorm() > 0.0;
-    const bool behind = face && (p - c.point).dot(face_normals_[c.triangle]) < 0.0;
-    const double sign = face && !(behind && curtained_)
-                            ? (behind ? -1.0 : 1.0)
-                            : (solid_.winding->inside(p) ? -1.0 : 1.0);
-    values[i] = distance > 0.0 ? sign * distance : 0.0;
-    if (gradients)
-      gradients[i] = distance > 1e-12 ? Eigen::Vector3d(sign * (p - c.point) / distance)
-                                      : face_normals_[c.triangle];
+    const int found =
+        query_one(points[i], previous_triangle, values[i], gradients ? &gradients[i] : nullptr);
+    if (found >= 0) previous_triangle = found;
   }
+}
+
+void EmbreeSignedDistance::query_with_hints(const Eigen::Vector3d* points, std::size_t count,
+                                            double* values, Eigen::Vector3d* gradients,
+                                            int* hints) const {
+  const int triangles = static_cast<int>(mesh_query_->mesh().triangles.size());
+  int previous_triangle = -1;
+  for (std::size_t i = 0; i < count; ++i) {
+    const int hint = hints[i] >= 0 && hints[i] < triangles ? hints[i] : previous_triangle;
+    const int found = query_one(points[i], hint, values[i], gradients ? &gradients[i] : nullptr);
+    if (found >= 0) previous_triangle = found;
+    hints[i] = found;
+  }
+}
+
+// The result does not depend on `bound_triangle` (any triangle's distance bounds the search;
+// ties go to the lowest triangle index), so batches and hints change no bit.
+int EmbreeSignedDistance::query_one(const Eigen::Vector3d& p, int bound_triangle, double& value,
+                                    Eigen::Vector3d* gradient) const {
+  const TriangleMesh& mesh = mesh_query_->mesh();
+  if (!p.allFinite()) {  // Embree would find no triangle and report +inf
+    value = std::numeric_limits<double>::quiet_NaN();
+    if (gradient) gradient->setConstant(value);
+    return -1;
+  }
+  double bound = std::numeric_limits<double>::infinity();
+  if (bound_triangle >= 0) {
+    const Eigen::Vector3i& t = mesh.triangles[bound_triangle];
+    bound = std::sqrt(
+        closest_point_on_triangle(p, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]])
+            .squared_distance);
+  }
+  ClosestPointOnMesh c = mesh_query_->closest_point(p, bound);
+  if (c.triangle < 0) c = mesh_query_->closest_point(p);
+  if (c.triangle < 0) {  // only when Embree dropped every triangle as degenerate
+    value = std::numeric_limits<double>::infinity();
+    if (gradient) gradient->setZero();
+    return -1;
+  }
+  const double distance = std::sqrt(c.squared_distance);
+  // A closest point inside a face of the union surface: nothing of the surface lies
+  // between p and it, so p is on the side of that face it sees (the face has solid behind
+  // it and air in front). At edges and vertices, where faces may meet non-manifoldly, the
+  // winding number decides. So it does behind a face of a mesh with rim curtains: a
+  // curtain bounds the solid without being a face (below a sheet's tilted rim, a point
+  // beyond the curtain still has its closest point inside a face above it).
+  const bool face = c.feature == TriangleFeature::kFace && distance > 1e-9 &&
+                    solid_.judged_faces[c.triangle] &&
+                    face_normals_[c.triangle].squaredNorm() > 0.0;
+  const bool behind = face && (p - c.point).dot(face_normals_[c.triangle]) < 0.0;
+  const double sign = face && !(behind && curtained_) ? (behind ? -1.0 : 1.0)
+                                                      : (solid_.winding->inside(p) ? -1.0 : 1.0);
+  value = distance > 0.0 ? sign * distance : 0.0;
+  if (gradient)
+    *gradient = distance > 1e-12 ? Eigen::Vector3d(sign * (p - c.point) / distance)
+                                 : face_normals_[c.triangle];
+  return c.triangle;
 }
 
 std::size_t EmbreeSignedDistance::memory_bytes() const {

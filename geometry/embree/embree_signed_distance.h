@@ -3,10 +3,10 @@
 // faces inside another component are not surface), signed by the side of the closest face
 // where the closest point lies inside a face, else by the generalized winding number (inside
 // when w > 0.5; and behind a face too where rim curtains bound the solid, since a curtain is
-// no face); the two agree wherever the union surface separates solid from air. Overlapping components, touching faces, self-intersections,
-// duplicated faces, holes and open terrain sheets need no closing; report() says what the
-// mesh held. Gradient: s * (p - c) / |p - c|, exact off the surface and the medial axis;
-// on the surface the face's outward normal.
+// no face); the two agree wherever the union surface separates solid from air. Overlapping
+// components, touching faces, self-intersections, duplicated faces, holes and open terrain sheets
+// need no closing; report() says what the mesh held. Gradient: s * (p - c) / |p - c|, exact off the
+// surface and the medial axis; on the surface the face's outward normal.
 #pragma once
 
 #include <memory>
@@ -32,10 +32,22 @@ class EmbreeSignedDistance : public SignedDistance {
   std::string name() const override { return "embree"; }
   std::size_t memory_bytes() const override;
   std::string report() const override { return solid_.report.summary(); }
+  // Where the mesh bounds a closed solid; an open mesh's sign may change away from its
+  // surface (across a hole, a rim curtain).
+  bool exact() const override { return solid_.report.closed_solid(); }
+  // hints[k]: the closest triangle found for this point before; its distance bounds the
+  // search from the start.
+  void query_with_hints(const Eigen::Vector3d* points, std::size_t count, double* values,
+                        Eigen::Vector3d* gradients, int* hints) const override;
   // The solid it signs: its union surface is what the vdb grid is built from.
   const SolidMesh& solid() const { return solid_; }
 
  private:
+  // One point; the distance to `bound_triangle` (-1: none) bounds the search. Returns the
+  // closest triangle, -1 when there is none.
+  int query_one(const Eigen::Vector3d& p, int bound_triangle, double& value,
+                Eigen::Vector3d* gradient) const;
+
   SolidMesh solid_;
   std::unique_ptr<EmbreeMeshQuery> mesh_query_;  // over solid_.surface
   std::vector<Eigen::Vector3d> face_normals_;    // unit, outward, per surface triangle

@@ -18,6 +18,7 @@
 #include "optim_test_support.h"
 #include "tests/common/far_floor_scene.h"
 #include "tests/common/finite_difference.h"
+#include "tests/common/sloppy_meshes.h"
 
 namespace motionopt {
 namespace {
@@ -439,12 +440,11 @@ TEST(MotionProblem, QueryCullingOnRandomMotionsOverStepsChangesNothing) {
 }
 
 // The bounds culling keeps between evaluations (anchors of exact distances, balls proven
-// clear) must hold after large jumps too: one problem evaluated at motions far apart, in
-// turn, equals a fresh unculled evaluation every time.
-TEST(MotionProblem, QueryCullingAcrossLargeJumpsChangesNothing) {
+// clear, search hints) must hold after large jumps too: one problem evaluated at motions far
+// apart, in turn, equals a fresh unculled evaluation every time.
+void expect_culling_changes_nothing_across_jumps(const SignedDistance& sdf,
+                                                 const std::string& what) {
   const Model model = testing::make_test_model();
-  const Heightfield hf = testing::make_test_heightfield();
-  const HeightfieldSignedDistance sdf(hf);
   const MotionFrames source = testing::random_motion(model, 20, 7, 0.4, 0.1);
   MotionProblem culled(model, source, testing::make_test_body_points(model), &sdf,
                        testing::make_test_constraints(model, 20), LossWeights());
@@ -460,12 +460,19 @@ TEST(MotionProblem, QueryCullingAcrossLargeJumpsChangesNothing) {
     const LossValues v1 = culled.evaluate(p, &g1).losses;
     const LossValues v2 = full.evaluate(p, &g2).losses;
     for (int i = 0; i < kNumLossTypes; ++i)
-      EXPECT_EQ(v1.values[i], v2.values[i]) << "step " << step << " term " << i;
+      EXPECT_EQ(v1.values[i], v2.values[i]) << what << " step " << step << " term " << i;
     EXPECT_TRUE(g1.root_pos == g2.root_pos && g1.root_exp_map == g2.root_exp_map &&
                 g1.joint_dof == g2.joint_dof)
-        << "step " << step;
-    EXPECT_LT(culled.last_query_count(), full.last_query_count()) << "step " << step;
+        << what << " step " << step;
+    if (sdf.distance_bound())
+      EXPECT_LT(culled.last_query_count(), full.last_query_count()) << what << " step " << step;
   }
+}
+
+TEST(MotionProblem, QueryCullingAcrossLargeJumpsChangesNothing) {
+  const HeightfieldSignedDistance sdf(testing::make_test_heightfield());
+  ASSERT_TRUE(sdf.exact());
+  expect_culling_changes_nothing_across_jumps(sdf, "heightfield");
 }
 
 // Culling keeps state between evaluations (anchors of exact distances, search hints): whole
@@ -582,6 +589,39 @@ namespace {
 // A scene's unbounded plane is a whole half-space on the primitives backend: culling must
 // change nothing for a motion far from every other solid (the tessellated slab's box ends
 // 8 m away), where a box-only bound said "outside" and CONTACT came out inf.
+// Closed meshes and scenes of analytic solids have 1-Lipschitz values, so culling keeps
+// anchors between evaluations there too (and embree its closest-triangle hints). An open
+// sheet's sign changes across its holes, away from its faces: no sampled bound holds there
+// (culling with one changed CONTACT from 20.3 to inf), so it has none and every point is
+// queried.
+TEST(MotionProblem, QueryCullingAcrossLargeJumpsOnMeshesAndScenesChangesNothing) {
+  StructureOptions structure;
+  structure.size_x = 3.0;
+  structure.size_y = 3.0;
+  const std::vector<std::pair<std::string, TriangleMesh>> meshes = {
+      {"steps", heightfield_to_mesh(testing::make_test_heightfield(), 1.0)},
+      {"ledge", overhang_ledge_mesh(structure, 0.6, 0.2)},
+      {"sheet with holes", testing::damaged_meshes()[0].mesh}};
+  for (const auto& [mesh_name, mesh] : meshes) {
+    const Terrain terrain = terrain_from_mesh(mesh);
+    for (const std::string backend : {"embree", "mesh-exact"}) {
+      SdfOptions o;
+      o.backend = backend;
+      const std::unique_ptr<SignedDistance> sdf = make_signed_distance(terrain, o);
+      const bool closed = mesh_name != "sheet with holes";
+      EXPECT_EQ(sdf->exact(), closed) << mesh_name << " " << backend;
+      EXPECT_EQ(sdf->distance_bound() != nullptr, closed) << mesh_name << " " << backend;
+      expect_culling_changes_nothing_across_jumps(*sdf, mesh_name + " " + backend);
+    }
+  }
+  SdfOptions o;
+  o.backend = "primitives";
+  const std::unique_ptr<SignedDistance> scene = make_signed_distance(
+      terrain_from_solids(testing::far_floor_scene(0.2, true), "plane scene"), o);
+  EXPECT_TRUE(scene->exact());
+  expect_culling_changes_nothing_across_jumps(*scene, "primitives scene");
+}
+
 TEST(MotionProblem, QueryCullingUnderAnUnboundedScenePlaneChangesNothing) {
   SdfOptions o;
   o.backend = "primitives";

@@ -4,6 +4,7 @@
 
 #include <thread>
 
+#include "geometry/embree/embree_mesh_query.h"
 #include "tests/common/finite_difference.h"
 #include "tests/geometry/backends/backend_test_meshes.h"
 #include "tests/geometry/backends/sdf_contract.h"
@@ -93,6 +94,39 @@ TEST(EmbreeSignedDistance, DeterministicAcrossBatchesAndThreads) {
     EXPECT_EQ(batch[i], threaded[i]);
     EXPECT_EQ(gb[i], gt[i]);
     EXPECT_EQ(batch[i], sdf.value(points[i]));
+  }
+}
+
+// Hints (the closest triangle found before) only bound the search: values and gradients
+// equal query()'s for no hint, the right one, a far one and an invalid one, and each hint
+// comes back as the point's closest triangle, so a second pass changes nothing either.
+TEST(EmbreeSignedDistance, HintsChangeNoBitAndComeBackAsTheClosestTriangle) {
+  const TriangleMesh mesh = testing::icosphere_mesh(Eigen::Vector3d(0.1, 0, 0), 1.0, 3);
+  const EmbreeSignedDistance sdf(mesh);
+  const auto points = random_points(Eigen::Vector3d(-2, -2, -2), Eigen::Vector3d(2, 2, 2), 2000, 4);
+  std::vector<double> plain(points.size()), hinted(points.size());
+  std::vector<Eigen::Vector3d> gp(points.size()), gh(points.size());
+  sdf.query(points.data(), points.size(), plain.data(), gp.data());
+  const int triangles = static_cast<int>(sdf.solid().surface.triangles.size());
+  std::vector<int> hints(points.size());
+  for (size_t i = 0; i < points.size(); ++i) {
+    const int kinds[] = {-1, static_cast<int>((i * 7919) % triangles), triangles + 5, -7};
+    hints[i] = kinds[i % 4];
+  }
+  for (int pass = 0; pass < 2; ++pass) {
+    sdf.query_with_hints(points.data(), points.size(), hinted.data(), gh.data(), hints.data());
+    for (size_t i = 0; i < points.size(); ++i) {
+      EXPECT_EQ(plain[i], hinted[i]) << "pass " << pass << " point " << i;
+      EXPECT_EQ(gp[i], gh[i]) << "pass " << pass << " point " << i;
+      ASSERT_GE(hints[i], 0);
+      ASSERT_LT(hints[i], triangles);
+      const Eigen::Vector3i& t = sdf.solid().surface.triangles[hints[i]];
+      const auto& v = sdf.solid().surface.vertices;
+      EXPECT_NEAR(
+          std::sqrt(
+              closest_point_on_triangle(points[i], v[t[0]], v[t[1]], v[t[2]]).squared_distance),
+          std::abs(plain[i]), 1e-12);
+    }
   }
 }
 

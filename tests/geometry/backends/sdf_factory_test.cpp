@@ -12,6 +12,7 @@
 #include "geometry/terrain.h"
 #include "tests/common/far_floor_scene.h"
 #include "tests/common/finite_difference.h"
+#include "tests/common/sloppy_meshes.h"
 #include "tests/geometry/backends/backend_test_meshes.h"
 
 namespace motionopt {
@@ -139,6 +140,34 @@ TEST(MakeSignedDistance, PrimitivesBoundsHoldUnderAnUnboundedPlaneFarFromTheOthe
         if (x.z() > 0.3) {
           EXPECT_GT(lower[k], 0.3) << x.transpose();  // still proves points above it outside
         }
+      }
+    }
+  }
+}
+
+// The bound the factory attaches to a mesh backend holds wherever it is given: on every
+// sloppy and damaged file, lower <= phi <= upper at random points. Open ones get none, since
+// their sign also changes away from their faces (given one, the sheet with holes and the box
+// missing a face broke it at points near the holes).
+TEST(MakeSignedDistance, MeshBoundsHoldOnSloppyAndDamagedFilesOrAreNotGiven) {
+  std::vector<testing::SloppyMesh> files = testing::sloppy_meshes();
+  for (testing::SloppyMesh& m : testing::damaged_meshes()) files.push_back(std::move(m));
+  for (const testing::SloppyMesh& m : files) {
+    const Terrain terrain = terrain_from_mesh(m.mesh);
+    for (const std::string name : {"embree", "mesh-exact"}) {
+      const auto sdf = make_signed_distance(terrain, backend(name));
+      const std::string what = m.name + " " + name;
+      EXPECT_EQ(sdf->distance_bound() != nullptr, sdf->exact()) << what;
+      if (m.open) EXPECT_FALSE(sdf->exact()) << what;
+      if (!sdf->distance_bound()) continue;
+      const auto points = testing::random_points(m.lo, m.hi, 3000, 41);
+      std::vector<double> phi(points.size()), lower(points.size()), upper(points.size());
+      sdf->query(points.data(), points.size(), phi.data(), nullptr);
+      sdf->distance_bound()->point_bounds(points.data(), static_cast<int>(points.size()),
+                                          lower.data(), upper.data());
+      for (size_t k = 0; k < points.size(); ++k) {
+        EXPECT_LE(lower[k], phi[k]) << what << " at " << points[k].transpose();
+        EXPECT_GE(upper[k], phi[k]) << what << " at " << points[k].transpose();
       }
     }
   }
