@@ -15,6 +15,11 @@
 // wrong signs off the surface (beyond 1 mm, vdb beyond a voxel) and away from each file's
 // defect, and the largest error outside (the primitives backend, the analytic union, is the
 // level's reference; the curved solids are inscribed within 0.5 mm).
+//
+// The same walk is also optimized on those files and on the generated level, once per exact
+// backend (and vdb where it takes the file), and judged against the answer expected there:
+// the solid each file means (the unit-box files scaled to a 4 m x 4 m x 0.4 m platform), the
+// level's analytic union (primitives).
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -29,6 +34,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "experiments/programs/expected_sdf.h"
 #include "experiments/programs/experiment_motions.h"
 #include "experiments/programs/experiment_output.h"
 #include "experiments/programs/experiment_terrains.h"
@@ -143,6 +149,61 @@ std::vector<SignCheck> sign_checks(const std::string& level_dir, int rubble) {
   return out;
 }
 
+// `m` with every coordinate multiplied by `scale` (what the file means scales with it).
+testing::SloppyMesh scaled(testing::SloppyMesh m, const Eigen::Vector3d& scale) {
+  for (TriangleMesh* mesh : {&m.mesh, &m.surface})
+    for (Eigen::Vector3d& v : mesh->vertices) v = v.cwiseProduct(scale);
+  const Eigen::Vector3d inverse = scale.cwiseInverse();
+  m.inside = [inside = m.inside, inverse](const Eigen::Vector3d& p) {
+    return inside(p.cwiseProduct(inverse));
+  };
+  m.near_defect = [near = m.near_defect, inverse](const Eigen::Vector3d& p) {
+    return near(p.cwiseProduct(inverse));
+  };
+  m.lo = m.lo.cwiseProduct(scale);
+  m.hi = m.hi.cwiseProduct(scale);
+  return m;
+}
+
+// Where the walk goes on a sloppy file: centred on `center` (xy), heading `yaw` (sfu walks
+// along +y). The unit-box files are scaled to a 4 m x 4 m x 0.4 m platform first.
+struct FileWalk {
+  std::string file;
+  double yaw;
+  Eigen::Vector2d center;
+};
+
+std::vector<FileWalk> file_walks() {
+  const Eigen::Vector2d middle(2.0, 2.0);  // of the platform, and of the 4 m sheet
+  return {// Diagonally from one box onto the other, across the edge they share.
+          {"two boxes sharing an edge", -M_PI / 4, {4.0, 4.0}},
+          {"a duplicated face", 0.0, middle},
+          {"a dangling triangle", 0.0, middle},
+          {"a fan of three faces on an edge", 0.0, middle},
+          {"a terrain sheet with holes", 0.0, middle},  // between its two holes
+          {"a closed mesh with one face missing", 0.0, middle},  // across the missing face
+          {"duplicated triangles", 0.0, middle},
+          // On the inside-out box (x 6-10 m, 0.24 m high).
+          {"one component with flipped faces", 0.0, {8.0, 2.0}}};
+}
+
+// Height of the surface under (x, y): marching down from `top` until `sdf` is negative,
+// then bisection.
+double surface_height(const SignedDistance& sdf, const Eigen::Vector2d& xy, double top,
+                      double bottom) {
+  const double step = 0.01;
+  for (double z = top; z > bottom; z -= step) {
+    if (sdf.value({xy.x(), xy.y(), z - step}) >= 0) continue;
+    double hi = z, lo = z - step;
+    for (int i = 0; i < 40; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (sdf.value({xy.x(), xy.y(), mid}) < 0 ? lo : hi) = mid;
+    }
+    return hi;
+  }
+  throw std::runtime_error("no surface under the walk's start");
+}
+
 void check_signs(const SignCheck& check, const std::string& backend, double voxel, int count,
                  Table& table) {
   Stopwatch build;
@@ -199,7 +260,9 @@ int run(const Options& o) {
                            {"vdb_voxel_size", o.vdb_voxel},
                            {"backends", backends},
                            {"threads", o.threads},
-                           {"judged_with", "embree (exact closest point) on the true mesh"}};
+                           {"refused", nlohmann::json::array()},
+                           {"judged_with", "embree (exact closest point) on the true mesh; sloppy files: the "
+                                           "solid each means; the generated level: primitives"}};
 
   Table summary{"summary", "Before and after optimization, judged on the true mesh",
                 {"terrain", "backend", "iterations", "penetration_before", "penetration_after",
@@ -213,37 +276,44 @@ int run(const Options& o) {
                    "contact_gap_before", "contact_gap_after"}};
 
   const BodyConstraints no_constraints;
-  for (const Scene& scene : scenes(height)) {
-    const Terrain terrain = mesh_terrain(scene.mesh, scene.name);
-    SdfOptions exact_options;
-    exact_options.backend = "embree";
-    const auto judge = make_signed_distance(terrain, exact_options);
-    const MotionFrames motion = place_motion(sfu.input, scene.yaw, scene.start, scene.ground);
-    const ContactMeasures before = measure_contacts(model, points, motion, *judge);
-    std::cerr << "[nonheightfield_terrain] " << scene.name << ": penetration before "
+  // One optimization per backend of the walk `motion` on `terrain`, judged with `judge`.
+  auto run_walk = [&](const std::string& name, const Terrain& terrain,
+                      const SignedDistance& judge, const MotionFrames& motion,
+                      const std::vector<std::string>& walk_backends) {
+    const ContactMeasures before = measure_contacts(model, points, motion, judge);
+    std::cerr << "[nonheightfield_terrain] " << name << ": penetration before "
               << before.penetration_sum << "\n";
 
-    for (const std::string& backend : backends) {
+    for (const std::string& backend : walk_backends) {
       std::unique_ptr<SignedDistance> sdf;
       if (backend == "heightfield-envelope") {
         sdf = std::make_unique<HeightfieldSignedDistance>(
-            upper_envelope(scene.mesh, o.envelope_dx));
+            upper_envelope(terrain.mesh, o.envelope_dx));
       } else {
-        sdf = make_signed_distance(terrain, backend_options(backend, o.vdb_voxel));
+        try {
+          sdf = make_signed_distance(terrain, backend_options(backend, o.vdb_voxel));
+        } catch (const std::invalid_argument& e) {
+          if (backend != "vdb") throw;
+          // An open rim that bounds solid: OpenVDB's flood fill would leak through it.
+          std::cerr << "  vdb: refused: " << e.what() << "\n";
+          config["refused"].push_back({{"terrain", name}, {"backend", backend},
+                                       {"reason", e.what()}});
+          continue;
+        }
       }
       MotionProblem problem(model, motion, points, sdf.get(), no_constraints, sfu.weights);
       const OptimizationResult r = optimize(problem, motion, iters, sfu.step_size);
       if (!r.error.empty()) {
-        throw std::runtime_error(scene.name + " / " + backend + ": " + r.error);
+        throw std::runtime_error(name + " / " + backend + ": " + r.error);
       }
-      const ContactMeasures after = measure_contacts(model, points, r.motion, *judge);
-      summary.add_row({scene.name, backend, std::int64_t{r.iterations}, before.penetration_sum,
+      const ContactMeasures after = measure_contacts(model, points, r.motion, judge);
+      summary.add_row({name, backend, std::int64_t{r.iterations}, before.penetration_sum,
                        after.penetration_sum, before.max_depth, after.max_depth,
                        before.penetrating_fraction, after.penetrating_fraction,
                        before.contact_gap_mean, after.contact_gap_mean, before.sliding_distance,
                        after.sliding_distance, r.initial.total(), r.final.total(), r.seconds});
       for (int t = 0; t < motion.num_frames(); ++t) {
-        per_frame.add_row({scene.name, backend, std::int64_t{t}, before.max_depth_per_frame[t],
+        per_frame.add_row({name, backend, std::int64_t{t}, before.max_depth_per_frame[t],
                            after.max_depth_per_frame[t], before.contact_gap_per_frame[t],
                            after.contact_gap_per_frame[t]});
       }
@@ -251,14 +321,79 @@ int run(const Options& o) {
                 << ", max depth " << after.max_depth << ", contact gap "
                 << after.contact_gap_mean << "\n";
     }
+  };
+  for (const Scene& scene : scenes(height)) {
+    const Terrain terrain = mesh_terrain(scene.mesh, scene.name);
+    SdfOptions exact_options;
+    exact_options.backend = "embree";
+    const auto judge = make_signed_distance(terrain, exact_options);
+    run_walk(scene.name, terrain, *judge,
+             place_motion(sfu.input, scene.yaw, scene.start, scene.ground), backends);
   }
+
+  // The sloppy files and the generated level: the exact backends (mesh-exact, CGAL, only in
+  // the full run), and vdb where it takes the file (not in quick).
+  const int rubble = o.level_rubble > 0 ? o.level_rubble : (o.quick ? 12 : 110);
+  const std::string level_dir =
+      (std::filesystem::temp_directory_path() /
+       ("motionopt_nonheightfield_level_" + std::to_string(::getpid())))
+          .string();
+  const std::vector<SignCheck> checks = sign_checks(level_dir, rubble);
+  std::filesystem::remove_all(level_dir);
+  auto chosen = [&](std::vector<std::string> wanted) {
+    if (!o.quick) wanted.insert(wanted.end(), {"mesh-exact", "vdb"});
+    if (o.backends.empty()) return wanted;
+    std::vector<std::string> kept;
+    for (const std::string& b : wanted)
+      if (std::find(o.backends.begin(), o.backends.end(), b) != o.backends.end())
+        kept.push_back(b);
+    return kept;
+  };
+  // The walk's displacement, first root to last (xy), before placement.
+  const Eigen::Vector2d walk = (sfu.input.root_pos.back() - sfu.input.root_pos.front()).head<2>();
+  auto placed = [&](const SignedDistance& judge, double yaw, const Eigen::Vector2d& center,
+                    double top, double bottom) {
+    const Eigen::Vector2d start = center - 0.5 * (Eigen::Rotation2Dd(yaw) * walk);
+    return place_motion(sfu.input, yaw, start, surface_height(judge, start, top, bottom));
+  };
+  std::vector<testing::SloppyMesh> files = testing::sloppy_meshes();
+  for (testing::SloppyMesh& m : testing::damaged_meshes()) files.push_back(std::move(m));
+  for (const FileWalk& w : file_walks()) {
+    const auto file = std::find_if(files.begin(), files.end(),
+                                   [&](const testing::SloppyMesh& m) { return m.name == w.file; });
+    if (file == files.end()) throw std::logic_error("no sloppy mesh named " + w.file);
+    const bool sheet = w.file == "a terrain sheet with holes";
+    const testing::SloppyMesh mesh =
+        sheet ? *file : scaled(*file, Eigen::Vector3d(4.0, 4.0, 0.4));
+    const ExpectedSignedDistance judge(mesh);
+    const MotionFrames motion = placed(judge, w.yaw, w.center, mesh.hi.z(), mesh.lo.z());
+    std::vector<std::string> walk_backends = chosen({"embree"});
+    if (mesh.open)
+      walk_backends.erase(std::remove(walk_backends.begin(), walk_backends.end(), "vdb"),
+                          walk_backends.end());
+    run_walk(w.file, mesh_terrain(mesh.mesh, w.file), judge, motion, walk_backends);
+  }
+  {
+    // Through the rubble field (y from -5 to 0), along +y.
+    const SignCheck& level = checks.back();
+    SdfOptions exact_options;
+    exact_options.backend = "primitives";
+    const auto judge = make_signed_distance(level.terrain, exact_options);
+    const Eigen::Vector2d start = Eigen::Vector2d(0.0, -2.5) - 0.5 * walk;  // on the floor
+    run_walk(level.name, level.terrain, *judge, place_motion(sfu.input, 0.0, start, 0.0),
+             chosen({"primitives", "embree"}));
+  }
+
   const std::string notes =
       "penetration: sum over frames and points of max(0, -phi) on the true mesh (PARC's "
       "PENETRATION, m); max_depth: deepest point (m); inside_fraction: share of points with "
       "phi < 0; contact_gap: mean over body-frames labelled in contact (> 0.5) of "
       "max(0, min_p phi) (m); sliding: summed horizontal travel (m) of bodies in contact on "
       "consecutive frames. heightfield-envelope optimizes against the mesh's upper envelope "
-      "(cells " + std::to_string(o.envelope_dx) + " m), the others against the mesh itself.";
+      "(cells " + std::to_string(o.envelope_dx) + " m), the others against the mesh itself. "
+      "On the sloppy files and the generated level the judge is the expected answer: the "
+      "solid each file means (unit-box files scaled to 4 x 4 x 0.4 m), the level's analytic "
+      "union; the walk starts on the surface under its first root (lowered as elsewhere).";
 
   Table signs{"signs",
               "Signs and outside distances against the expected answer, off the surface and "
@@ -267,15 +402,8 @@ int run(const Options& o) {
                "outside_max_error", "build_s"},
               {"build_s"}};
   const int sign_points = o.sign_points > 0 ? o.sign_points : (o.quick ? 2000 : 20000);
-  const int rubble = o.level_rubble > 0 ? o.level_rubble : (o.quick ? 12 : 110);
   config["sign_points"] = sign_points;
   config["level_rubble"] = rubble;
-  const std::string level_dir =
-      (std::filesystem::temp_directory_path() /
-       ("motionopt_nonheightfield_level_" + std::to_string(::getpid())))
-          .string();
-  const std::vector<SignCheck> checks = sign_checks(level_dir, rubble);
-  std::filesystem::remove_all(level_dir);
   for (const SignCheck& check : checks) {
     for (const std::string backend : {"embree", "mesh-exact", "vdb"}) {
       if (!o.backends.empty() &&

@@ -83,6 +83,40 @@ TEST_F(NonheightfieldTerrain, HeightfieldEnvelopeGoesWrongUnderOverhangs) {
               1e-3);
 }
 
+// The same walk on every sloppy and damaged file and on the generated level, optimized with
+// the exact backends (quick: embree, and primitives on the level) and judged against the
+// answer expected there: penetration mostly gone, except where the walk crosses the box's
+// missing face (the backends read the solid cut near the hole's plane, with distances to the
+// faces that are there, so the feet find no surface to stand on; measured 78.8 -> 29.5).
+TEST_F(NonheightfieldTerrain, OptimizesOnSloppyFilesAndTheGeneratedLevel) {
+  const auto rows = by_scene();
+  const std::vector<std::pair<std::string, std::string>> runs = {
+      {"two boxes sharing an edge", "embree"},
+      {"a duplicated face", "embree"},
+      {"a dangling triangle", "embree"},
+      {"a fan of three faces on an edge", "embree"},
+      {"a terrain sheet with holes", "embree"},
+      {"a closed mesh with one face missing", "embree"},
+      {"duplicated triangles", "embree"},
+      {"one component with flipped faces", "embree"},
+      {"generated level (12 rubble solids)", "primitives"},
+      {"generated level (12 rubble solids)", "embree"}};
+  for (const auto& [terrain, backend] : runs) {
+    ASSERT_TRUE(rows.count({terrain, backend})) << terrain << " " << backend;
+    const auto& r = rows.at({terrain, backend});
+    const double before = r.at("penetration_before"), after = r.at("penetration_after");
+    EXPECT_GT(before, 1.0) << terrain;  // lowered into the surface on purpose
+    EXPECT_LT(r.at("total_final").get<double>(), r.at("total_start").get<double>()) << terrain;
+    if (terrain == "a closed mesh with one face missing") {
+      EXPECT_LT(after, 0.6 * before) << backend;
+      continue;
+    }
+    EXPECT_LT(after, 0.01 * before) << terrain << " " << backend;
+    EXPECT_LT(r.at("max_depth_after").get<double>(), 0.02) << terrain << " " << backend;
+    EXPECT_LT(r.at("contact_gap_after").get<double>(), 0.01) << terrain << " " << backend;
+  }
+}
+
 // The signs table: every mesh backend on every sloppy and damaged file and on the generated
 // level, off the surface and away from each file's defect.
 TEST_F(NonheightfieldTerrain, SignsTableHasNoWrongSign) {
