@@ -69,9 +69,11 @@ bool SampledDistanceBound::nearest(const Eigen::Vector3d& x, double* phi, double
   int index[3];
   Eigen::Vector3d node;
   for (int a = 0; a < 3; ++a) {
-    const double g = std::clamp(std::round((x[a] - origin_[a]) * inv_spacing_), 0.0,
+    // Clamped first, so truncating g + 0.5 rounds (inline, where std::round is a libm call);
+    // any node gives a valid bound, the nearest the tightest.
+    const double g = std::clamp((x[a] - origin_[a]) * inv_spacing_, 0.0,
                                 static_cast<double>(n_[a] - 1));
-    index[a] = static_cast<int>(g);
+    index[a] = std::min(static_cast<int>(g + 0.5), n_[a] - 1);
     node[a] = origin_[a] + spacing_ * index[a];
   }
   *phi = phi_[(static_cast<std::size_t>(index[0]) * n_[1] + index[1]) * n_[2] + index[2]];
