@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/experiments/programs/program_runner.h"
+#include "tests/experiments/programs/sloppy_file_names.h"
 
 namespace motionopt::experiments {
 namespace {
@@ -117,16 +118,8 @@ TEST_F(CompareSdfBackends, VdbCoarseFarErrorWithinACoarseVoxel) {
 // it, against the solid it means (away from its defect); vdb refuses the two whose open rims
 // bound solid, in a row that says why.
 TEST_F(CompareSdfBackends, SloppyMeshesAgainstTheSolidMeant) {
-  const std::set<std::string> files = {"two boxes sharing an edge",
-                                       "a duplicated face",
-                                       "a dangling triangle",
-                                       "a fan of three faces on an edge",
-                                       "a terrain sheet with holes",
-                                       "a closed mesh with one face missing",
-                                       "duplicated triangles",
-                                       "one component with flipped faces"};
-  const std::set<std::string> open = {"a terrain sheet with holes",
-                                      "a closed mesh with one face missing"};
+  const std::vector<std::string>& files = testing::sloppy_file_names();
+  const std::set<std::string>& open = testing::open_file_names();
   std::map<std::pair<std::string, std::string>, std::map<std::string, nlohmann::json>> rows;
   for (const auto& r : testing::table_rows(*results_, "backends"))
     if (r.at("kind") == "sloppy-mesh") rows[{r.at("terrain"), r.at("backend")}] = r;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/experiments/programs/program_runner.h"
+#include "tests/experiments/programs/sloppy_file_names.h"
 
 namespace motionopt::experiments {
 namespace {
@@ -90,17 +91,10 @@ TEST_F(NonheightfieldTerrain, HeightfieldEnvelopeGoesWrongUnderOverhangs) {
 // faces that are there, so the feet find no surface to stand on; measured 78.8 -> 29.5).
 TEST_F(NonheightfieldTerrain, OptimizesOnSloppyFilesAndTheGeneratedLevel) {
   const auto rows = by_scene();
-  const std::vector<std::pair<std::string, std::string>> runs = {
-      {"two boxes sharing an edge", "embree"},
-      {"a duplicated face", "embree"},
-      {"a dangling triangle", "embree"},
-      {"a fan of three faces on an edge", "embree"},
-      {"a terrain sheet with holes", "embree"},
-      {"a closed mesh with one face missing", "embree"},
-      {"duplicated triangles", "embree"},
-      {"one component with flipped faces", "embree"},
-      {"generated level (12 rubble solids)", "primitives"},
-      {"generated level (12 rubble solids)", "embree"}};
+  std::vector<std::pair<std::string, std::string>> runs;
+  for (const std::string& file : testing::sloppy_file_names()) runs.emplace_back(file, "embree");
+  runs.emplace_back("generated level (12 rubble solids)", "primitives");
+  runs.emplace_back("generated level (12 rubble solids)", "embree");
   for (const auto& [terrain, backend] : runs) {
     ASSERT_TRUE(rows.count({terrain, backend})) << terrain << " " << backend;
     const auto& r = rows.at({terrain, backend});
@@ -120,17 +114,9 @@ TEST_F(NonheightfieldTerrain, OptimizesOnSloppyFilesAndTheGeneratedLevel) {
 // The signs table: every mesh backend on every sloppy and damaged file and on the generated
 // level, off the surface and away from each file's defect.
 TEST_F(NonheightfieldTerrain, SignsTableHasNoWrongSign) {
-  const std::set<std::string> open = {"a terrain sheet with holes",
-                                      "a closed mesh with one face missing"};
-  const std::set<std::string> terrains = {"two boxes sharing an edge",
-                                          "a duplicated face",
-                                          "a dangling triangle",
-                                          "a fan of three faces on an edge",
-                                          "a terrain sheet with holes",
-                                          "a closed mesh with one face missing",
-                                          "duplicated triangles",
-                                          "one component with flipped faces",
-                                          "generated level (12 rubble solids)"};
+  const std::set<std::string>& open = testing::open_file_names();
+  std::vector<std::string> terrains = testing::sloppy_file_names();
+  terrains.push_back("generated level (12 rubble solids)");
   std::map<std::pair<std::string, std::string>, std::map<std::string, nlohmann::json>> rows;
   for (const auto& r : testing::table_rows(*results_, "signs"))
     rows[{r.at("terrain"), r.at("backend")}] = r;
