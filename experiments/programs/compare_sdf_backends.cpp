@@ -59,6 +59,7 @@ struct Options {
   double min_seconds = 0.0;
   std::uint64_t seed = 7;
   std::vector<std::string> only_terrains;
+  std::vector<std::string> only_backends;  // empty: all (the reference always builds)
   double max_voxels = 1e8;  // skip a vdb grid estimated to hold more active voxels
   int level_rubble = 0;     // 0: 110 (quick 12)
 };
@@ -263,11 +264,11 @@ int run(const Options& o) {
   Table summary{"backends", "SDF backends per terrain (errors over all sampled points)", {}};
   summary.columns = {"terrain",       "kind",          "triangles",     "cells",
                      "backend",       "voxel_size",    "reference",     "status",
-                     "points",        "sign_errors",   "build_s",       "memory_mib",    "rss_delta_mib", "qps_1t",
+                     "points",        "sign_errors",   "build_s",       "memory_mib",    "rss_delta_mib", "build_peak_rss_mib", "qps_1t",
                      "qps_2t",        "value_err_max", "value_err_p95", "value_err_mean",
                      "grad_angle_p50_deg", "grad_angle_p95_deg", "grad_angle_mean_deg",
                      "grad_angle_max_deg"};
-  summary.timing_columns = {"build_s", "rss_delta_mib", "qps_1t", "qps_2t"};
+  summary.timing_columns = {"build_s", "rss_delta_mib", "build_peak_rss_mib", "qps_1t", "qps_2t"};
   Table by_band{"errors_by_band", "Errors per distance band (reference phi)", {}};
   by_band.columns = {"terrain",       "backend",       "voxel_size",     "band",
                      "points",        "value_err_max", "value_err_p95",  "value_err_mean",
@@ -283,6 +284,7 @@ int run(const Options& o) {
                            {"vdb_bands", "library defaults, at least 3.5 voxels"},
                            {"threads", {1, 2}},          {"min_seconds", min_seconds},
                            {"max_voxels", o.max_voxels},
+                           {"only_backends", o.only_backends},
                            {"terrains", nlohmann::json::array()},
                            {"skipped", nlohmann::json::array()}};
 
@@ -348,8 +350,12 @@ int run(const Options& o) {
     runs.push_back({"embree", 0.0});
 
     for (const auto& r : runs) {
+      if (!o.only_backends.empty() &&
+          std::find(o.only_backends.begin(), o.only_backends.end(), r.backend) ==
+              o.only_backends.end())
+        continue;
       std::shared_ptr<const SignedDistance> sdf;
-      double build_s = 0, rss_delta = 0;
+      double build_s = 0, rss_delta = 0, build_peak = 0;
       if (r.backend == reference_backend) {
         sdf = reference;
         build_s = ref_build;
@@ -357,6 +363,7 @@ int run(const Options& o) {
         // The library's vdb defaults: thin bands, exact (vdb-coarse: coarse) far field beyond.
         const SdfOptions options = backend_options(r.backend, r.voxel_size);
         const double rss_before = current_rss_mib();
+        reset_peak_rss();
         Stopwatch clock;
         try {
           sdf = make_signed_distance(terrain, options);
@@ -369,7 +376,7 @@ int run(const Options& o) {
                            std::int64_t{0}, r.backend, r.voxel_size, reference_backend,
                            "refused: " + std::string(e.what()), std::int64_t{0},
                            std::int64_t{0}, clock.seconds(), nan, nan, nan, nan, nan, nan, nan,
-                           nan, nan, nan, nan});
+                           nan, nan, nan, nan, nan});
           continue;
         } catch (const std::exception& e) {
           std::cerr << "  " << r.backend << ": not available: " << e.what() << "\n";
@@ -377,6 +384,7 @@ int run(const Options& o) {
         }
         build_s = clock.seconds();
         rss_delta = current_rss_mib() - rss_before;
+        build_peak = peak_rss_mib() - rss_before;
       }
       const Evaluation eval = evaluate(*sdf, points);
       const double qps1 = queries_per_second(*sdf, ordered, 1, min_seconds);
@@ -392,7 +400,7 @@ int run(const Options& o) {
                                                        ? r.voxel_size
                                                        : 1e-3),
                        build_s,
-                       sdf->memory_bytes() / 1048576.0, rss_delta, qps1, qps2, all.err_max,
+                       sdf->memory_bytes() / 1048576.0, rss_delta, build_peak, qps1, qps2, all.err_max,
                        all.err_p95, all.err_mean, all.angle_p50, all.angle_p95,
                        all.angle_mean, all.angle_max});
       for (const auto& band : bands(interior_depth)) {
@@ -420,7 +428,9 @@ int run(const Options& o) {
       "farther than 1 mm (vdb: one voxel) from the surface whose sign differs from the "
       "reference's. A refused row names the backend's reason. Gradient angle: degrees "
       "between gradients (90 where a backend returns a zero gradient). qps: value + gradient "
-      "queries per second over the points in Morton order. vdb-coarse: vdb with the coarse "
+      "queries per second over the points in Morton order. build_peak_rss_mib: peak resident "
+      "memory during the build above the resident memory before it (0 for the reference, built "
+      "first). vdb-coarse: vdb with the coarse "
       "far field (a " + fmt(coarse_defaults.vdb_far_voxel_size) + " m level set out to " +
       fmt(coarse_defaults.vdb_far_exterior_band) + " m) beyond its band.";
   write_results(o.out, "compare_sdf_backends", config, {summary, by_band}, notes);
@@ -444,6 +454,9 @@ int main(int argc, char** argv) {
   app.add_option("--min-seconds", o.min_seconds, "timing loop length per measurement");
   app.add_option("--seed", o.seed, "sampling seed");
   app.add_option("--terrains", o.only_terrains, "only these terrains (names)");
+  app.add_option("--backends", o.only_backends,
+                 "only these backends (vdb, vdb-coarse, mesh-exact, embree, ...); the reference "
+                 "is built anyway");
   app.add_option("--max-voxels", o.max_voxels, "skip vdb grids estimated above this many voxels");
   app.add_option("--level-rubble", o.level_rubble,
                  "rubble solids of the generated level (default 110, quick 12)");

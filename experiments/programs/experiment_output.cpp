@@ -163,6 +163,7 @@ std::string shared_dir() {
 
 double peak_rss_mib() { return read_status_kib("VmHWM") / 1024.0; }
 double current_rss_mib() { return read_status_kib("VmRSS") / 1024.0; }
+void reset_peak_rss() { std::ofstream("/proc/self/clear_refs") << "5"; }
 
 struct ThreadLimit::Impl {
   std::unique_ptr<tbb::global_control> control;

@@ -58,6 +58,8 @@ int run_reporting_errors(const std::string& program, const std::function<int()>&
 // Peak and current resident set size of this process, MiB (Linux /proc/self/status).
 double peak_rss_mib();
 double current_rss_mib();
+// Peak resident memory from now on: Linux resets VmHWM on "5" to /proc/self/clear_refs.
+void reset_peak_rss();
 
 // Limits TBB to `threads` workers while alive (threads <= 0: no limit).
 class ThreadLimit {

@@ -30,9 +30,6 @@ struct Options {
   std::uint64_t seed = 7;
 };
 
-// Peak resident memory from now on: Linux resets VmHWM on "5" to clear_refs.
-void reset_peak_rss() { std::ofstream("/proc/self/clear_refs") << "5"; }
-
 int run(const Options& o) {
   const testing::OverlappingSolidsScene scene =
       testing::overlapping_solids_scene(o.size, o.solids, o.seed);
