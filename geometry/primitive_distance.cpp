@@ -1,8 +1,10 @@
 #include "geometry/primitive_distance.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include "geometry/ellipsoid_distance.h"
 
@@ -141,6 +143,46 @@ void solid_bounding_sphere(const Solid& solid, Vector3d& centre, double& radius)
       throw std::logic_error(std::string("solid_bounding_sphere: ") + solid_type_name(solid.type) +
                              " is not analytic");
   }
+}
+
+void solid_world_box(const Solid& solid, Vector3d& lo, Vector3d& hi) {
+  const Eigen::Vector4d& s = solid.size;
+  const Eigen::Matrix3d r = solid.rot.toRotationMatrix();
+  const Vector3d axis = r.col(2);  // capsule and cylinder axis, world
+  Vector3d centre = solid.pos, half;
+  switch (solid.type) {
+    case SolidType::kPlane:
+      if (!solid.bounded_plane()) {
+        hi = Vector3d::Constant(std::numeric_limits<double>::infinity());
+        lo = -hi;
+        return;
+      }
+      centre = solid.to_world(Vector3d(0.0, 0.0, -0.5 * kPlaneSolidDepth));
+      half = r.cwiseAbs() * Vector3d(s[0], s[1], 0.5 * kPlaneSolidDepth);
+      break;
+    case SolidType::kBox:
+      half = r.cwiseAbs() * s.head<3>();
+      break;
+    case SolidType::kSphere:
+      half = Vector3d::Constant(s[0]);
+      break;
+    case SolidType::kCapsule:
+      half = axis.cwiseAbs() * s[1] + Vector3d::Constant(s[0]);
+      break;
+    case SolidType::kCylinder:  // the rim circles: radius sqrt(1 - a_i^2) along axis i
+      for (int i = 0; i < 3; ++i)
+        half[i] = std::abs(axis[i]) * s[1] +
+                  s[0] * std::sqrt(std::max(0.0, 1.0 - axis[i] * axis[i]));
+      break;
+    case SolidType::kEllipsoid:  // support function: |row_i of R diag(radii)|
+      for (int i = 0; i < 3; ++i) half[i] = r.row(i).transpose().cwiseProduct(s.head<3>()).norm();
+      break;
+    default:
+      throw std::logic_error(std::string("solid_world_box: ") + solid_type_name(solid.type) +
+                             " is not analytic");
+  }
+  lo = centre - half;
+  hi = centre + half;
 }
 
 }  // namespace motionopt

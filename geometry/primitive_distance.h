@@ -23,4 +23,8 @@ double solid_signed_distance(const Solid& solid, const Eigen::Vector3d& p,
 // A sphere (centre, radius) holding the solid; radius infinite for an unbounded plane.
 void solid_bounding_sphere(const Solid& solid, Eigen::Vector3d& centre, double& radius);
 
+// The smallest world axis-aligned box holding the solid (lo, hi); infinite for an unbounded
+// plane. Requires is_analytic(solid.type).
+void solid_world_box(const Solid& solid, Eigen::Vector3d& lo, Eigen::Vector3d& hi);
+
 }  // namespace motionopt

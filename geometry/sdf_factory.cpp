@@ -11,8 +11,11 @@
 #include "geometry/heightfield_mesh.h"
 #include "geometry/heightfield_sdf.h"
 #include "geometry/mesh_check.h"
-#include "geometry/sampled_distance_bound.h"
+#include "geometry/primitive_distance.h"
 #include "geometry/primitives_signed_distance.h"
+#include "geometry/sampled_distance_bound.h"
+#include "geometry/solid_tessellation.h"
+#include "geometry/union_signed_distance.h"
 #include "geometry/vdb/vdb_signed_distance.h"
 
 namespace motionopt {
@@ -101,6 +104,73 @@ void check_vdb_size(const Terrain& terrain, const TriangleMesh& mesh, const SdfO
         "answers anyway)");
 }
 
+// A scene on vdb: each solid's own exact signed distance (analytic, or Embree on the
+// triangles of one mesh or hfield) fills the grid at the voxel centres, and their union
+// answers beyond it. No tessellation of the whole scene, no union-surface mesh.
+std::unique_ptr<SignedDistance> make_scene_vdb(const Terrain& terrain, const SdfOptions& options) {
+  std::vector<VdbSolid> parts;
+  std::vector<Solid> analytic;
+  std::vector<std::shared_ptr<const SignedDistance>> members;
+  std::vector<const Solid*> unbounded_planes;
+  Eigen::Vector3d others_lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d others_hi = -others_lo;
+  for (const Solid& s : terrain.solids) {
+    VdbSolid part;
+    if (s.type == SolidType::kPlane && !s.bounded_plane()) {
+      unbounded_planes.push_back(&s);
+      continue;
+    }
+    if (is_analytic(s.type)) {
+      solid_world_box(s, part.lo, part.hi);
+      part.sdf = std::make_shared<PrimitivesSignedDistance>(std::vector<Solid>{s}, s.name);
+      analytic.push_back(s);
+    } else {
+      TriangleMesh mesh = tessellate_solids({s});
+      mesh.source = terrain_name(terrain) + ": " + s.name;
+      part.lo = part.hi = mesh.vertices[0];
+      for (const Eigen::Vector3d& v : mesh.vertices) {
+        part.lo = part.lo.cwiseMin(v);
+        part.hi = part.hi.cwiseMax(v);
+      }
+      part.sdf = std::make_shared<EmbreeSignedDistance>(mesh);
+      members.push_back(part.sdf);
+    }
+    others_lo = others_lo.cwiseMin(part.lo);
+    others_hi = others_hi.cwiseMax(part.hi);
+    parts.push_back(std::move(part));
+  }
+  // An unbounded plane's grid covers the other solids grown by the tessellation's margin (the
+  // slab the mesh backends see); a level one only its bands. Beyond, the far field is exact.
+  const double margin = TessellationOptions().plane_margin;
+  for (const Solid* plane : unbounded_planes) {
+    VdbSolid part;
+    if (others_lo.allFinite()) {
+      part.lo = others_lo.array() - margin;
+      part.hi = others_hi.array() + margin;
+    } else {
+      part.lo = plane->pos.array() - margin;
+      part.hi = plane->pos.array() + margin;
+    }
+    const Eigen::Vector3d up = plane->rot * Eigen::Vector3d::UnitZ();
+    if (std::abs(up.z()) > 1.0 - 1e-12) {  // level: the grid grows the box by the bands
+      part.lo.z() = plane->pos.z() - (up.z() > 0 ? options.interior_band : 0.0);
+      part.hi.z() = plane->pos.z() + (up.z() > 0 ? 0.0 : options.interior_band);
+    }
+    part.sdf = std::make_shared<PrimitivesSignedDistance>(std::vector<Solid>{*plane}, plane->name);
+    analytic.push_back(*plane);
+    parts.push_back(std::move(part));
+  }
+  if (!analytic.empty())
+    members.insert(members.begin(), std::make_shared<PrimitivesSignedDistance>(
+                                        std::move(analytic), terrain_name(terrain)));
+  std::shared_ptr<const SignedDistance> far_field =
+      std::make_shared<UnionSignedDistance>(std::move(members), "scene union");
+  const std::uint64_t key = solids_content_hash(terrain.solids);
+  if (coarse_far_field(options))
+    far_field = std::make_shared<VdbSignedDistance>(parts, key, coarse_options(options), far_field);
+  return std::make_unique<VdbSignedDistance>(parts, key, options, std::move(far_field));
+}
+
 }  // namespace
 
 namespace {
@@ -142,6 +212,7 @@ std::unique_ptr<SignedDistance> make_backend(const Terrain& terrain, const SdfOp
   if (name == "mesh-exact") return std::make_unique<CgalSignedDistance>(mesh);
   check_vdb_far_field(terrain, options);
   check_vdb_size(terrain, mesh, options);
+  if (!terrain.solids.empty()) return make_scene_vdb(terrain, options);
   std::shared_ptr<const SignedDistance> far_field;
   // The grid is built from the union surface: faces inside another component get no band
   // (fewer voxels) and give no false depths inside overlaps.

@@ -53,7 +53,9 @@ struct SdfOptions {
 // (e.g. "heightfield" for a mesh terrain, "vdb" for an open mesh), naming both. "embree" and
 // "mesh-exact" take any mesh (geometry/solid_mesh.h says how they read it).
 // "vdb" answers beyond its band with an exact far field: the heightfield SDF for heightfield
-// terrains, Embree for meshes (geometry/vdb/vdb_signed_distance.h); with vdb_far_field
+// terrains, Embree for meshes (geometry/vdb/vdb_signed_distance.h); a scene's grid is filled
+// from its solids' own exact SDFs (analytic, Embree on one mesh or hfield's triangles) and
+// their union (geometry/union_signed_distance.h) is its far field; with vdb_far_field
 // "coarse" a coarse VdbSignedDistance of the same mesh comes in between (its own far field is
 // the exact one). Invalid vdb_far_* options throw std::invalid_argument naming the option.
 // A terrain.grid_file takes "vdb" only and keeps the grid's own voxel size and bands (the

@@ -1,5 +1,7 @@
 #include "geometry/solid.h"
 
+#include "geometry/fnv1a_hash.h"
+
 namespace motionopt {
 
 const char* solid_type_name(SolidType type) {
@@ -22,6 +24,29 @@ const char* solid_type_name(SolidType type) {
       return "hfield";
   }
   return "?";
+}
+
+std::uint64_t solids_content_hash(const std::vector<Solid>& solids) {
+  Fnv1a f;
+  f.value(solids.size());
+  for (const Solid& s : solids) {
+    f.value(static_cast<int>(s.type));
+    f.bytes(s.pos.data(), 3 * sizeof(double));
+    f.bytes(s.rot.coeffs().data(), 4 * sizeof(double));
+    f.bytes(s.size.data(), 4 * sizeof(double));
+    if (s.mesh) {
+      f.value(s.mesh->vertices.size());
+      f.value(s.mesh->triangles.size());
+      for (const Eigen::Vector3d& v : s.mesh->vertices) f.bytes(v.data(), 3 * sizeof(double));
+      for (const Eigen::Vector3i& t : s.mesh->triangles) f.bytes(t.data(), 3 * sizeof(int));
+    }
+    if (s.heightfield) {
+      f.value(s.heightfield->nrow);
+      f.value(s.heightfield->ncol);
+      f.bytes(s.heightfield->elevation.data(), s.heightfield->elevation.size() * sizeof(double));
+    }
+  }
+  return f.h;
 }
 
 }  // namespace motionopt

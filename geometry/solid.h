@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -62,5 +63,9 @@ struct Solid {
   }
   Eigen::Vector3d to_world(const Eigen::Vector3d& local) const { return pos + rot * local; }
 };
+
+// A hash of what the solids are (types, poses, sizes, mesh and hfield data; not names): a
+// cache key for grids built from them.
+std::uint64_t solids_content_hash(const std::vector<Solid>& solids);
 
 }  // namespace motionopt

@@ -4,4 +4,4 @@
 motionopt_library(motionopt_geometry_vdb
   SOURCES vdb_signed_distance.cpp
   PUBLIC_LIBS Eigen3::Eigen
-  PRIVATE_LIBS OpenVDB::openvdb)
+  PRIVATE_LIBS OpenVDB::openvdb TBB::tbb)

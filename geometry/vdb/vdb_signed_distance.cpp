@@ -3,8 +3,12 @@
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/MeshToVolume.h>
 #include <openvdb/tree/ValueAccessor.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -14,6 +18,8 @@
 #include <sstream>
 #include <stdexcept>
 #include <vector>
+
+#include "geometry/fnv1a_hash.h"
 
 namespace motionopt {
 namespace {
@@ -32,18 +38,6 @@ void initialize_openvdb() {
   static std::once_flag once;
   std::call_once(once, [] { openvdb::initialize(); });
 }
-
-struct Fnv1a {
-  std::uint64_t h = 1469598103934665603ull;
-  void bytes(const void* data, std::size_t n) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
-  }
-  template <typename T>
-  void value(const T& v) {
-    bytes(&v, sizeof(v));
-  }
-};
 
 std::uint64_t grid_key(const TriangleMesh& mesh, const SdfOptions& o) {
   Fnv1a f;
@@ -64,6 +58,43 @@ std::uint64_t grid_key(const TriangleMesh& mesh, const SdfOptions& o) {
 
 std::string where(const TriangleMesh& mesh) { return "vdb SDF of mesh '" + mesh.source + "'"; }
 
+std::string cache_name(std::uint64_t key) {
+  char name[64];
+  std::snprintf(name, sizeof(name), "sdf-%016llx.vdb", static_cast<unsigned long long>(key));
+  return name;
+}
+
+void check_options(const std::string& where, const SdfOptions& options) {
+  if (!(options.voxel_size > 0.0))
+    throw std::invalid_argument(where + ": SdfOptions.voxel_size must be > 0, got " +
+                                std::to_string(options.voxel_size));
+  for (double band : {options.exterior_band, options.interior_band})
+    if (!(band >= 3.0 * options.voxel_size * (1.0 - 1e-9)))
+      throw std::invalid_argument(where +
+                                  ": SdfOptions.exterior_band and interior_band must be at "
+                                  "least 3 voxels (" +
+                                  std::to_string(3.0 * options.voxel_size) + " m), got " +
+                                  std::to_string(band));
+}
+
+std::uint64_t solids_grid_key(const std::vector<VdbSolid>& solids, std::uint64_t content_key,
+                              const SdfOptions& o) {
+  Fnv1a f;
+  const char tag[] = "motionopt-vdb-solids-v1";
+  f.bytes(tag, sizeof(tag));
+  f.value(o.voxel_size);
+  f.value(o.exterior_band);
+  f.value(o.interior_band);
+  f.value(static_cast<std::uint32_t>(OPENVDB_LIBRARY_VERSION_NUMBER));
+  f.value(content_key);
+  f.value(solids.size());
+  for (const VdbSolid& s : solids) {
+    f.bytes(s.lo.data(), 3 * sizeof(double));
+    f.bytes(s.hi.data(), 3 * sizeof(double));
+  }
+  return f.h;
+}
+
 }  // namespace
 
 struct VdbSignedDistance::Impl {
@@ -79,10 +110,188 @@ struct VdbSignedDistance::Impl {
     exterior_limit = static_cast<float>(exterior_band - voxel);
     interior_limit = static_cast<float>(interior_band - voxel);
   }
+  // Reads the cached grid of `key` when there is one (an unreadable file is rebuilt).
+  void open_cache(const SdfOptions& options, std::uint64_t key);
+  // Names the grid, gives it its world transform and band metadata, and caches it.
+  void finish(const SdfOptions& options);
+  void fill_from_solids(const std::vector<VdbSolid>& solids, const SdfOptions& options);
   // Returns false when the grid cannot answer p (some voxel outside the trusted band).
   bool sample(const Accessor& acc, const Eigen::Vector3d& p, double& value,
               Eigen::Vector3d* gradient) const;
 };
+
+void VdbSignedDistance::Impl::open_cache(const SdfOptions& options, std::uint64_t key) {
+  if (options.cache_dir.empty()) return;
+  cache_file = (std::filesystem::path(options.cache_dir) / cache_name(key)).string();
+  if (!std::filesystem::exists(cache_file)) return;
+  try {
+    openvdb::io::File file(cache_file);
+    file.open(/*delayLoad=*/false);
+    grid = openvdb::gridPtrCast<Grid>(file.readGrid(kGridName));
+    file.close();
+    from_cache = grid != nullptr;
+  } catch (const std::exception&) {
+    grid = nullptr;  // unreadable cache entry: rebuild and overwrite it
+  }
+}
+
+void VdbSignedDistance::Impl::finish(const SdfOptions& options) {
+  grid->setName(kGridName);
+  grid->setGridClass(openvdb::GRID_LEVEL_SET);
+  // What open_grid_file needs without the mesh (meshToVolume only read the voxel size
+  // from the transform; the points were already in index space).
+  auto world = openvdb::math::Transform::createLinearTransform(voxel);
+  world->postTranslate(openvdb::Vec3d(origin.x(), origin.y(), origin.z()));
+  grid->setTransform(world);
+  grid->insertMeta(kExteriorBandKey, openvdb::DoubleMetadata(options.exterior_band));
+  grid->insertMeta(kInteriorBandKey, openvdb::DoubleMetadata(options.interior_band));
+  if (cache_file.empty()) return;
+  std::filesystem::create_directories(options.cache_dir);
+  // Write then rename, so a concurrent reader never sees a half-written file.
+  const std::string tmp = cache_file + ".tmp" + std::to_string(::getpid());
+  openvdb::io::File file(tmp);
+  file.write(openvdb::GridCPtrVec{grid});
+  file.close();
+  std::filesystem::rename(tmp, cache_file);
+}
+
+// Leaf by leaf: the solids whose grown box reaches the leaf, their values at its centre to
+// skip leaves wholly beyond the bands and solids that cannot be the minimum there (every
+// value is 1-Lipschitz: it changes by at most the leaf's half diagonal r across it), then
+// the rest at every voxel centre, in one batch per solid.
+void VdbSignedDistance::Impl::fill_from_solids(const std::vector<VdbSolid>& solids,
+                                               const SdfOptions& options) {
+  const double exterior = options.exterior_band, interior = options.interior_band;
+  constexpr int kDim = static_cast<int>(Leaf::DIM);
+  struct Entry {
+    std::array<int, 3> leaf;  // leaf origin, index space
+    int solid;
+    bool operator<(const Entry& o) const {
+      return leaf != o.leaf ? leaf < o.leaf : solid < o.solid;
+    }
+  };
+  std::vector<Entry> entries;
+  for (std::size_t i = 0; i < solids.size(); ++i) {
+    const Eigen::Vector3d lo = ((solids[i].lo - origin) * inv_voxel).array() - exterior * inv_voxel;
+    const Eigen::Vector3d hi = ((solids[i].hi - origin) * inv_voxel).array() + exterior * inv_voxel;
+    std::array<int, 3> first, last;
+    for (int a = 0; a < 3; ++a) {
+      first[a] = static_cast<int>(std::floor(lo[a])) & ~(kDim - 1);
+      last[a] = static_cast<int>(std::ceil(hi[a])) & ~(kDim - 1);
+    }
+    for (int x = first[0]; x <= last[0]; x += kDim)
+      for (int y = first[1]; y <= last[1]; y += kDim)
+        for (int z = first[2]; z <= last[2]; z += kDim)
+          entries.push_back({{x, y, z}, static_cast<int>(i)});
+  }
+  std::sort(entries.begin(), entries.end());
+  std::vector<std::size_t> starts;
+  for (std::size_t k = 0; k < entries.size(); ++k)
+    if (k == 0 || entries[k].leaf != entries[k - 1].leaf) starts.push_back(k);
+  starts.push_back(entries.size());
+  const std::size_t leaves = starts.size() - 1;
+
+  const float outside_value = static_cast<float>(exterior);
+  const float inside_value = static_cast<float>(-interior);
+  const double r = 0.5 * (kDim - 1) * std::sqrt(3.0) * voxel;
+  enum : char { kNothing, kInsideTile, kLeaf };
+  std::vector<char> kind(leaves, kNothing);
+  std::vector<Leaf*> built(leaves, nullptr);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves, 16), [&](const auto& range) {
+    std::vector<Eigen::Vector3d> centres(Leaf::SIZE);
+    std::vector<double> phi(Leaf::SIZE), v(Leaf::SIZE);
+    std::vector<std::pair<double, int>> near;
+    for (std::size_t g = range.begin(); g != range.end(); ++g) {
+      const std::array<int, 3>& o = entries[starts[g]].leaf;
+      const Eigen::Vector3d corner = origin + voxel * Eigen::Vector3d(o[0], o[1], o[2]);
+      const Eigen::Vector3d centre = corner + Eigen::Vector3d::Constant(0.5 * (kDim - 1) * voxel);
+      near.clear();
+      double phi_centre = std::numeric_limits<double>::infinity();
+      for (std::size_t k = starts[g]; k < starts[g + 1]; ++k) {
+        const int i = entries[k].solid;
+        double d = 0.0;
+        solids[i].sdf->query(&centre, 1, &d, nullptr);
+        near.emplace_back(d, i);
+        phi_centre = std::min(phi_centre, d);
+      }
+      if (phi_centre - r >= exterior) continue;
+      if (phi_centre + r <= -interior) {
+        kind[g] = kInsideTile;
+        continue;
+      }
+      for (int n = 0; n < static_cast<int>(Leaf::SIZE); ++n) {
+        const openvdb::Coord c = Leaf::offsetToLocalCoord(n);
+        centres[n] = corner + voxel * Eigen::Vector3d(c.x(), c.y(), c.z());
+      }
+      std::fill(phi.begin(), phi.end(), std::numeric_limits<double>::infinity());
+      const double cut = std::min(phi_centre + r, exterior);
+      for (const auto& [d, i] : near) {
+        if (!(d - r < cut)) continue;
+        solids[i].sdf->query(centres.data(), centres.size(), v.data(), nullptr);
+        for (std::size_t n = 0; n < phi.size(); ++n) phi[n] = std::min(phi[n], v[n]);
+      }
+      auto leaf = std::make_unique<Leaf>(openvdb::Coord(o[0], o[1], o[2]), outside_value, false);
+      bool any_active = false, all_inside = true;
+      for (int n = 0; n < static_cast<int>(Leaf::SIZE); ++n) {
+        const double p = phi[n];
+        if (p < exterior && p > -interior) {
+          leaf->setValueOn(n, static_cast<float>(p));
+          any_active = true;
+        } else {
+          leaf->setValueOff(n, p < 0.0 ? inside_value : outside_value);
+        }
+        all_inside = all_inside && p <= -interior;
+      }
+      if (any_active) {
+        kind[g] = kLeaf;
+        built[g] = leaf.release();
+      } else if (all_inside) {
+        kind[g] = kInsideTile;
+      }
+    }
+  });
+  grid = Grid::create(outside_value);
+  Tree& tree = grid->tree();
+  for (std::size_t g = 0; g < leaves; ++g) {
+    const std::array<int, 3>& o = entries[starts[g]].leaf;
+    if (kind[g] == kLeaf) tree.addLeaf(built[g]);  // the tree owns it
+    if (kind[g] == kInsideTile)
+      tree.addTile(/*level=*/1, openvdb::Coord(o[0], o[1], o[2]), inside_value, false);
+  }
+}
+
+VdbSignedDistance::VdbSignedDistance(const std::vector<VdbSolid>& solids,
+                                     std::uint64_t content_key, const SdfOptions& options,
+                                     std::shared_ptr<const SignedDistance> far_field)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  const std::string where = "vdb SDF of a union of " + std::to_string(solids.size()) + " solids";
+  if (solids.empty()) throw std::invalid_argument(where + ": no solids");
+  check_options(where, options);
+  for (std::size_t i = 0; i < solids.size(); ++i) {
+    const VdbSolid& s = solids[i];
+    if (!s.sdf) throw std::invalid_argument(where + ": solid " + std::to_string(i) + " has no SDF");
+    // 1e8 voxels across keeps every index an int.
+    if (!(s.lo.allFinite() && s.hi.allFinite() && (s.lo.array() <= s.hi.array()).all() &&
+          ((s.hi - s.lo) / options.voxel_size).maxCoeff() < 1e8))
+      throw std::invalid_argument(where + ": solid " + std::to_string(i) +
+                                  ": expected a finite box lo <= hi under 1e8 voxels across");
+    if (!((s.lo.cwiseAbs().cwiseMax(s.hi.cwiseAbs()) / options.voxel_size).maxCoeff() < 1e8))
+      throw std::invalid_argument(where + ": solid " + std::to_string(i) +
+                                  ": its box lies beyond 1e8 voxels from the origin");
+  }
+  initialize_openvdb();
+  m.far_field = std::move(far_field);
+  m.voxel = options.voxel_size;
+  m.inv_voxel = 1.0 / options.voxel_size;
+  m.set_bands(options.exterior_band, options.interior_band);
+  m.origin = Eigen::Vector3d::Zero();
+  m.open_cache(options, solids_grid_key(solids, content_key, options));
+  if (m.grid) return;
+  m.fill_from_solids(solids, options);
+  m.finish(options);
+}
+
 
 VdbSignedDistance::VdbSignedDistance(const TriangleMesh& mesh, const SdfOptions& options,
                                      std::shared_ptr<const SignedDistance> far_field)
@@ -90,16 +299,7 @@ VdbSignedDistance::VdbSignedDistance(const TriangleMesh& mesh, const SdfOptions&
   Impl& m = *impl_;
   if (mesh.vertices.empty() || mesh.triangles.empty())
     throw std::invalid_argument(where(mesh) + ": vertices and triangles must not be empty");
-  if (!(options.voxel_size > 0.0))
-    throw std::invalid_argument(where(mesh) + ": SdfOptions.voxel_size must be > 0, got " +
-                                std::to_string(options.voxel_size));
-  for (double band : {options.exterior_band, options.interior_band})
-    if (!(band >= 3.0 * options.voxel_size * (1.0 - 1e-9)))
-      throw std::invalid_argument(where(mesh) +
-                                  ": SdfOptions.exterior_band and interior_band must be at "
-                                  "least 3 voxels (" +
-                                  std::to_string(3.0 * options.voxel_size) + " m), got " +
-                                  std::to_string(band));
+  check_options(where(mesh), options);
   initialize_openvdb();
   m.far_field = std::move(far_field);
   m.voxel = options.voxel_size;
@@ -108,67 +308,32 @@ VdbSignedDistance::VdbSignedDistance(const TriangleMesh& mesh, const SdfOptions&
   Eigen::Vector3d lo = mesh.vertices[0];
   for (const Eigen::Vector3d& v : mesh.vertices) lo = lo.cwiseMin(v);
   m.origin = lo;
-
-  if (!options.cache_dir.empty()) {
-    char name[64];
-    std::snprintf(name, sizeof(name), "sdf-%016llx.vdb",
-                  static_cast<unsigned long long>(grid_key(mesh, options)));
-    m.cache_file = (std::filesystem::path(options.cache_dir) / name).string();
-    if (std::filesystem::exists(m.cache_file)) {
-      try {
-        openvdb::io::File file(m.cache_file);
-        file.open(/*delayLoad=*/false);
-        m.grid = openvdb::gridPtrCast<Grid>(file.readGrid(kGridName));
-        file.close();
-        m.from_cache = m.grid != nullptr;
-      } catch (const std::exception&) {
-        m.grid = nullptr;  // unreadable cache entry: rebuild and overwrite it
-      }
-    }
+  m.open_cache(options, grid_key(mesh, options));
+  if (m.grid) return;
+  std::vector<openvdb::Vec3s> points;
+  points.reserve(mesh.vertices.size());
+  for (const Eigen::Vector3d& v : mesh.vertices) {
+    const Eigen::Vector3d q = (v - m.origin) * m.inv_voxel;
+    points.emplace_back(static_cast<float>(q.x()), static_cast<float>(q.y()),
+                        static_cast<float>(q.z()));
   }
-  if (!m.grid) {
-    std::vector<openvdb::Vec3s> points;
-    points.reserve(mesh.vertices.size());
-    for (const Eigen::Vector3d& v : mesh.vertices) {
-      const Eigen::Vector3d q = (v - m.origin) * m.inv_voxel;
-      points.emplace_back(static_cast<float>(q.x()), static_cast<float>(q.y()),
-                          static_cast<float>(q.z()));
-    }
-    std::vector<openvdb::Vec3I> triangles;
-    triangles.reserve(mesh.triangles.size());
-    for (const Eigen::Vector3i& t : mesh.triangles) {
-      for (int k = 0; k < 3; ++k)
-        if (t[k] < 0 || static_cast<std::size_t>(t[k]) >= points.size())
-          throw std::invalid_argument(where(mesh) + ": a triangle indexes vertex " +
-                                      std::to_string(t[k]) + " of " +
-                                      std::to_string(points.size()));
-      triangles.emplace_back(t[0], t[1], t[2]);
-    }
-    auto transform = openvdb::math::Transform::createLinearTransform(m.voxel);
-    openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(points,
-                                                                                       triangles);
-    m.grid = openvdb::tools::meshToVolume<Grid>(
-        adapter, *transform, static_cast<float>(options.exterior_band * m.inv_voxel),
-        static_cast<float>(options.interior_band * m.inv_voxel), kMeshToVolumeFlags);
-    m.grid->setName(kGridName);
-    m.grid->setGridClass(openvdb::GRID_LEVEL_SET);
-    // What open_grid_file needs without the mesh (meshToVolume only read the voxel size
-    // from the transform; the points were already in index space).
-    auto world = openvdb::math::Transform::createLinearTransform(m.voxel);
-    world->postTranslate(openvdb::Vec3d(m.origin.x(), m.origin.y(), m.origin.z()));
-    m.grid->setTransform(world);
-    m.grid->insertMeta(kExteriorBandKey, openvdb::DoubleMetadata(options.exterior_band));
-    m.grid->insertMeta(kInteriorBandKey, openvdb::DoubleMetadata(options.interior_band));
-    if (!m.cache_file.empty()) {
-      std::filesystem::create_directories(options.cache_dir);
-      // Write then rename, so a concurrent reader never sees a half-written file.
-      const std::string tmp = m.cache_file + ".tmp" + std::to_string(::getpid());
-      openvdb::io::File file(tmp);
-      file.write(openvdb::GridCPtrVec{m.grid});
-      file.close();
-      std::filesystem::rename(tmp, m.cache_file);
-    }
+  std::vector<openvdb::Vec3I> triangles;
+  triangles.reserve(mesh.triangles.size());
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k)
+      if (t[k] < 0 || static_cast<std::size_t>(t[k]) >= points.size())
+        throw std::invalid_argument(where(mesh) + ": a triangle indexes vertex " +
+                                    std::to_string(t[k]) + " of " +
+                                    std::to_string(points.size()));
+    triangles.emplace_back(t[0], t[1], t[2]);
   }
+  auto transform = openvdb::math::Transform::createLinearTransform(m.voxel);
+  openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(points,
+                                                                                     triangles);
+  m.grid = openvdb::tools::meshToVolume<Grid>(
+      adapter, *transform, static_cast<float>(options.exterior_band * m.inv_voxel),
+      static_cast<float>(options.interior_band * m.inv_voxel), kMeshToVolumeFlags);
+  m.finish(options);
 }
 
 VdbSignedDistance::VdbSignedDistance() : impl_(std::make_unique<Impl>()) {}

@@ -1,6 +1,7 @@
 // "vdb": an OpenVDB narrow-band level set of a closed triangle mesh (heightfields through
 // their closed blocky mesh), built with meshToVolume(DISABLE_RENORMALIZATION) so the band
-// holds near-exact distances. A query reads the 8 voxels around the point and returns the
+// holds near-exact distances; or of a union of solids (a scene), filled from their own
+// signed distances at the voxel centres. A query reads the 8 voxels around the point and returns the
 // trilinear interpolant and that same interpolant's gradient, so value and gradient agree
 // (the gradient jumps across voxel faces).
 //
@@ -14,14 +15,17 @@
 // Values switch from grid to far field with a jump below the grid's error (~1 voxel).
 //
 // Cache: with options.cache_dir set, grids are stored as <cache_dir>/sdf-<hash>.vdb, the
-// hash covering the mesh (vertices, triangles) and voxel size and band widths. The file holds
+// hash covering the mesh (vertices, triangles) or the solids (content key and boxes) and
+// voxel size and band widths. The file holds
 // one float grid "sdf" in world units whose transform maps voxels to world positions, plus
 // the band widths as metadata (motionopt_exterior_band, motionopt_interior_band, metres), so
 // open_grid_file can answer from it without the mesh.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "geometry/sdf_factory.h"
 #include "geometry/signed_distance.h"
@@ -29,12 +33,31 @@
 
 namespace motionopt {
 
+// One solid of a union a grid is filled from (the solids constructor).
+struct VdbSolid {
+  // World box holding the part of the solid the grid covers (for an unbounded plane, the
+  // caller's choice of extent; beyond the grid the far field answers).
+  Eigen::Vector3d lo, hi;
+  std::shared_ptr<const SignedDistance> sdf;  // the solid's own signed distance
+};
+
 class VdbSignedDistance : public SignedDistance {
  public:
   // Uses options.voxel_size, exterior_band, interior_band and cache_dir. Throws
   // std::invalid_argument for an empty mesh, voxel_size <= 0 or a band under 3 voxels.
   VdbSignedDistance(const TriangleMesh& mesh, const SdfOptions& options,
                     std::shared_ptr<const SignedDistance> far_field);
+  // The union of `solids` (the minimum of their signed distances, as UnionSignedDistance),
+  // its value computed at every voxel centre within the bands of some solid's box: the band
+  // holds exact values at the nodes, so outside the union a trilinear value is within
+  // sqrt(3)/2 voxel of the exact distance (the minimum is 1-Lipschitz). Voxel centres lie at
+  // integer multiples of voxel_size in the world. Deep inside (beyond the interior band) the
+  // leaves the boxes reach are inside tiles; elsewhere untouched space reads as outside.
+  // content_key names the solids in the cache (the caller's hash of their content; the boxes
+  // and options are hashed here). Throws std::invalid_argument for no solids, a null sdf, a
+  // non-finite or empty box, and the bad options the mesh constructor refuses.
+  VdbSignedDistance(const std::vector<VdbSolid>& solids, std::uint64_t content_key,
+                    const SdfOptions& options, std::shared_ptr<const SignedDistance> far_field);
   ~VdbSignedDistance() override;
 
   void query(const Eigen::Vector3d* points, std::size_t count, double* values,

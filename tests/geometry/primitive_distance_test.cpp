@@ -238,6 +238,30 @@ TEST(PrimitivesSignedDistance, RefusesMeshesAndHeightfields) {
   }
 }
 
+// The world box holds the whole surface and is tight: each side is touched within the
+// sampling's spacing (a box too small would leave vdb's band short of the solid).
+TEST(PrimitiveDistance, WorldBoxHoldsTheSolidTightly) {
+  for (const Solid& s : one_of_each()) {
+    Vector3d lo, hi;
+    solid_world_box(s, lo, hi);
+    if (s.type == SolidType::kPlane && !s.bounded_plane()) {
+      EXPECT_TRUE(std::isinf(lo.x()) && std::isinf(hi.z())) << s.name;
+      continue;
+    }
+    Vector3d seen_lo = Vector3d::Constant(1e300), seen_hi = -seen_lo;
+    for (const Vector3d& q : surface_samples(s, 0.005)) {
+      const Vector3d w = s.to_world(q);
+      ASSERT_TRUE((w.array() >= lo.array() - 1e-12).all() &&
+                  (w.array() <= hi.array() + 1e-12).all())
+          << s.name;
+      seen_lo = seen_lo.cwiseMin(w);
+      seen_hi = seen_hi.cwiseMax(w);
+    }
+    EXPECT_LT((seen_lo - lo).maxCoeff(), 0.01) << s.name;
+    EXPECT_LT((hi - seen_hi).maxCoeff(), 0.01) << s.name;
+  }
+}
+
 TEST(SolidTessellation, ClosedInscribedAndWithinTheSag) {
   TessellationOptions o;
   o.max_sag = 1e-3;

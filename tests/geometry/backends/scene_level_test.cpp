@@ -2,7 +2,7 @@
 // factory, against the generator's own solids at 100,000 random points farther than 1 mm
 // from every solid's surface: primitives gets every sign right and equals the analytic
 // union outside; the mesh backends, on the level as overlapping closed meshes, get every sign
-// right too.
+// right too; vdb within one voxel outside.
 // Scene vdb grids are cached by content: a changed PNG gives another grid.
 #include <gtest/gtest.h>
 
@@ -225,9 +225,10 @@ TEST_P(MeshBackendOnLevel, SignsTheOverlappingSolids) {
   EXPECT_GT(e.inside, kPoints / 20);
   EXPECT_EQ(e.sign_beyond, 0);
   if (!vdb) EXPECT_EQ(e.sign, 0);
-  // vdb: measured 1.26 voxels (trilinear interpolation across the boxes' convex edges), so
-  // the bound is 1.5 voxels, not the one voxel aimed at.
-  EXPECT_LE(e.max_outside_error, vdb ? 1.5 * options.voxel_size : sag + 1e-9);
+  // vdb: the scene's grid holds the union's exact value at every node, so outside it is within
+  // sqrt(3)/2 voxel (a 1-Lipschitz function interpolated trilinearly); measured 0.40 voxel.
+  // (Built from the tessellation by meshToVolume it was 1.26 voxels.)
+  EXPECT_LE(e.max_outside_error, vdb ? options.voxel_size : sag + 1e-9);
   std::filesystem::remove_all(dir);
 }
 

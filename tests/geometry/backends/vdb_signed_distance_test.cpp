@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "geometry/embree/embree_signed_distance.h"
 #include "tests/common/finite_difference.h"
@@ -235,6 +237,74 @@ TEST(VdbSignedDistance, NameAndMemory) {
   EXPECT_EQ(sdf.name(), "vdb");
   EXPECT_GT(sdf.active_voxel_count(), 1000u);
   EXPECT_GE(sdf.grid_memory_bytes(), 4 * sdf.active_voxel_count());
+}
+
+}  // namespace
+}  // namespace motionopt
+
+namespace motionopt {
+namespace {
+
+// A grid filled from solids' own SDFs (two overlapping boxes, Embree on each): the union's
+// value at every node, so within sqrt(3)/2 voxel of min(box SDFs) wherever the grid answers;
+// deep inside a box the leaves are inside tiles; cached by content key and boxes.
+TEST(VdbSignedDistance, FilledFromSolidsHoldsTheUnionWithinHalfADiagonal) {
+  const Eigen::Vector3d a_lo(0.0, 0.0, -0.6), a_hi(1.0, 0.8, 0.2);
+  const Eigen::Vector3d b_lo(0.7, 0.5, -0.2), b_hi(1.4, 1.1, 0.5);
+  auto part = [](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+    return VdbSolid{lo, hi, std::make_shared<EmbreeSignedDistance>(testing::box_mesh(lo, hi))};
+  };
+  const std::vector<VdbSolid> solids = {part(a_lo, a_hi), part(b_lo, b_hi)};
+  const std::filesystem::path dir =
+      std::filesystem::path(MOTIONOPT_BINARY_DIR) / "test-vdb-solids" /
+      std::to_string(::testing::UnitTest::GetInstance()->random_seed());
+  std::filesystem::remove_all(dir);
+  SdfOptions o = vdb_options(0.03, 0.15, 0.12);
+  o.cache_dir = dir.string();
+  const VdbSignedDistance sdf(solids, 17, o, nullptr);
+  EXPECT_FALSE(sdf.loaded_from_cache());
+  const double bound = 0.5 * std::sqrt(3.0) * o.voxel_size + 1e-6;
+  int outside = 0, inside = 0;
+  double max_error = 0.0;
+  for (const Eigen::Vector3d& p : random_points(a_lo.array() - 0.2, b_hi.array() + 0.2, 4000, 31)) {
+    const double exact = std::min(testing::box_sdf(a_lo, a_hi, p), testing::box_sdf(b_lo, b_hi, p));
+    // Where all 8 nodes lie in the trusted band (less a voxel each side).
+    if (exact > o.exterior_band - 2.8 * o.voxel_size ||
+        exact < -(o.interior_band - 2.8 * o.voxel_size))
+      continue;
+    (exact > 0 ? outside : inside) += 1;
+    max_error = std::max(max_error, std::abs(sdf.value(p) - exact));
+  }
+  EXPECT_GT(outside, 400);
+  EXPECT_GT(inside, 100);
+  EXPECT_LE(max_error, bound);
+  // Deep inside box a (0.4 m below its top, beyond the interior band): an inside tile.
+  EXPECT_LT(sdf.value(Eigen::Vector3d(0.3, 0.3, -0.3)), 0.0);
+
+  const VdbSignedDistance cached(solids, 17, o, nullptr);
+  EXPECT_TRUE(cached.loaded_from_cache());
+  EXPECT_EQ(cached.cache_file(), sdf.cache_file());
+  for (const Eigen::Vector3d& p : random_points(a_lo, b_hi, 300, 32))
+    EXPECT_EQ(cached.value(p), sdf.value(p));
+  EXPECT_FALSE(VdbSignedDistance(solids, 18, o, nullptr).loaded_from_cache());
+  std::vector<VdbSolid> moved = solids;
+  moved[1].hi.x() += 0.01;
+  EXPECT_FALSE(VdbSignedDistance(moved, 17, o, nullptr).loaded_from_cache());
+  std::filesystem::remove_all(dir);
+}
+
+TEST(VdbSignedDistance, FilledFromSolidsRejectsBadSolids) {
+  const SdfOptions o = vdb_options(0.05, 0.2, 0.2);
+  auto box = std::make_shared<EmbreeSignedDistance>(testing::box_mesh(kLo, kHi));
+  EXPECT_THROW(VdbSignedDistance({}, 0, o, nullptr), std::invalid_argument);
+  EXPECT_THROW(VdbSignedDistance({VdbSolid{kLo, kHi, nullptr}}, 0, o, nullptr),
+               std::invalid_argument);
+  const Eigen::Vector3d inf = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  EXPECT_THROW(VdbSignedDistance({VdbSolid{-inf, inf, box}}, 0, o, nullptr), std::invalid_argument);
+  EXPECT_THROW(VdbSignedDistance({VdbSolid{kHi, kLo, box}}, 0, o, nullptr), std::invalid_argument);
+  EXPECT_THROW(
+      VdbSignedDistance({VdbSolid{kLo, kHi, box}}, 0, vdb_options(0.05, 0.1, 0.2), nullptr),
+      std::invalid_argument);
 }
 
 }  // namespace

@@ -1,0 +1,32 @@
+// The union of solids given by their own signed distances: the minimum of the members'
+// values (and that member's gradient). Outside every member it is the exact distance to the
+// union when each member is exact outside its own solid; inside, the sign is exact and the
+// depth is the deepest member's, never deeper than the union's (as backend "primitives").
+// A scene's analytic solids (one PrimitivesSignedDistance) beside its meshes and hfields.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "geometry/signed_distance.h"
+
+namespace motionopt {
+
+class UnionSignedDistance : public SignedDistance {
+ public:
+  // Throws std::invalid_argument when `members` is empty or holds a null.
+  UnionSignedDistance(std::vector<std::shared_ptr<const SignedDistance>> members, std::string name);
+
+  void query(const Eigen::Vector3d* points, std::size_t count, double* values,
+             Eigen::Vector3d* gradients) const override;
+  std::string name() const override { return name_; }
+  std::size_t memory_bytes() const override;
+  std::string report() const override;  // the members' reports, "; "-separated
+
+ private:
+  std::vector<std::shared_ptr<const SignedDistance>> members_;
+  std::string name_;
+};
+
+}  // namespace motionopt
