@@ -111,6 +111,7 @@ std::unique_ptr<SignedDistance> make_scene_vdb(const Terrain& terrain, const Sdf
   std::vector<VdbSolid> parts;
   std::vector<Solid> analytic;
   std::vector<std::shared_ptr<const SignedDistance>> members;
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> member_boxes;
   std::vector<const Solid*> unbounded_planes;
   Eigen::Vector3d others_lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d others_hi = -others_lo;
@@ -134,6 +135,7 @@ std::unique_ptr<SignedDistance> make_scene_vdb(const Terrain& terrain, const Sdf
       }
       part.sdf = std::make_shared<EmbreeSignedDistance>(mesh);
       members.push_back(part.sdf);
+      member_boxes.emplace_back(part.lo, part.hi);
     }
     others_lo = others_lo.cwiseMin(part.lo);
     others_hi = others_hi.cwiseMax(part.hi);
@@ -160,11 +162,15 @@ std::unique_ptr<SignedDistance> make_scene_vdb(const Terrain& terrain, const Sdf
     analytic.push_back(*plane);
     parts.push_back(std::move(part));
   }
-  if (!analytic.empty())
+  if (!analytic.empty()) {
     members.insert(members.begin(), std::make_shared<PrimitivesSignedDistance>(
                                         std::move(analytic), terrain_name(terrain)));
-  std::shared_ptr<const SignedDistance> far_field =
-      std::make_shared<UnionSignedDistance>(std::move(members), "scene union");
+    const Eigen::Vector3d inf = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+    member_boxes.insert(member_boxes.begin(), {-inf, inf});
+  }
+  // Each mesh or hfield is asked only about points its box does not rule out.
+  std::shared_ptr<const SignedDistance> far_field = std::make_shared<UnionSignedDistance>(
+      std::move(members), std::move(member_boxes), "scene union");
   const std::uint64_t key = solids_content_hash(terrain.solids);
   if (coarse_far_field(options))
     far_field = std::make_shared<VdbSignedDistance>(parts, key, coarse_options(options), far_field);

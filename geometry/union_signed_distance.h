@@ -7,6 +7,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "geometry/signed_distance.h"
@@ -17,6 +18,14 @@ class UnionSignedDistance : public SignedDistance {
  public:
   // Throws std::invalid_argument when `members` is empty or holds a null.
   UnionSignedDistance(std::vector<std::shared_ptr<const SignedDistance>> members, std::string name);
+  // As above, each member with the world box holding its solid (lo, hi; infinite for an
+  // unbounded one): a member is not asked about a point outside its box whose distance to the
+  // box is no less than the value so far (its value cannot be lower), so the answer is the
+  // same bits.
+  // Throws std::invalid_argument also when the boxes are not one per member.
+  UnionSignedDistance(std::vector<std::shared_ptr<const SignedDistance>> members,
+                      std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> boxes,
+                      std::string name);
 
   void query(const Eigen::Vector3d* points, std::size_t count, double* values,
              Eigen::Vector3d* gradients) const override;
@@ -26,6 +35,7 @@ class UnionSignedDistance : public SignedDistance {
 
  private:
   std::vector<std::shared_ptr<const SignedDistance>> members_;
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> boxes_;  // empty: no boxes
   std::string name_;
 };
 

@@ -58,6 +58,25 @@ TEST(UnionSignedDistance, IsTheMinimumOfItsMembers) {
   united.query(points.data(), points.size(), values_only.data(), nullptr);
   for (size_t k = 0; k < points.size(); ++k)
     if (k != 700) ASSERT_EQ(values_only[k], b[k]);
+  // With each member's box: the same bits, fewer questions.
+  std::vector<std::pair<Vector3d, Vector3d>> boxes;
+  for (const Solid& s : solids) {
+    const double reach = s.size.head<3>().norm() + s.size[1];  // holds every type here
+    boxes.emplace_back(s.pos.array() - reach, s.pos.array() + reach);
+  }
+  const UnionSignedDistance boxed(members, boxes, "boxed");
+  std::vector<double> c(points.size());
+  std::vector<Vector3d> gc(points.size());
+  boxed.query(points.data(), points.size(), c.data(), gc.data());
+  for (size_t k = 0; k < points.size(); ++k) {
+    if (k == 700) {
+      EXPECT_TRUE(std::isnan(c[k]));
+      continue;
+    }
+    ASSERT_EQ(c[k], b[k]) << k;
+    ASSERT_EQ(gc[k], gb[k]) << k;
+  }
+  EXPECT_THROW(UnionSignedDistance(members, {}, "no boxes"), std::invalid_argument);
   EXPECT_THROW(UnionSignedDistance({}, "none"), std::invalid_argument);
   EXPECT_THROW(UnionSignedDistance({nullptr}, "null"), std::invalid_argument);
 }
