@@ -171,8 +171,22 @@ inline std::vector<SloppyMesh> damaged_meshes() {
       }
     m.mesh.source = m.name;
     m.surface = m.mesh;
-    m.inside = [height](const Vector3d& p) {
-      return p.x() > 0 && p.x() < 4 && p.y() > 0 && p.y() < 4 && p.z() < height(p.x(), p.y());
+    // Below the triangulated sheet, not the smooth function it samples (the two part by up
+    // to 2 mm mid-cell, where sin is concave).
+    auto sheet_height = [height, n](double x, double y) {
+      const int i = std::clamp(static_cast<int>(x / 0.4), 0, n - 1);
+      const int j = std::clamp(static_cast<int>(y / 0.4), 0, n - 1);
+      const double u = x / 0.4 - i, v = y / 0.4 - j;
+      const double h00 = height(0.4 * i, 0.4 * j), h10 = height(0.4 * (i + 1), 0.4 * j);
+      const double h01 = height(0.4 * i, 0.4 * (j + 1));
+      const double h11 = height(0.4 * (i + 1), 0.4 * (j + 1));
+      // Cells are cut along (i, j)-(i + 1, j + 1), as the triangles below are.
+      return u >= v ? h00 + u * (h10 - h00) + v * (h11 - h10)
+                    : h00 + v * (h01 - h00) + u * (h11 - h01);
+    };
+    m.inside = [sheet_height](const Vector3d& p) {
+      return p.x() > 0 && p.x() < 4 && p.y() > 0 && p.y() < 4 &&
+             p.z() < sheet_height(p.x(), p.y());
     };
     m.near_defect = [height](const Vector3d& p) {  // within 0.3 m of a hole
       const double dz = std::abs(p.z() - height(p.x(), p.y()));

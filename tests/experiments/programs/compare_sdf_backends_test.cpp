@@ -67,7 +67,6 @@ TEST_F(CompareSdfBackends, ExactBackendsAgree) {
   for (const auto& r : testing::table_rows(*results_, "backends")) {
     const std::string b = r.at("backend");
     if (b.rfind("vdb", 0) == 0 || r.at("kind") == "scene") continue;  // vdb, vdb-coarse
-    if (r.at("terrain") == "a terrain sheet with holes") continue;  // below
     EXPECT_LT(r.at("value_err_max").get<double>(), 1e-6) << r.at("terrain") << " " << b;
     EXPECT_LT(r.at("grad_angle_p50_deg").get<double>(), 1e-3) << r.at("terrain") << " " << b;
   }
@@ -137,15 +136,6 @@ TEST_F(CompareSdfBackends, SloppyMeshesAgainstTheSolidMeant) {
       }
       ASSERT_EQ(status, "ok") << f << " " << b;
       EXPECT_GT(r.at("points").get<int>(), 1500) << f << " " << b;
-      if (f == "a terrain sheet with holes") {
-        // Known (not fixed here): 3 of 2585 points 1.2-1.4 mm under the sheet, far from
-        // its holes, are called outside by both exact backends (same closest point, sign
-        // from the winding number behind a curtained sheet's face).
-        EXPECT_LE(r.at("sign_errors").get<int>(), 5) << b;
-        EXPECT_LT(r.at("value_err_max").get<double>(), 3e-3) << b;
-        EXPECT_LT(r.at("value_err_p95").get<double>(), 1e-9) << b;
-        continue;
-      }
       EXPECT_EQ(r.at("sign_errors").get<int>(), 0) << f << " " << b;
     }
   }
