@@ -556,16 +556,20 @@ void expect_culling_changes_nothing(const Model& model, const SignedDistance& sd
               << full.last_query_count() << " points queried\n";
 }
 
+// The test heightfield as a closed mesh (steps) and an overhanging ledge.
+std::vector<std::pair<std::string, TriangleMesh>> closed_test_meshes() {
+  StructureOptions structure;
+  structure.size_x = 3.0;
+  structure.size_y = 3.0;
+  return {{"steps", heightfield_to_mesh(testing::make_test_heightfield(), 1.0)},
+          {"ledge", overhang_ledge_mesh(structure, 0.6, 0.2)}};
+}
+
 // Mesh backends get the sampled bound from the factory: culling must change nothing there
 // either, over steps (the test heightfield as a closed mesh) and under an overhanging ledge.
 TEST(MotionProblem, QueryCullingOnMeshBackendsChangesNothingButTheQueryCount) {
   const Model model = testing::make_test_model();
-  StructureOptions structure;
-  structure.size_x = 3.0;
-  structure.size_y = 3.0;
-  const std::vector<std::pair<std::string, TriangleMesh>> meshes = {
-      {"steps", heightfield_to_mesh(testing::make_test_heightfield(), 1.0)},
-      {"ledge", overhang_ledge_mesh(structure, 0.6, 0.2)}};
+  const std::vector<std::pair<std::string, TriangleMesh>> meshes = closed_test_meshes();
   for (const auto& [mesh_name, mesh] : meshes) {
     const Terrain terrain = terrain_from_mesh(mesh);
     for (const std::string backend : {"embree", "mesh-exact"}) {
@@ -586,22 +590,14 @@ TEST(MotionProblem, QueryCullingOnMeshBackendsChangesNothingButTheQueryCount) {
 namespace motionopt {
 namespace {
 
-// A scene's unbounded plane is a whole half-space on the primitives backend: culling must
-// change nothing for a motion far from every other solid (the tessellated slab's box ends
-// 8 m away), where a box-only bound said "outside" and CONTACT came out inf.
 // Closed meshes and scenes of analytic solids have 1-Lipschitz values, so culling keeps
 // anchors between evaluations there too (and embree its closest-triangle hints). An open
 // sheet's sign changes across its holes, away from its faces: no sampled bound holds there
 // (culling with one changed CONTACT from 20.3 to inf), so it has none and every point is
 // queried.
 TEST(MotionProblem, QueryCullingAcrossLargeJumpsOnMeshesAndScenesChangesNothing) {
-  StructureOptions structure;
-  structure.size_x = 3.0;
-  structure.size_y = 3.0;
-  const std::vector<std::pair<std::string, TriangleMesh>> meshes = {
-      {"steps", heightfield_to_mesh(testing::make_test_heightfield(), 1.0)},
-      {"ledge", overhang_ledge_mesh(structure, 0.6, 0.2)},
-      {"sheet with holes", testing::damaged_meshes()[0].mesh}};
+  std::vector<std::pair<std::string, TriangleMesh>> meshes = closed_test_meshes();
+  meshes.emplace_back("sheet with holes", testing::damaged_meshes()[0].mesh);
   for (const auto& [mesh_name, mesh] : meshes) {
     const Terrain terrain = terrain_from_mesh(mesh);
     for (const std::string backend : {"embree", "mesh-exact"}) {
@@ -622,6 +618,9 @@ TEST(MotionProblem, QueryCullingAcrossLargeJumpsOnMeshesAndScenesChangesNothing)
   expect_culling_changes_nothing_across_jumps(*scene, "primitives scene");
 }
 
+// A scene's unbounded plane is a whole half-space on the primitives backend: culling must
+// change nothing for a motion far from every other solid (the tessellated slab's box ends
+// 8 m away), where a box-only bound said "outside" and CONTACT came out inf.
 TEST(MotionProblem, QueryCullingUnderAnUnboundedScenePlaneChangesNothing) {
   SdfOptions o;
   o.backend = "primitives";
