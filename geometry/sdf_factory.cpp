@@ -104,6 +104,16 @@ void check_vdb_size(const Terrain& terrain, const TriangleMesh& mesh, const SdfO
         "answers anyway)");
 }
 
+// The box of a mesh's vertices (inf, -inf for none).
+void vertex_box(const TriangleMesh& mesh, Eigen::Vector3d& lo, Eigen::Vector3d& hi) {
+  lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  hi = -lo;
+  for (const Eigen::Vector3d& v : mesh.vertices) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+}
+
 // A scene on vdb: each solid's own exact signed distance (analytic, or Embree on the
 // triangles of one mesh or hfield) fills the grid at the voxel centres, and their union
 // answers beyond it. No tessellation of the whole scene, no union-surface mesh.
@@ -128,11 +138,7 @@ std::unique_ptr<SignedDistance> make_scene_vdb(const Terrain& terrain, const Sdf
     } else {
       TriangleMesh mesh = tessellate_solids({s});
       mesh.source = terrain_name(terrain) + ": " + s.name;
-      part.lo = part.hi = mesh.vertices[0];
-      for (const Eigen::Vector3d& v : mesh.vertices) {
-        part.lo = part.lo.cwiseMin(v);
-        part.hi = part.hi.cwiseMax(v);
-      }
+      vertex_box(mesh, part.lo, part.hi);
       part.sdf = std::make_shared<EmbreeSignedDistance>(mesh);
       members.push_back(part.sdf);
       member_boxes.emplace_back(part.lo, part.hi);
@@ -266,12 +272,8 @@ std::shared_ptr<const DistanceBound> make_distance_bound(const Terrain& terrain,
   const TriangleMesh mesh =
       terrain.mesh.triangles.empty() ? terrain_mesh(terrain, options) : TriangleMesh();
   const TriangleMesh& solid = terrain.mesh.triangles.empty() ? mesh : terrain.mesh;
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-  Eigen::Vector3d hi = -lo;
-  for (const Eigen::Vector3d& v : solid.vertices) {
-    lo = lo.cwiseMin(v);
-    hi = hi.cwiseMax(v);
-  }
+  Eigen::Vector3d lo, hi;
+  vertex_box(solid, lo, hi);
   SampledDistanceBoundOptions o;
   // The primitives backend answers for an unbounded plane's whole half-space, beyond the box
   // of its tessellated slab (the mesh backends answer for the slab).

@@ -27,26 +27,22 @@ EmbreeSignedDistance::~EmbreeSignedDistance() = default;
 
 void EmbreeSignedDistance::query(const Eigen::Vector3d* points, std::size_t count, double* values,
                                  Eigen::Vector3d* gradients) const {
-  // Consecutive points are usually close (one character's points): the distance to the
-  // previous point's closest triangle is an upper bound that lets Embree cull from the start.
-  int previous_triangle = -1;
-  for (std::size_t i = 0; i < count; ++i) {
-    const int found =
-        query_one(points[i], previous_triangle, values[i], gradients ? &gradients[i] : nullptr);
-    if (found >= 0) previous_triangle = found;
-  }
+  query_with_hints(points, count, values, gradients, nullptr);
 }
 
 void EmbreeSignedDistance::query_with_hints(const Eigen::Vector3d* points, std::size_t count,
                                             double* values, Eigen::Vector3d* gradients,
                                             int* hints) const {
+  // Without a valid hint, the previous point's closest triangle bounds the search:
+  // consecutive points are usually close (one character's points).
   const int triangles = static_cast<int>(mesh_query_->mesh().triangles.size());
   int previous_triangle = -1;
   for (std::size_t i = 0; i < count; ++i) {
-    const int hint = hints[i] >= 0 && hints[i] < triangles ? hints[i] : previous_triangle;
-    const int found = query_one(points[i], hint, values[i], gradients ? &gradients[i] : nullptr);
+    const bool hinted = hints && hints[i] >= 0 && hints[i] < triangles;
+    const int found = query_one(points[i], hinted ? hints[i] : previous_triangle, values[i],
+                                gradients ? &gradients[i] : nullptr);
     if (found >= 0) previous_triangle = found;
-    hints[i] = found;
+    if (hints) hints[i] = found;
   }
 }
 

@@ -36,7 +36,7 @@ class EmbreeSignedDistance : public SignedDistance {
   // surface (across a hole, a rim curtain).
   bool exact() const override { return solid_.report.closed_solid(); }
   // hints[k]: the closest triangle found for this point before; its distance bounds the
-  // search from the start.
+  // search from the start. `hints` may be null (query()).
   void query_with_hints(const Eigen::Vector3d* points, std::size_t count, double* values,
                         Eigen::Vector3d* gradients, int* hints) const override;
   // The solid it signs: its union surface is what the vdb grid is built from.

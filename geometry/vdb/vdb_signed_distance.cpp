@@ -39,14 +39,20 @@ void initialize_openvdb() {
   std::call_once(once, [] { openvdb::initialize(); });
 }
 
-std::uint64_t grid_key(const TriangleMesh& mesh, const SdfOptions& o) {
+// The start of every grid's cache key: what kind of grid (tag), its voxel size and bands.
+template <std::size_t N>
+Fnv1a grid_options_hash(const char (&tag)[N], const SdfOptions& o) {
   Fnv1a f;
-  // v2: the file carries the world transform and band metadata (open_grid_file reads them).
-  const char tag[] = "motionopt-vdb-sdf-v2";
-  f.bytes(tag, sizeof(tag));
+  f.bytes(tag, N);
   f.value(o.voxel_size);
   f.value(o.exterior_band);
   f.value(o.interior_band);
+  return f;
+}
+
+std::uint64_t grid_key(const TriangleMesh& mesh, const SdfOptions& o) {
+  // v2: the file carries the world transform and band metadata (open_grid_file reads them).
+  Fnv1a f = grid_options_hash("motionopt-vdb-sdf-v2", o);
   f.value(kMeshToVolumeFlags);
   f.value(static_cast<std::uint32_t>(OPENVDB_LIBRARY_VERSION_NUMBER));
   f.value(mesh.vertices.size());
@@ -79,12 +85,7 @@ void check_options(const std::string& where, const SdfOptions& options) {
 
 std::uint64_t solids_grid_key(const std::vector<VdbSolid>& solids, std::uint64_t content_key,
                               const SdfOptions& o) {
-  Fnv1a f;
-  const char tag[] = "motionopt-vdb-solids-v1";
-  f.bytes(tag, sizeof(tag));
-  f.value(o.voxel_size);
-  f.value(o.exterior_band);
-  f.value(o.interior_band);
+  Fnv1a f = grid_options_hash("motionopt-vdb-solids-v1", o);
   f.value(static_cast<std::uint32_t>(OPENVDB_LIBRARY_VERSION_NUMBER));
   f.value(content_key);
   f.value(solids.size());

@@ -556,6 +556,12 @@ void expect_culling_changes_nothing(const Model& model, const SignedDistance& sd
               << full.last_query_count() << " points queried\n";
 }
 
+std::unique_ptr<SignedDistance> sdf_on(const Terrain& terrain, const std::string& backend) {
+  SdfOptions o;
+  o.backend = backend;
+  return make_signed_distance(terrain, o);
+}
+
 // The test heightfield as a closed mesh (steps) and an overhanging ledge.
 std::vector<std::pair<std::string, TriangleMesh>> closed_test_meshes() {
   StructureOptions structure;
@@ -573,9 +579,7 @@ TEST(MotionProblem, QueryCullingOnMeshBackendsChangesNothingButTheQueryCount) {
   for (const auto& [mesh_name, mesh] : meshes) {
     const Terrain terrain = terrain_from_mesh(mesh);
     for (const std::string backend : {"embree", "mesh-exact"}) {
-      SdfOptions o;
-      o.backend = backend;
-      const std::unique_ptr<SignedDistance> sdf = make_signed_distance(terrain, o);
+      const std::unique_ptr<SignedDistance> sdf = sdf_on(terrain, backend);
       ASSERT_NE(sdf->distance_bound(), nullptr) << backend;
       for (unsigned seed = 0; seed < 4; ++seed)
         expect_culling_changes_nothing(model, *sdf, seed,
@@ -601,19 +605,15 @@ TEST(MotionProblem, QueryCullingAcrossLargeJumpsOnMeshesAndScenesChangesNothing)
   for (const auto& [mesh_name, mesh] : meshes) {
     const Terrain terrain = terrain_from_mesh(mesh);
     for (const std::string backend : {"embree", "mesh-exact"}) {
-      SdfOptions o;
-      o.backend = backend;
-      const std::unique_ptr<SignedDistance> sdf = make_signed_distance(terrain, o);
+      const std::unique_ptr<SignedDistance> sdf = sdf_on(terrain, backend);
       const bool closed = mesh_name != "sheet with holes";
       EXPECT_EQ(sdf->exact(), closed) << mesh_name << " " << backend;
       EXPECT_EQ(sdf->distance_bound() != nullptr, closed) << mesh_name << " " << backend;
       expect_culling_changes_nothing_across_jumps(*sdf, mesh_name + " " + backend);
     }
   }
-  SdfOptions o;
-  o.backend = "primitives";
-  const std::unique_ptr<SignedDistance> scene = make_signed_distance(
-      terrain_from_solids(testing::far_floor_scene(0.2, true), "plane scene"), o);
+  const std::unique_ptr<SignedDistance> scene =
+      sdf_on(terrain_from_solids(testing::far_floor_scene(0.2, true), "plane scene"), "primitives");
   EXPECT_TRUE(scene->exact());
   expect_culling_changes_nothing_across_jumps(*scene, "primitives scene");
 }
