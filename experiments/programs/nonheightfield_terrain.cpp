@@ -285,6 +285,7 @@ int run(const Options& o) {
               << before.penetration_sum << "\n";
 
     for (const std::string& backend : walk_backends) {
+      if (backend == "primitives" && terrain.solids.empty()) continue;  // scenes only
       std::unique_ptr<SignedDistance> sdf;
       if (backend == "heightfield-envelope") {
         sdf = std::make_unique<HeightfieldSignedDistance>(
@@ -436,7 +437,7 @@ int main(int argc, char** argv) {
   app.add_option("--envelope-dx", o.envelope_dx, "cell size of the upper-envelope heightfield");
   app.add_option("--vdb-voxel", o.vdb_voxel, "vdb voxel size in metres");
   app.add_option("--backends", o.backends,
-                 "backends: heightfield-envelope, vdb, embree, mesh-exact");
+                 "backends: heightfield-envelope, vdb, embree, mesh-exact, primitives (scenes only)");
   app.add_option("--sign-points", o.sign_points,
                  "points per terrain in the signs table (default 20000, quick 2000)");
   app.add_option("--level-rubble", o.level_rubble,
