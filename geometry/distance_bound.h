@@ -3,7 +3,9 @@
 // can read and sends only the others to the SignedDistance; it never learns the terrain's
 // kind. Every bound holds for the terrain's exact SDF (an approximate backend over the same
 // terrain is trusted to agree about them). Implementations: HeightfieldDistanceBound (PARC's
-// columns) and SampledDistanceBound (any bounded solid, from its own SDF on a coarse grid).
+// columns), SampledDistanceBound (any bounded solid with 1-Lipschitz values, from its own SDF
+// on a coarse grid) and OpenMeshDistanceBound (open meshes, whose sign changes off the faces:
+// geometry/embree/open_mesh_distance_bound.h).
 // A new terrain kind brings its bound here and attaches it to its SignedDistance
 // (SignedDistance::set_distance_bound); nothing outside geometry/ changes.
 // Thread-safe: every call is const and may run concurrently. Points are world coordinates.

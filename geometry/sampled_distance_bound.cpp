@@ -37,25 +37,16 @@ SampledDistanceBound::SampledDistanceBound(const SignedDistance& sdf,
       throw std::invalid_argument(
           "SampledDistanceBound: a half-space needs a finite unit normal and offset");
   slack_ = options.slack + kRounding;
-  spacing_ = options.spacing;
-  const Eigen::Vector3d extent = solid_hi - solid_lo;
-  auto count = [&](double e) { return static_cast<std::size_t>(std::ceil(e / spacing_)) + 3; };
-  while (count(extent.x()) * count(extent.y()) * count(extent.z()) > options.max_nodes)
-    spacing_ *= 1.25;
-  inv_spacing_ = 1.0 / spacing_;
-  origin_ = solid_lo - Eigen::Vector3d::Constant(spacing_);
-  for (int a = 0; a < 3; ++a) n_[a] = static_cast<int>(count(extent[a]));
-  phi_.resize(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2]);
+  grid_ = BoundNodeGrid(solid_lo, solid_hi, options.spacing, options.max_nodes);
+  phi_.resize(grid_.size());
   // One x-slab per task; the backend answers each slab as one batch.
-  tbb::parallel_for(tbb::blocked_range<int>(0, n_[0], 1), [&](const tbb::blocked_range<int>& r) {
-    std::vector<Eigen::Vector3d> nodes(static_cast<std::size_t>(n_[1]) * n_[2]);
+  const int nx = grid_.n[0], ny = grid_.n[1], nz = grid_.n[2];
+  tbb::parallel_for(tbb::blocked_range<int>(0, nx, 1), [&](const tbb::blocked_range<int>& r) {
+    std::vector<Eigen::Vector3d> nodes(static_cast<std::size_t>(ny) * nz);
     for (int i = r.begin(); i != r.end(); ++i) {
-      for (int j = 0; j < n_[1]; ++j)
-        for (int k = 0; k < n_[2]; ++k)
-          nodes[static_cast<std::size_t>(j) * n_[2] + k] =
-              origin_ + spacing_ * Eigen::Vector3d(i, j, k);
-      sdf.query(nodes.data(), nodes.size(), &phi_[static_cast<std::size_t>(i) * nodes.size()],
-                nullptr);
+      for (int j = 0; j < ny; ++j)
+        for (int k = 0; k < nz; ++k) nodes[static_cast<std::size_t>(j) * nz + k] = grid_.node(i, j, k);
+      sdf.query(nodes.data(), nodes.size(), &phi_[grid_.index(i, 0, 0)], nullptr);
     }
   });
   for (double v : phi_)
@@ -65,19 +56,9 @@ SampledDistanceBound::SampledDistanceBound(const SignedDistance& sdf,
 }
 
 bool SampledDistanceBound::nearest(const Eigen::Vector3d& x, double* phi, double* distance) const {
-  if (!x.allFinite()) return false;
-  int index[3];
-  Eigen::Vector3d node;
-  for (int a = 0; a < 3; ++a) {
-    // Clamped first, so truncating g + 0.5 rounds (inline, where std::round is a libm call);
-    // any node gives a valid bound, the nearest the tightest.
-    const double g = std::clamp((x[a] - origin_[a]) * inv_spacing_, 0.0,
-                                static_cast<double>(n_[a] - 1));
-    index[a] = std::min(static_cast<int>(g + 0.5), n_[a] - 1);
-    node[a] = origin_[a] + spacing_ * index[a];
-  }
-  *phi = phi_[(static_cast<std::size_t>(index[0]) * n_[1] + index[1]) * n_[2] + index[2]];
-  *distance = (x - node).norm();
+  std::size_t node = 0;
+  if (!grid_.nearest(x, &node, distance)) return false;
+  *phi = phi_[node];
   return true;
 }
 

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "geometry/bound_node_grid.h"
 #include "geometry/distance_bound.h"
 #include "geometry/signed_distance.h"
 
@@ -40,7 +41,7 @@ class SampledDistanceBound : public DistanceBound {
   void lower_bounds_within_reach(const Eigen::Vector3d& centre, double radius, double reach,
                                  const Eigen::Vector3d* x, int n, double* lower) const override;
 
-  double spacing() const { return spacing_; }
+  double spacing() const { return grid_.spacing; }
   std::size_t num_nodes() const { return phi_.size(); }
   std::size_t memory_bytes() const { return phi_.size() * sizeof(double); }
 
@@ -52,11 +53,11 @@ class SampledDistanceBound : public DistanceBound {
   // Lower bound on phi over the ball (x, radius) from phi at a node d from x.
   double lower_bound_at(const Eigen::Vector3d& x, double phi, double d, double radius) const;
 
-  Eigen::Vector3d solid_lo_, solid_hi_, origin_;
+  Eigen::Vector3d solid_lo_, solid_hi_;
   std::vector<Eigen::Vector4d> half_spaces_;
-  double spacing_ = 0.0, inv_spacing_ = 0.0, slack_ = 0.0;
-  int n_[3] = {0, 0, 0};
-  std::vector<double> phi_;  // node (i, j, k) at (i * n_[1] + j) * n_[2] + k
+  double slack_ = 0.0;
+  BoundNodeGrid grid_;
+  std::vector<double> phi_;  // at grid_.index(i, j, k)
 };
 
 }  // namespace motionopt

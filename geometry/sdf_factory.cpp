@@ -8,6 +8,7 @@
 
 #include "geometry/cgal/cgal_signed_distance.h"
 #include "geometry/embree/embree_signed_distance.h"
+#include "geometry/embree/open_mesh_distance_bound.h"
 #include "geometry/heightfield_mesh.h"
 #include "geometry/heightfield_sdf.h"
 #include "geometry/mesh_check.h"
@@ -264,10 +265,16 @@ std::shared_ptr<const DistanceBound> make_distance_bound(const Terrain& terrain,
   if (terrain.heightfield && options.backend == "vdb")
     return std::make_shared<HeightfieldDistanceBound>(*terrain.heightfield);
   // Sampled bounds need 1-Lipschitz values. An open mesh's sign also changes away from its
-  // faces (across a hole, below a rim's curtain), where no sampled value bounds its
-  // neighbours: every point is queried there.
-  if ((options.backend == "embree" || options.backend == "mesh-exact") && !sdf.exact())
-    return nullptr;
+  // faces (across a hole, below a rim's curtain): its bound proves balls outside by the
+  // winding number. Embree signs a point behind a face by that face unless curtains bound
+  // the solid, which that bound does not follow: without curtains every point is queried.
+  if ((options.backend == "embree" || options.backend == "mesh-exact") && !sdf.exact()) {
+    const auto* embree = dynamic_cast<const EmbreeSignedDistance*>(&sdf);
+    const auto* cgal = dynamic_cast<const CgalSignedDistance*>(&sdf);
+    const SolidMesh& solid = embree ? embree->solid() : cgal->solid();
+    if (embree && solid.curtained_rim.empty()) return nullptr;
+    return std::make_shared<OpenMeshDistanceBound>(solid);
+  }
   // The backend's mesh (terrain_mesh) without checking it again.
   const TriangleMesh mesh =
       terrain.mesh.triangles.empty() ? terrain_mesh(terrain, options) : TriangleMesh();

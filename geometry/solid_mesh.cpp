@@ -355,10 +355,14 @@ SolidMesh make_solid_mesh(const TriangleMesh& input) {
     ++report.rim_loops;
     Vec area = Vec::Zero();
     for (int e : loop) area += 0.5 * mesh.vertices[rim[e][0]].cross(mesh.vertices[rim[e][1]]);
-    if (area.z() > 0.5 * area.norm()) {
+    const bool curtained = area.z() > 0.5 * area.norm();
+    if (curtained) {
       ++report.curtained_loops;
       for (int e : loop) curtains.push_back(rim[e]);
     }
+    for (int e : loop)
+      (curtained ? out.curtained_rim : out.open_rim)
+          .push_back({mesh.vertices[rim[e][0]], mesh.vertices[rim[e][1]]});
   }
   out.winding = std::make_shared<WindingNumber>(mesh, curtains);
 

@@ -30,6 +30,8 @@
 // Outside the solid, distances to the union surface equal distances to all faces, exactly.
 #pragma once
 
+#include <Eigen/Core>
+#include <array>
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -76,6 +78,9 @@ struct SolidMesh {
   // side it faces then signs points whose closest point lies inside it), 0 for pieces left
   // uncut at the split cap.
   std::vector<char> judged_faces;
+  // The algebraic boundary's edges (start, end), welded: those closed by a curtain, and
+  // the rest (holes, missing faces), from which alone w varies away from faces and curtains.
+  std::vector<std::array<Eigen::Vector3d, 2>> curtained_rim, open_rim;
   SolidMeshReport report;
 };
 

@@ -464,8 +464,9 @@ void expect_culling_changes_nothing_across_jumps(const SignedDistance& sdf,
     EXPECT_TRUE(g1.root_pos == g2.root_pos && g1.root_exp_map == g2.root_exp_map &&
                 g1.joint_dof == g2.joint_dof)
         << what << " step " << step;
-    if (sdf.distance_bound())
+    if (sdf.distance_bound()) {
       EXPECT_LT(culled.last_query_count(), full.last_query_count()) << what << " step " << step;
+    }
   }
 }
 
@@ -596,9 +597,9 @@ namespace {
 
 // Closed meshes and scenes of analytic solids have 1-Lipschitz values, so culling keeps
 // anchors between evaluations there too (and embree its closest-triangle hints). An open
-// sheet's sign changes across its holes, away from its faces: no sampled bound holds there
-// (culling with one changed CONTACT from 20.3 to inf), so it has none and every point is
-// queried.
+// sheet's sign changes across its holes, away from its faces: a sampled bound broke there
+// (culling with one changed CONTACT from 20.3 to inf); its own bound (balls proven outside by
+// the winding number) must change nothing and still cull.
 TEST(MotionProblem, QueryCullingAcrossLargeJumpsOnMeshesAndScenesChangesNothing) {
   std::vector<std::pair<std::string, TriangleMesh>> meshes = closed_test_meshes();
   meshes.emplace_back("sheet with holes", testing::damaged_meshes()[0].mesh);
@@ -608,7 +609,7 @@ TEST(MotionProblem, QueryCullingAcrossLargeJumpsOnMeshesAndScenesChangesNothing)
       const std::unique_ptr<SignedDistance> sdf = sdf_on(terrain, backend);
       const bool closed = mesh_name != "sheet with holes";
       EXPECT_EQ(sdf->exact(), closed) << mesh_name << " " << backend;
-      EXPECT_EQ(sdf->distance_bound() != nullptr, closed) << mesh_name << " " << backend;
+      ASSERT_NE(sdf->distance_bound(), nullptr) << mesh_name << " " << backend;
       expect_culling_changes_nothing_across_jumps(*sdf, mesh_name + " " + backend);
     }
   }

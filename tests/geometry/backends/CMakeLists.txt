@@ -14,6 +14,7 @@ motionopt_test(motionopt_geometry_vdb_tests
   LIBS motionopt_geometry_vdb motionopt_geometry_embree)
 if(TARGET motionopt_sdf)
   motionopt_test(motionopt_sdf_tests SOURCES ${BACKEND_TEST_DIR}/sdf_factory_test.cpp
+    ${BACKEND_TEST_DIR}/open_mesh_distance_bound_test.cpp
     LIBS motionopt_sdf motionopt_geometry_vdb motionopt_geometry_embree motionopt_geometry_cgal)
   # Reads PARC's terrains through io.
   motionopt_test(motionopt_sdf_accuracy_tests

@@ -1,5 +1,7 @@
 #include "geometry/sdf_factory.h"
 
+#include "geometry/embree/open_mesh_distance_bound.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -7,6 +9,7 @@
 #include <thread>
 
 #include "geometry/embree/embree_signed_distance.h"
+#include "geometry/embree/open_mesh_distance_bound.h"
 #include "geometry/heightfield_sdf.h"
 #include "geometry/procedural_terrain.h"
 #include "geometry/terrain.h"
@@ -146,9 +149,10 @@ TEST(MakeSignedDistance, PrimitivesBoundsHoldUnderAnUnboundedPlaneFarFromTheOthe
 }
 
 // The bound the factory attaches to a mesh backend holds wherever it is given: on every
-// sloppy and damaged file, lower <= phi <= upper at random points. Open ones get none, since
-// their sign also changes away from their faces (given one, the sheet with holes and the box
-// missing a face broke it at points near the holes).
+// sloppy and damaged file, lower <= phi <= upper at random points. Closed ones get the sampled
+// bound; open ones (whose sign also changes away from their faces: a sampled bound broke at
+// points near the sheet's holes and the box's missing face) get the open-mesh bound, except on
+// embree without rim curtains (it signs points behind a face by the face there).
 TEST(MakeSignedDistance, MeshBoundsHoldOnSloppyAndDamagedFilesOrAreNotGiven) {
   std::vector<testing::SloppyMesh> files = testing::sloppy_meshes();
   for (testing::SloppyMesh& m : testing::damaged_meshes()) files.push_back(std::move(m));
@@ -157,8 +161,14 @@ TEST(MakeSignedDistance, MeshBoundsHoldOnSloppyAndDamagedFilesOrAreNotGiven) {
     for (const std::string name : {"embree", "mesh-exact"}) {
       const auto sdf = make_signed_distance(terrain, backend(name));
       const std::string what = m.name + " " + name;
-      EXPECT_EQ(sdf->distance_bound() != nullptr, sdf->exact()) << what;
-      if (m.open) EXPECT_FALSE(sdf->exact()) << what;
+      if (m.open) {
+        EXPECT_FALSE(sdf->exact()) << what;
+      }
+      const bool open_bound = dynamic_cast<const OpenMeshDistanceBound*>(sdf->distance_bound());
+      EXPECT_EQ(open_bound, !sdf->exact() && sdf->distance_bound()) << what;
+      if (name == "mesh-exact" || sdf->exact()) {
+        EXPECT_NE(sdf->distance_bound(), nullptr) << what;
+      }
       if (!sdf->distance_bound()) continue;
       const auto points = testing::random_points(m.lo, m.hi, 3000, 41);
       std::vector<double> phi(points.size()), lower(points.size()), upper(points.size());
