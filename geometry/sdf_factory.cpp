@@ -266,14 +266,11 @@ std::shared_ptr<const DistanceBound> make_distance_bound(const Terrain& terrain,
     return std::make_shared<HeightfieldDistanceBound>(*terrain.heightfield);
   // Sampled bounds need 1-Lipschitz values. An open mesh's sign also changes away from its
   // faces (across a hole, below a rim's curtain): its bound proves balls outside by the
-  // winding number. Embree signs a point behind a face by that face unless curtains bound
-  // the solid, which that bound does not follow: without curtains every point is queried.
+  // winding number, which signs both backends there.
   if ((options.backend == "embree" || options.backend == "mesh-exact") && !sdf.exact()) {
     const auto* embree = dynamic_cast<const EmbreeSignedDistance*>(&sdf);
     const auto* cgal = dynamic_cast<const CgalSignedDistance*>(&sdf);
-    const SolidMesh& solid = embree ? embree->solid() : cgal->solid();
-    if (embree && solid.curtained_rim.empty()) return nullptr;
-    return std::make_shared<OpenMeshDistanceBound>(solid);
+    return std::make_shared<OpenMeshDistanceBound>(embree ? embree->solid() : cgal->solid());
   }
   // The backend's mesh (terrain_mesh) without checking it again.
   const TriangleMesh mesh =

@@ -13,7 +13,7 @@ EmbreeSignedDistance::EmbreeSignedDistance(const TriangleMesh& mesh)
     : solid_(make_solid_mesh(mesh)),
       mesh_query_(std::make_unique<EmbreeMeshQuery>(solid_.surface)) {
   const TriangleMesh& surface = solid_.surface;
-  curtained_ = solid_.winding->num_curtain_edges() > 0;
+  open_ = !solid_.report.closed_solid();
   face_normals_.reserve(surface.triangles.size());
   for (const Eigen::Vector3i& t : surface.triangles) {
     const Eigen::Vector3d n = (surface.vertices[t[1]] - surface.vertices[t[0]])
@@ -74,15 +74,15 @@ int EmbreeSignedDistance::query_one(const Eigen::Vector3d& p, int bound_triangle
   // A closest point inside a face of the union surface: nothing of the surface lies
   // between p and it, so p is on the side of that face it sees (the face has solid behind
   // it and air in front). At edges and vertices, where faces may meet non-manifoldly, the
-  // winding number decides. So it does behind a face of a mesh with rim curtains: a
-  // curtain bounds the solid without being a face (below a sheet's tilted rim, a point
-  // beyond the curtain still has its closest point inside a face above it).
+  // winding number decides. So it does behind a face of an open mesh: a rim's curtain
+  // bounds the solid without being a face (below a sheet's tilted rim, a point beyond the
+  // curtain still has its closest point inside a face above it), and so does a hole's span.
   const bool face = c.feature == TriangleFeature::kFace && distance > 1e-9 &&
                     solid_.judged_faces[c.triangle] &&
                     face_normals_[c.triangle].squaredNorm() > 0.0;
   const bool behind = face && (p - c.point).dot(face_normals_[c.triangle]) < 0.0;
-  const double sign = face && !(behind && curtained_) ? (behind ? -1.0 : 1.0)
-                                                      : (solid_.winding->inside(p) ? -1.0 : 1.0);
+  const double sign = face && !(behind && open_) ? (behind ? -1.0 : 1.0)
+                                                  : (solid_.winding->inside(p) ? -1.0 : 1.0);
   value = distance > 0.0 ? sign * distance : 0.0;
   if (gradient)
     *gradient = distance > 1e-12 ? Eigen::Vector3d(sign * (p - c.point) / distance)

@@ -2,8 +2,9 @@
 // Embree closest point (refined in double) on the solid's boundary (the union surface:
 // faces inside another component are not surface), signed by the side of the closest face
 // where the closest point lies inside a face, else by the generalized winding number (inside
-// when w > 0.5; and behind a face too where rim curtains bound the solid, since a curtain is
-// no face); the two agree wherever the union surface separates solid from air. Overlapping
+// when w > 0.5; and behind a face too where the mesh is open, since a rim's curtain is no face
+// and w falls below 0.5 across a hole's span with no face between); the two agree wherever
+// the union surface separates solid from air, and on open meshes it is mesh-exact's sign. Overlapping
 // components, touching faces, self-intersections, duplicated faces, holes and open terrain sheets
 // need no closing; report() says what the mesh held. Gradient: s * (p - c) / |p - c|, exact off the
 // surface and the medial axis; on the surface the face's outward normal.
@@ -51,7 +52,7 @@ class EmbreeSignedDistance : public SignedDistance {
   SolidMesh solid_;
   std::unique_ptr<EmbreeMeshQuery> mesh_query_;  // over solid_.surface
   std::vector<Eigen::Vector3d> face_normals_;    // unit, outward, per surface triangle
-  bool curtained_ = false;  // rim curtains bound the solid: "behind a face" asks w
+  bool open_ = false;  // not a closed solid: "behind a face" asks w
 };
 
 }  // namespace motionopt

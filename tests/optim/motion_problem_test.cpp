@@ -603,11 +603,12 @@ namespace {
 TEST(MotionProblem, QueryCullingAcrossLargeJumpsOnMeshesAndScenesChangesNothing) {
   std::vector<std::pair<std::string, TriangleMesh>> meshes = closed_test_meshes();
   meshes.emplace_back("sheet with holes", testing::damaged_meshes()[0].mesh);
+  meshes.emplace_back("box missing a face", testing::damaged_meshes()[1].mesh);
   for (const auto& [mesh_name, mesh] : meshes) {
     const Terrain terrain = terrain_from_mesh(mesh);
     for (const std::string backend : {"embree", "mesh-exact"}) {
       const std::unique_ptr<SignedDistance> sdf = sdf_on(terrain, backend);
-      const bool closed = mesh_name != "sheet with holes";
+      const bool closed = mesh_name != "sheet with holes" && mesh_name != "box missing a face";
       EXPECT_EQ(sdf->exact(), closed) << mesh_name << " " << backend;
       ASSERT_NE(sdf->distance_bound(), nullptr) << mesh_name << " " << backend;
       expect_culling_changes_nothing_across_jumps(*sdf, mesh_name + " " + backend);

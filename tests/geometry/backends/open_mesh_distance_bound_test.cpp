@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <functional>
 #include <random>
 #include <string>
 #include <vector>
@@ -44,25 +46,36 @@ TriangleMesh rough_sheet_with_holes() {
   return m;
 }
 
-// A unit box whose side x = 1 has a window: open, and its rim faces sideways (no curtain).
-TriangleMesh box_with_window() {
-  TriangleMesh m = testing::box_mesh(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones());
-  std::vector<Eigen::Vector3i> kept;
-  for (const Eigen::Vector3i& t : m.triangles)
-    if (!(m.vertices[t[0]].x() == 1 && m.vertices[t[1]].x() == 1 && m.vertices[t[2]].x() == 1))
-      kept.push_back(t);
-  m.triangles = kept;
-  const int n = 4, first = static_cast<int>(m.vertices.size());
-  for (int j = 0; j <= n; ++j)
-    for (int k = 0; k <= n; ++k) m.vertices.emplace_back(1.0, 0.25 * j, 0.25 * k);
-  for (int j = 0; j < n; ++j)
-    for (int k = 0; k < n; ++k) {
-      if (j >= 1 && j <= 2 && k >= 1 && k <= 2) continue;
-      const int a = first + j * (n + 1) + k, b = first + (j + 1) * (n + 1) + k;
-      m.triangles.emplace_back(a, b, b + 1);  // facing +x
-      m.triangles.emplace_back(a, b + 1, a + 1);
-    }
-  m.source = "box with a window";
+// A unit box with every face an n x n grid, less the cells `drop(face, i, j)` names (faces
+// z = 0, z = 1, y = 0, y = 1, x = 0, x = 1; cell (i, j) along the face's first and second
+// axis). Open, and its rims face sideways or down: no curtain.
+TriangleMesh gridded_box(int n, const std::function<bool(int, int, int)>& drop,
+                         const std::string& name) {
+  using Eigen::Vector3d;
+  // Origin and two axes per face, ordered so that u x v points outward.
+  const std::array<std::array<Vector3d, 3>, 6> faces = {{
+      {Vector3d(0, 0, 0), Vector3d(0, 1, 0), Vector3d(1, 0, 0)},
+      {Vector3d(0, 0, 1), Vector3d(1, 0, 0), Vector3d(0, 1, 0)},
+      {Vector3d(0, 0, 0), Vector3d(1, 0, 0), Vector3d(0, 0, 1)},
+      {Vector3d(0, 1, 0), Vector3d(0, 0, 1), Vector3d(1, 0, 0)},
+      {Vector3d(0, 0, 0), Vector3d(0, 0, 1), Vector3d(0, 1, 0)},
+      {Vector3d(1, 0, 0), Vector3d(0, 1, 0), Vector3d(0, 0, 1)},
+  }};
+  TriangleMesh m;
+  for (int f = 0; f < 6; ++f) {
+    const int first = static_cast<int>(m.vertices.size());
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; j <= n; ++j)
+        m.vertices.push_back(faces[f][0] + faces[f][1] * i / n + faces[f][2] * j / n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        if (drop(f, i, j)) continue;
+        const int a = first + i * (n + 1) + j, b = first + (i + 1) * (n + 1) + j;
+        m.triangles.emplace_back(a, b, b + 1);
+        m.triangles.emplace_back(a, b + 1, a + 1);
+      }
+  }
+  m.source = name;
   return m;
 }
 
@@ -84,7 +97,16 @@ std::vector<OpenCase> open_cases() {
     if (m.name.find("fan") != std::string::npos || m.name.find("dangling") != std::string::npos)
       out.push_back({m.name, m.mesh});
   out.push_back({"rough sheet with holes", rough_sheet_with_holes()});
-  out.push_back({"box with a window", box_with_window()});
+  out.push_back(
+      {"box with a window",
+       gridded_box(
+           4, [](int f, int i, int j) { return f == 5 && i % 3 && j % 3; }, "box with a window")});
+  // Its top gone and the upper half of one side: the hole's rim bends over an edge, and the
+  // surface w = 0.5 spanning it cuts the corner, away from every face.
+  out.push_back({"box with a bent hole",
+                 gridded_box(
+                     4, [](int f, int i, int) { return f == 1 || (f == 3 && i >= 2); },
+                     "box with a bent hole")});
   out.push_back({"box with a curtained fin", box_with_curtained_fin()});
   return out;
 }
@@ -128,11 +150,6 @@ TEST(OpenMeshDistanceBound, HoldsForEmbreeAndMeshExactOnEveryOpenFile) {
       const SolidMesh& solid = name == "embree"
                                    ? dynamic_cast<const EmbreeSignedDistance&>(*sdf).solid()
                                    : dynamic_cast<const CgalSignedDistance&>(*sdf).solid();
-      // Embree signs points behind a face by the face unless curtains bound the solid.
-      if (name == "embree" && solid.curtained_rim.empty()) {
-        EXPECT_EQ(sdf->distance_bound(), nullptr) << what;
-        continue;
-      }
       ASSERT_NE(sdf->distance_bound(), nullptr) << what;
       const DistanceBound& bound = *sdf->distance_bound();
       const std::vector<Eigen::Vector3d> points = probe_points(solid);
@@ -167,6 +184,29 @@ TEST(OpenMeshDistanceBound, HoldsForEmbreeAndMeshExactOnEveryOpenFile) {
           name.c_str(), dynamic_cast<const OpenMeshDistanceBound&>(bound).proven_outside_nodes(),
           dynamic_cast<const OpenMeshDistanceBound&>(bound).num_nodes(), proven, points.size());
     }
+  }
+}
+
+// On open meshes embree signs by the winding number behind faces too (a hole's span is no
+// face): the same sign as mesh-exact everywhere off the surface, which the bound relies on.
+// (Signed by the face behind it, embree called 690 of 20,000 random points around the box
+// with a bent hole "inside" beyond that span.)
+TEST(OpenMeshDistanceBound, EmbreeAndMeshExactSignOpenMeshesAlike) {
+  for (const OpenCase& c : open_cases()) {
+    const auto embree = backend_on(c.mesh, "embree");
+    const auto exact = backend_on(c.mesh, "mesh-exact");
+    const std::vector<Eigen::Vector3d> points =
+        probe_points(dynamic_cast<const EmbreeSignedDistance&>(*embree).solid());
+    std::vector<double> a(points.size()), b(points.size());
+    embree->query(points.data(), points.size(), a.data(), nullptr);
+    exact->query(points.data(), points.size(), b.data(), nullptr);
+    int differ = 0;
+    for (size_t k = 0; k < points.size(); ++k) {
+      EXPECT_NEAR(std::abs(a[k]), std::abs(b[k]), 1e-9)
+          << c.name << " at " << points[k].transpose();
+      if (std::abs(b[k]) > 1e-6) differ += (a[k] < 0) != (b[k] < 0);
+    }
+    EXPECT_EQ(differ, 0) << c.name;
   }
 }
 

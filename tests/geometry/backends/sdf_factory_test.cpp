@@ -148,12 +148,11 @@ TEST(MakeSignedDistance, PrimitivesBoundsHoldUnderAnUnboundedPlaneFarFromTheOthe
   }
 }
 
-// The bound the factory attaches to a mesh backend holds wherever it is given: on every
-// sloppy and damaged file, lower <= phi <= upper at random points. Closed ones get the sampled
-// bound; open ones (whose sign also changes away from their faces: a sampled bound broke at
-// points near the sheet's holes and the box's missing face) get the open-mesh bound, except on
-// embree without rim curtains (it signs points behind a face by the face there).
-TEST(MakeSignedDistance, MeshBoundsHoldOnSloppyAndDamagedFilesOrAreNotGiven) {
+// The bound the factory attaches to a mesh backend holds on every sloppy and damaged file:
+// lower <= phi <= upper at random points. Closed ones get the sampled bound; open ones (whose
+// sign also changes away from their faces: a sampled bound broke at points near the sheet's
+// holes and the box's missing face) get the open-mesh bound.
+TEST(MakeSignedDistance, MeshBoundsHoldOnSloppyAndDamagedFiles) {
   std::vector<testing::SloppyMesh> files = testing::sloppy_meshes();
   for (testing::SloppyMesh& m : testing::damaged_meshes()) files.push_back(std::move(m));
   for (const testing::SloppyMesh& m : files) {
@@ -164,12 +163,9 @@ TEST(MakeSignedDistance, MeshBoundsHoldOnSloppyAndDamagedFilesOrAreNotGiven) {
       if (m.open) {
         EXPECT_FALSE(sdf->exact()) << what;
       }
+      ASSERT_NE(sdf->distance_bound(), nullptr) << what;
       const bool open_bound = dynamic_cast<const OpenMeshDistanceBound*>(sdf->distance_bound());
-      EXPECT_EQ(open_bound, !sdf->exact() && sdf->distance_bound()) << what;
-      if (name == "mesh-exact" || sdf->exact()) {
-        EXPECT_NE(sdf->distance_bound(), nullptr) << what;
-      }
-      if (!sdf->distance_bound()) continue;
+      EXPECT_EQ(open_bound, !sdf->exact()) << what;
       const auto points = testing::random_points(m.lo, m.hi, 3000, 41);
       std::vector<double> phi(points.size()), lower(points.size()), upper(points.size());
       sdf->query(points.data(), points.size(), phi.data(), nullptr);
