@@ -36,7 +36,11 @@ SampledDistanceBound::SampledDistanceBound(const SignedDistance& sdf,
     if (!h.allFinite() || std::abs(h.head<3>().norm() - 1.0) > 1e-9)
       throw std::invalid_argument(
           "SampledDistanceBound: a half-space needs a finite unit normal and offset");
+  if (!(options.ceiling > 0.0))
+    throw std::invalid_argument("SampledDistanceBound: expected a ceiling > 0, got " +
+                                std::to_string(options.ceiling));
   slack_ = options.slack + kRounding;
+  ceiling_ = options.ceiling;
   grid_ = BoundNodeGrid(solid_lo, solid_hi, options.spacing, options.max_nodes);
   phi_.resize(grid_.size());
   // One x-slab per task; the backend answers each slab as one batch.
@@ -76,7 +80,7 @@ double SampledDistanceBound::outside_box(const Eigen::Vector3d& x) const {
 double SampledDistanceBound::lower_bound_at(const Eigen::Vector3d& x, double phi, double d,
                                             double radius) const {
   const double box = outside_box(x) - radius;
-  return std::max(phi - d - radius, box > 0.0 ? box : -kInf) - slack_;
+  return std::max(phi - d - radius, box > 0.0 ? std::min(box, ceiling_) : -kInf) - slack_;
 }
 
 double SampledDistanceBound::ball_lower_bound(const Eigen::Vector3d& c, double r) const {

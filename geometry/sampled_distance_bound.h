@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 #include "geometry/bound_node_grid.h"
@@ -24,6 +25,9 @@ struct SampledDistanceBoundOptions {
   // Half-spaces {x : n . x + offset <= 0} (n a unit vector, as (n, offset)) the solid may fill
   // beyond the box: an unbounded plane of a scene on the primitives backend.
   std::vector<Eigen::Vector4d> half_spaces;
+  // The SDF's largest value (a grid clamped to its band): beyond the box it is at least the
+  // smaller of this and the distance to the box.
+  double ceiling = std::numeric_limits<double>::infinity();
 };
 
 class SampledDistanceBound : public DistanceBound {
@@ -55,7 +59,7 @@ class SampledDistanceBound : public DistanceBound {
 
   Eigen::Vector3d solid_lo_, solid_hi_;
   std::vector<Eigen::Vector4d> half_spaces_;
-  double slack_ = 0.0;
+  double slack_ = 0.0, ceiling_ = 0.0;
   BoundNodeGrid grid_;
   std::vector<double> phi_;  // at grid_.index(i, j, k)
 };

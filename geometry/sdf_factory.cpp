@@ -298,9 +298,22 @@ std::shared_ptr<const DistanceBound> make_distance_bound(const Terrain& terrain,
 std::unique_ptr<SignedDistance> make_signed_distance(const Terrain& terrain,
                                                      const SdfOptions& options) {
   std::unique_ptr<SignedDistance> sdf = make_backend(terrain, options);
-  // A backend that brings its own bound keeps it; a cached grid file has no solid box.
-  if (!sdf->distance_bound() && terrain.grid_file.empty())
+  // A backend that brings its own bound keeps it.
+  if (sdf->distance_bound()) return sdf;
+  if (terrain.grid_file.empty()) {
     sdf->set_distance_bound(make_distance_bound(terrain, options, *sdf));
+  } else {
+    // A cached grid on its own: clamped to its band (background beyond its box), and trusted
+    // within about a voxel like any vdb grid.
+    const auto& grid = static_cast<const VdbSignedDistance&>(*sdf);
+    Eigen::Vector3d lo, hi;
+    if (grid.grid_box(&lo, &hi)) {
+      SampledDistanceBoundOptions o;
+      o.slack = grid.voxel_size();
+      o.ceiling = grid.background();
+      sdf->set_distance_bound(std::make_shared<SampledDistanceBound>(*sdf, lo, hi, o));
+    }
+  }
   return sdf;
 }
 

@@ -519,5 +519,26 @@ bool VdbSignedDistance::loaded_from_cache() const { return impl_->from_cache; }
 std::string VdbSignedDistance::cache_file() const { return impl_->cache_file; }
 double VdbSignedDistance::exterior_limit() const { return impl_->exterior_limit; }
 double VdbSignedDistance::interior_limit() const { return impl_->interior_limit; }
+double VdbSignedDistance::voxel_size() const { return impl_->voxel; }
+double VdbSignedDistance::background() const { return impl_->grid->background(); }
+
+bool VdbSignedDistance::grid_box(Eigen::Vector3d* lo, Eigen::Vector3d* hi) const {
+  const Impl& m = *impl_;
+  openvdb::CoordBBox box;
+  m.grid->tree().evalLeafBoundingBox(box);  // leaves (band voxels)
+  Tree::ValueAllCIter tile = m.grid->tree().cbeginValueAll();
+  tile.setMaxDepth(Tree::ValueAllCIter::LEAF_DEPTH - 1);  // tiles only (inside ones)
+  for (; tile; ++tile) {
+    if (!(*tile < m.grid->background())) continue;  // nodes' empty slots hold the background
+    openvdb::CoordBBox b;
+    tile.getBoundingBox(b);
+    box.expand(b);
+  }
+  if (box.empty()) return false;
+  // Interpolation reaches one voxel beyond the last value that is not background.
+  *lo = m.origin + m.voxel * Eigen::Vector3d(box.min().x() - 1, box.min().y() - 1, box.min().z() - 1);
+  *hi = m.origin + m.voxel * Eigen::Vector3d(box.max().x() + 1, box.max().y() + 1, box.max().z() + 1);
+  return true;
+}
 
 }  // namespace motionopt

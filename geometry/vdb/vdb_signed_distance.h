@@ -82,6 +82,11 @@ class VdbSignedDistance : public SignedDistance {
   // Values the grid answers for itself: -interior_limit < phi < exterior_limit (metres).
   double exterior_limit() const;
   double interior_limit() const;
+  double voxel_size() const;
+  double background() const;  // the grid's value where nothing was stored (outside): +band
+  // World box beyond which the grid holds only its background (leaves and tiles, grown by the
+  // voxel interpolation reaches); false for an empty grid.
+  bool grid_box(Eigen::Vector3d* lo, Eigen::Vector3d* hi) const;
 
  private:
   VdbSignedDistance();

@@ -19,6 +19,7 @@
 #include "tests/common/far_floor_scene.h"
 #include "tests/common/finite_difference.h"
 #include "tests/common/sloppy_meshes.h"
+#include "tests/common/temp_dir.h"
 
 namespace motionopt {
 namespace {
@@ -618,6 +619,21 @@ TEST(MotionProblem, QueryCullingAcrossLargeJumpsOnMeshesAndScenesChangesNothing)
       sdf_on(terrain_from_solids(testing::far_floor_scene(0.2, true), "plane scene"), "primitives");
   EXPECT_TRUE(scene->exact());
   expect_culling_changes_nothing_across_jumps(*scene, "primitives scene");
+}
+
+// A cached grid read on its own (a .vdb terrain) has a bound too: culling changes nothing.
+TEST(MotionProblem, QueryCullingOnACachedGridFileChangesNothing) {
+  const std::string dir = testing::fresh_temp_dir("culling_grid_file");
+  SdfOptions o;
+  o.backend = "vdb";
+  o.cache_dir = dir;
+  make_signed_distance(terrain_from_mesh(closed_test_meshes()[0].second), o);
+  Terrain grid;
+  grid.grid_file = std::filesystem::directory_iterator(dir)->path().string();
+  const std::unique_ptr<SignedDistance> sdf = sdf_on(grid, "vdb");
+  ASSERT_NE(sdf->distance_bound(), nullptr);
+  expect_culling_changes_nothing_across_jumps(*sdf, "grid file");
+  std::filesystem::remove_all(dir);
 }
 
 // A scene's unbounded plane is a whole half-space on the primitives backend: culling must

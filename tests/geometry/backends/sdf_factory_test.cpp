@@ -16,6 +16,7 @@
 #include "tests/common/far_floor_scene.h"
 #include "tests/common/finite_difference.h"
 #include "tests/common/sloppy_meshes.h"
+#include "tests/common/temp_dir.h"
 #include "tests/geometry/backends/backend_test_meshes.h"
 
 namespace motionopt {
@@ -213,6 +214,36 @@ TEST(MakeSignedDistance, AGridFileTerrainIsReadByVdbOnly) {
     const std::string what = error_of(grid, backend(name));
     EXPECT_NE(what.find(grid.grid_file), std::string::npos) << what;
     EXPECT_NE(what.find("only backend \"vdb\""), std::string::npos) << what;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// A cached grid read on its own is clamped to its band: its bound holds near it and far from
+// it (where a box distance alone would exceed the clamped value), and proves points outside.
+TEST(MakeSignedDistance, AGridFileTerrainGetsABoundThatHolds) {
+  const std::string dir = testing::fresh_temp_dir("factory_grid_bound");
+  for (const Terrain& source : {stairs_terrain(), box_terrain()}) {
+    SdfOptions o = backend("vdb");
+    o.cache_dir = dir;
+    std::filesystem::remove_all(dir);
+    make_signed_distance(source, o);
+    Terrain grid;
+    grid.grid_file = std::filesystem::directory_iterator(dir)->path().string();
+    const auto sdf = make_signed_distance(grid, backend("vdb"));
+    ASSERT_NE(sdf->distance_bound(), nullptr) << source.source;
+    const auto points = testing::random_points(Eigen::Vector3d(-2, -2, -2),
+                                               Eigen::Vector3d(3, 3, 2), 20000, 9);
+    std::vector<double> phi(points.size()), lower(points.size()), upper(points.size());
+    sdf->query(points.data(), points.size(), phi.data(), nullptr);
+    sdf->distance_bound()->point_bounds(points.data(), static_cast<int>(points.size()),
+                                        lower.data(), upper.data());
+    int proven = 0;
+    for (size_t k = 0; k < points.size(); ++k) {
+      ASSERT_LE(lower[k], phi[k]) << source.source << " at " << points[k].transpose();
+      ASSERT_GE(upper[k], phi[k]) << source.source << " at " << points[k].transpose();
+      proven += lower[k] > 0.0;
+    }
+    EXPECT_GT(proven, static_cast<int>(points.size()) / 2) << source.source;
   }
   std::filesystem::remove_all(dir);
 }
