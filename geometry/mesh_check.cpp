@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <numeric>
 #include <sstream>
 #include <unordered_map>
 #include <vector>
@@ -105,6 +106,29 @@ std::vector<int> weld_by_position(const TriangleMesh& mesh) {
     const Eigen::Vector3d& v = mesh.vertices[i];
     const std::array<double, 3> key{v.x() + 0.0, v.y() + 0.0, v.z() + 0.0};
     out[i] = ids.emplace(key, static_cast<int>(i)).first->second;
+  }
+  return out;
+}
+
+std::vector<int> triangle_components(const TriangleMesh& mesh, const std::vector<int>& welded) {
+  std::vector<int> parent(welded.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto root = [&](int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (const Eigen::Vector3i& t : mesh.triangles)
+    for (int k = 1; k < 3; ++k) {
+      const int a = root(welded[t[0]]), b = root(welded[t[k]]);
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    }
+  std::vector<int> number(welded.size(), -1), out;
+  out.reserve(mesh.triangles.size());
+  int count = 0;
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    int& n = number[root(welded[t[0]])];
+    if (n < 0) n = count++;
+    out.push_back(n);
   }
   return out;
 }

@@ -37,6 +37,10 @@ MeshReport check_mesh(const TriangleMesh& mesh);
 MeshReport check_mesh_by_position(const TriangleMesh& mesh);
 // Per vertex, the first vertex at a bitwise-equal position (-0 as +0).
 std::vector<int> weld_by_position(const TriangleMesh& mesh);
+// Per triangle, its component: triangles sharing a vertex of `welded` (weld_by_position) are
+// in one. Components are numbered 0, 1, ... in the order of their first triangle. Triangles
+// must index valid vertices.
+std::vector<int> triangle_components(const TriangleMesh& mesh, const std::vector<int>& welded);
 // Volume by the divergence theorem (assumes a closed mesh; invalid triangles are skipped).
 double mesh_signed_volume(const TriangleMesh& mesh);
 

@@ -1,6 +1,7 @@
 #include "geometry/solid.h"
 
 #include "geometry/fnv1a_hash.h"
+#include "geometry/mesh_hash.h"
 
 namespace motionopt {
 
@@ -35,10 +36,7 @@ std::uint64_t solids_content_hash(const std::vector<Solid>& solids) {
     f.bytes(s.rot.coeffs().data(), 4 * sizeof(double));
     f.bytes(s.size.data(), 4 * sizeof(double));
     if (s.mesh) {
-      f.value(s.mesh->vertices.size());
-      f.value(s.mesh->triangles.size());
-      for (const Eigen::Vector3d& v : s.mesh->vertices) f.bytes(v.data(), 3 * sizeof(double));
-      for (const Eigen::Vector3i& t : s.mesh->triangles) f.bytes(t.data(), 3 * sizeof(int));
+      hash_mesh(f, *s.mesh);
     }
     if (s.heightfield) {
       f.value(s.heightfield->nrow);

@@ -32,11 +32,6 @@ constexpr double kUnclearWinding = 0.05;
 
 std::string where(const TriangleMesh& mesh) { return "solid of mesh '" + mesh.source + "'"; }
 
-int find_root(std::vector<int>& parent, int x) {
-  while (parent[x] != x) x = parent[x] = parent[parent[x]];
-  return x;
-}
-
 // A bounding-box tree over triangles, for "which faces come near this one".
 class BoxTree {
  public:
@@ -267,21 +262,8 @@ SolidMesh make_solid_mesh(const TriangleMesh& input) {
   auto wid = [&](int t, int k) { return welded[mesh.triangles[t][k]]; };
 
   // Components by shared (welded) vertices.
-  std::vector<int> parent(mesh.vertices.size());
-  std::iota(parent.begin(), parent.end(), 0);
-  for (int t = 0; t < nt; ++t)
-    for (int k = 1; k < 3; ++k) {
-      const int a = find_root(parent, wid(t, 0)), b = find_root(parent, wid(t, k));
-      if (a != b) parent[std::max(a, b)] = std::min(a, b);
-    }
-  std::map<int, int> component_of_root;
-  std::vector<int> component(nt);
-  for (int t = 0; t < nt; ++t) {
-    const int root = find_root(parent, wid(t, 0));
-    component[t] =
-        component_of_root.emplace(root, static_cast<int>(component_of_root.size())).first->second;
-  }
-  const int nc = static_cast<int>(component_of_root.size());
+  const std::vector<int> component = triangle_components(mesh, welded);
+  const int nc = component.empty() ? 0 : *std::max_element(component.begin(), component.end()) + 1;
   report.components = static_cast<std::size_t>(nc);
 
   // Algebraic boundary: an undirected edge used more often one way than the other leaves
