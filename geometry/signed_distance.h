@@ -46,6 +46,15 @@ class SignedDistance {
   // True when values are 1-Lipschitz (the terrain's exact SDF, or a minimum of exact SDFs of
   // solids), so that a value computed once bounds the values nearby.
   virtual bool exact() const { return false; }
+  // min(|value|, cap) of query() for points lying close together (one leaf of a grid), where
+  // the backend finds it much cheaper than the signed value and the sign is constant on the
+  // open ball of radius |value| around each point (so a caller may carry a sign from a point
+  // to its neighbours). Returns false, writing nothing, where it has no such shortcut.
+  virtual bool unsigned_distances(const Eigen::Vector3d* points, std::size_t count, double cap,
+                                  double* distances) const {
+    (void)points, (void)count, (void)cap, (void)distances;
+    return false;
+  }
 
   // Cheap conservative bounds on this terrain's phi for skipping queries
   // (geometry/distance_bound.h); null when none is known.

@@ -87,6 +87,8 @@ struct EmbreeMeshQuery::Impl {
   TriangleMesh mesh;
   Eigen::Vector3d origin;              // world position of the local origin
   std::vector<Eigen::Vector3d> local;  // vertices - origin, double
+  // Per triangle, its box (local): lets distances_near skip most near triangles.
+  std::vector<Eigen::AlignedBox3d> boxes;
   float radius_pad = 0.0f;             // covers float rounding of the query point
   std::atomic<long long> embree_bytes{0};
   RTCDevice device = nullptr;
@@ -129,6 +131,21 @@ bool closest_point_callback(RTCPointQueryFunctionArguments* args) {
   return false;
 }
 
+struct GatherState {
+  const std::vector<Eigen::AlignedBox3d>* boxes;
+  Eigen::Vector3d p;  // local, double
+  double squared_reach;
+  std::vector<int>* found;
+};
+
+// Every triangle whose box lies within the reach (in double); the radius never shrinks.
+bool gather_callback(RTCPointQueryFunctionArguments* args) {
+  auto* s = static_cast<GatherState*>(args->userPtr);
+  const int t = static_cast<int>(args->primID);
+  if ((*s->boxes)[t].squaredExteriorDistance(s->p) <= s->squared_reach) s->found->push_back(t);
+  return false;
+}
+
 bool memory_monitor(void* user, ssize_t bytes, bool /*post*/) {
   static_cast<std::atomic<long long>*>(user)->fetch_add(bytes);
   return true;
@@ -161,6 +178,11 @@ EmbreeMeshQuery::EmbreeMeshQuery(const TriangleMesh& mesh) : impl_(std::make_uni
   m.origin = 0.5 * (lo + hi);
   m.local.reserve(nv);
   for (const Eigen::Vector3d& v : mesh.vertices) m.local.push_back(v - m.origin);
+  m.boxes.reserve(mesh.triangles.size());
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    m.boxes.emplace_back(m.local[t[0]]);
+    m.boxes.back().extend(m.local[t[1]]).extend(m.local[t[2]]);
+  }
   const double extent = (hi - lo).maxCoeff();
   m.radius_pad = static_cast<float>(1e-6 * (extent + 1.0));
 
@@ -210,6 +232,110 @@ ClosestPointOnMesh EmbreeMeshQuery::closest_point(const Eigen::Vector3d& p,
   if (r.triangle >= 0 && r.squared_distance > max_distance * max_distance) r = {};
   if (r.triangle >= 0) r.point += impl_->origin;
   return r;
+}
+
+void EmbreeMeshQuery::distances_near(const Eigen::Vector3d* points, std::size_t count, double cap,
+                                     double* distances) const {
+  // Groups of at most this many points gather their near triangles together: smaller groups
+  // reach fewer triangles, at one closest_point and one gather each.
+  constexpr std::size_t kGroup = 64;
+  std::vector<std::size_t> all(count);
+  for (std::size_t i = 0; i < count; ++i) all[i] = i;
+  // Octants of the points' box, until groups are small enough.
+  std::vector<std::vector<std::size_t>> pending{std::move(all)};
+  while (!pending.empty()) {
+    std::vector<std::size_t> group = std::move(pending.back());
+    pending.pop_back();
+    if (group.empty()) continue;
+    Eigen::Vector3d lo = points[group[0]], hi = lo;
+    for (std::size_t i : group) lo = lo.cwiseMin(points[i]), hi = hi.cwiseMax(points[i]);
+    if (group.size() == 1) {
+      distances[group[0]] = std::min(std::sqrt(closest_point(lo).squared_distance), cap);
+      continue;
+    }
+    if (group.size() <= kGroup || lo == hi) {
+      distances_of_group(points, group, lo, hi, cap, distances);
+      continue;
+    }
+    const Eigen::Vector3d mid = 0.5 * (lo + hi);
+    std::vector<std::vector<std::size_t>> octant(8);
+    for (std::size_t i : group) {
+      const Eigen::Vector3d& p = points[i];
+      octant[(p.x() > mid.x()) + 2 * (p.y() > mid.y()) + 4 * (p.z() > mid.z())].push_back(i);
+    }
+    for (auto& o : octant) pending.push_back(std::move(o));
+  }
+}
+
+void EmbreeMeshQuery::distances_of_group(const Eigen::Vector3d* points,
+                                         const std::vector<std::size_t>& group,
+                                         const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                                         double cap, double* distances) const {
+  // Beyond this many triangles near, a closest_point per point (Embree's BVH) is faster.
+  constexpr std::size_t kMaxNear = 192;
+  const Impl& m = *impl_;
+  const Eigen::Vector3d centre = 0.5 * (lo + hi);
+  const double spread = 0.5 * (hi - lo).norm();
+  // Every point lies within `spread` of the centre, so its distance is at most the centre's
+  // plus spread, and a closest triangle under cap lies within reach of the centre.
+  const ClosestPointOnMesh at_centre = closest_point(centre);
+  // (Padded: the closest triangle's own distance squared may round above reach squared.)
+  const double reach =
+      (std::min(std::sqrt(at_centre.squared_distance) + spread, cap) + spread) * (1.0 + 1e-9);
+  if (std::sqrt(at_centre.squared_distance) - spread >= cap) {  // every point at cap or beyond
+    for (std::size_t i : group) distances[i] = cap;
+    return;
+  }
+  std::vector<int> near;
+  if (std::isfinite(reach)) {
+    GatherState state{&m.boxes, centre - m.origin, reach * reach, &near};
+    RTCPointQuery query;
+    query.x = static_cast<float>(state.p.x());
+    query.y = static_cast<float>(state.p.y());
+    query.z = static_cast<float>(state.p.z());
+    query.radius = static_cast<float>(reach) * (1.0f + 1e-6f) + m.radius_pad;
+    query.time = 0.0f;
+    RTCPointQueryContext context;
+    rtcInitPointQueryContext(&context);
+    rtcPointQuery(m.scene, &query, &context, gather_callback, &state);
+  }
+  if (!std::isfinite(reach) || near.size() > kMaxNear) {
+    for (std::size_t i : group)
+      distances[i] = std::min(std::sqrt(closest_point(points[i]).squared_distance), cap);
+    return;
+  }
+  // Nearest to the centre first: each point then finds its closest early, and stops where the
+  // rest lie farther than its best even allowing for its offset from the centre (a box's
+  // distance changes by at most that offset).
+  std::vector<std::pair<double, int>> by_distance(near.size());
+  for (std::size_t k = 0; k < near.size(); ++k)
+    by_distance[k] = {std::sqrt(m.boxes[near[k]].squaredExteriorDistance(centre - m.origin)),
+                      near[k]};
+  std::sort(by_distance.begin(), by_distance.end());
+  for (std::size_t k = 0; k < near.size(); ++k) near[k] = by_distance[k].second;
+  const double offset = spread * (1.0 + 1e-9);  // never short by rounding
+  std::size_t previous = 0;  // the previous point's closest: a tight start for its neighbour
+  for (std::size_t i : group) {
+    const Eigen::Vector3d p = points[i] - m.origin;
+    double best = std::numeric_limits<double>::infinity(), best_root = best;
+    auto measure = [&](std::size_t k) {
+      const Eigen::Vector3i& t = m.mesh.triangles[near[k]];
+      const double d2 = closest_point_on_triangle(p, m.local[t[0]], m.local[t[1]], m.local[t[2]])
+                            .squared_distance;
+      if (d2 < best) best = d2, best_root = std::sqrt(d2), previous = k;
+    };
+    if (!near.empty()) measure(previous);
+    const std::size_t first = previous;
+    // A triangle whose box lies farther than the best so far is ruled out (the margin keeps
+    // rounding from ruling out a tie).
+    for (std::size_t k = 0; k < near.size(); ++k) {
+      if (by_distance[k].first - offset > best_root * (1.0 + 1e-12)) break;
+      if (k == first || m.boxes[near[k]].squaredExteriorDistance(p) > best * (1.0 + 1e-12))
+        continue;
+      measure(k);
+    }
+    distances[i] = std::min(std::sqrt(best), cap);
+  }
 }
 
 std::optional<RayHitOnMesh> EmbreeMeshQuery::cast_ray(const Eigen::Vector3d& origin,
@@ -263,7 +389,8 @@ std::size_t EmbreeMeshQuery::memory_bytes() const {
   return static_cast<std::size_t>(std::max(0LL, m.embree_bytes.load())) +
          m.local.size() * sizeof(Eigen::Vector3d) +
          m.mesh.vertices.size() * sizeof(Eigen::Vector3d) +
-         m.mesh.triangles.size() * sizeof(Eigen::Vector3i);
+         m.mesh.triangles.size() * sizeof(Eigen::Vector3i) +
+         m.boxes.size() * sizeof(Eigen::AlignedBox3d);
 }
 
 }  // namespace motionopt

@@ -8,6 +8,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "geometry/triangle_mesh.h"
 
@@ -50,6 +51,13 @@ class EmbreeMeshQuery {
   ClosestPointOnMesh closest_point(
       const Eigen::Vector3d& p,
       double max_distance = std::numeric_limits<double>::infinity()) const;
+  // min(distance to the mesh, cap) for each of `count` points lying close together (one leaf
+  // of a grid), as closest_point measures it: the triangles that can be
+  // closest to some point under cap are gathered once (one Embree query), then each point is
+  // measured against them. Cheaper than a closest_point per point where few triangles lie
+  // near; where many do, it takes closest_point per point.
+  void distances_near(const Eigen::Vector3d* points, std::size_t count, double cap,
+                      double* distances) const;
   // First hit along origin + t * direction (direction need not be unit), t > 0. When
   // up_facing_only, hits on triangles whose normal does not point up (n.z <= 0) are
   // passed through.
@@ -62,6 +70,11 @@ class EmbreeMeshQuery {
   std::size_t memory_bytes() const;
 
  private:
+  // distances_near for points[group], whose box is lo..hi.
+  void distances_of_group(const Eigen::Vector3d* points, const std::vector<std::size_t>& group,
+                          const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double cap,
+                          double* distances) const;
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -46,6 +46,13 @@ void EmbreeSignedDistance::query_with_hints(const Eigen::Vector3d* points, std::
   }
 }
 
+bool EmbreeSignedDistance::unsigned_distances(const Eigen::Vector3d* points, std::size_t count,
+                                              double cap, double* distances) const {
+  if (!exact()) return false;  // an open mesh's sign also changes away from its faces
+  mesh_query_->distances_near(points, count, cap, distances);
+  return true;
+}
+
 // The result does not depend on `bound_triangle` (any triangle's distance bounds the search;
 // ties go to the lowest triangle index), so batches and hints change no bit.
 int EmbreeSignedDistance::query_one(const Eigen::Vector3d& p, int bound_triangle, double& value,

@@ -36,6 +36,10 @@ class EmbreeSignedDistance : public SignedDistance {
   // Where the mesh bounds a closed solid; an open mesh's sign may change away from its
   // surface (across a hole, a rim curtain).
   bool exact() const override { return solid_.report.closed_solid(); }
+  // Where the mesh bounds a closed solid: closest-point distances (EmbreeMeshQuery::
+  // distances_near) without the signs' winding numbers.
+  bool unsigned_distances(const Eigen::Vector3d* points, std::size_t count, double cap,
+                          double* distances) const override;
   // hints[k]: the closest triangle found for this point before; its distance bounds the
   // search from the start. `hints` may be null (query()).
   void query_with_hints(const Eigen::Vector3d* points, std::size_t count, double* values,

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+#include <vector>
+
 #include "tests/geometry/backends/backend_test_meshes.h"
 
 namespace motionopt {
@@ -77,6 +80,38 @@ TEST(EmbreeMeshQuery, ClosestPointEqualsBruteForceFarFromTheOrigin) {
     EXPECT_NEAR((r.point - p).norm(), std::sqrt(r.squared_distance), 1e-9);
     (void)best_t;
   }
+}
+
+// distances_near gathers the triangles near a cluster of points once, then measures each point
+// against them: the same distances as closest_point, capped.
+TEST(EmbreeMeshQuery, DistancesNearEqualClosestPointCapped) {
+  // Overlapping boxes and a sphere: many small triangles near some clusters, few near others.
+  TriangleMesh mesh = testing::icosphere_mesh(Eigen::Vector3d(0.5, 0.4, 0.3), 0.35, 4);
+  testing::append_box(mesh, Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0.8, 0.2));
+  testing::append_box(mesh, Eigen::Vector3d(0.6, 0.1, -0.1), Eigen::Vector3d(0.9, 0.3, 0.7));
+  const EmbreeMeshQuery query(mesh);
+  int capped = 0, measured = 0;
+  for (int cluster = 0; cluster < 40; ++cluster) {
+    const Eigen::Vector3d corner = random_points(
+        Eigen::Vector3d(-0.4, -0.4, -0.4), Eigen::Vector3d(1.2, 1.1, 0.9), 1, 100 + cluster)[0];
+    // A grid leaf's worth of points (8 x 8 x 8 at 2 cm) and a few stray ones.
+    std::vector<Eigen::Vector3d> points;
+    for (int i = 0; i < 512; ++i)
+      points.push_back(corner + 0.02 * Eigen::Vector3d(i >> 6, (i >> 3) & 7, i & 7));
+    for (const Eigen::Vector3d& p : random_points(corner, corner.array() + 0.3, 20, cluster))
+      points.push_back(p);
+    const double cap = cluster % 2 ? 0.2 : std::numeric_limits<double>::infinity();
+    std::vector<double> distances(points.size(), -1.0);
+    query.distances_near(points.data(), points.size(), cap, distances.data());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const double expected =
+          std::min(std::sqrt(query.closest_point(points[i]).squared_distance), cap);
+      ASSERT_EQ(distances[i], expected) << "cluster " << cluster << ", point " << i;
+      (expected == cap ? capped : measured) += 1;
+    }
+  }
+  EXPECT_GT(capped, 1000);
+  EXPECT_GT(measured, 5000);
 }
 
 TEST(EmbreeMeshQuery, MaxDistanceLimitsTheSearch) {

@@ -130,6 +130,25 @@ TEST(EmbreeSignedDistance, HintsChangeNoBitAndComeBackAsTheClosestTriangle) {
   }
 }
 
+// Unsigned distances (no winding numbers) are |value| where the mesh bounds a closed solid;
+// an open mesh, whose sign changes away from its faces too, has none.
+TEST(EmbreeSignedDistance, UnsignedDistancesAreTheMagnitudesOnClosedSolidsOnly) {
+  TriangleMesh mesh = testing::box_mesh(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 1));
+  testing::append_box(mesh, Eigen::Vector3d(0.5, 0.2, 0.3), Eigen::Vector3d(1.4, 0.6, 1.5));
+  const EmbreeSignedDistance sdf(mesh);
+  const std::vector<Eigen::Vector3d> points =
+      random_points(Eigen::Vector3d(-0.3, -0.3, -0.3), Eigen::Vector3d(1.7, 1.3, 1.8), 400, 9);
+  std::vector<double> values(points.size()), distances(points.size());
+  sdf.query(points.data(), points.size(), values.data(), nullptr);
+  ASSERT_TRUE(sdf.unsigned_distances(points.data(), points.size(), 0.3, distances.data()));
+  for (std::size_t i = 0; i < points.size(); ++i)
+    EXPECT_EQ(distances[i], std::min(std::abs(values[i]), 0.3)) << i;
+  TriangleMesh open = testing::box_mesh(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 1));
+  open.triangles.pop_back();
+  EXPECT_FALSE(
+      EmbreeSignedDistance(open).unsigned_distances(points.data(), 1, 0.3, distances.data()));
+}
+
 TEST(EmbreeSignedDistance, NonFinitePointsGetNaN) {
   testing::expect_nan_at_non_finite_points(EmbreeSignedDistance(testing::box_mesh(kLo, kHi)),
                                            Eigen::Vector3d(0.5, 0.4, 0.3));
