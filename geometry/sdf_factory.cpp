@@ -12,6 +12,7 @@
 #include "geometry/heightfield_mesh.h"
 #include "geometry/heightfield_sdf.h"
 #include "geometry/mesh_check.h"
+#include "geometry/mesh_hash.h"
 #include "geometry/primitive_distance.h"
 #include "geometry/primitives_signed_distance.h"
 #include "geometry/sampled_distance_bound.h"
@@ -184,6 +185,44 @@ std::unique_ptr<SignedDistance> make_scene_vdb(const Terrain& terrain, const Sdf
   return std::make_unique<VdbSignedDistance>(parts, key, options, std::move(far_field));
 }
 
+// A closed mesh of overlapping components on vdb (one OBJ of a level): one part per component
+// (its vertex box), all answered by the union surface's exact SDF, so the grid holds the
+// union's true distances (as meshToVolume of that surface would, within its error) and its
+// winding-number signs, where meshToVolume's flood fill missed signs inside overlaps and
+// needed twice the memory (the 112-solid overlap scene at 2 cm: 274 -> 134 MiB). Each leaf
+// evaluates the shared SDF once (fill_from_solids dedupes parts by SDF). Empty for one
+// component, components that neither cross nor bury faces of each other (the bundled overhang:
+// its grid stays meshToVolume's, bit for bit), or an open mesh.
+std::vector<VdbSolid> component_parts(const EmbreeSignedDistance& union_sdf,
+                                      std::shared_ptr<const SignedDistance> shared) {
+  const SolidMeshReport& report = union_sdf.solid().report;
+  if (!report.closed_solid() || report.components < 2 ||
+      (report.dropped_triangles == 0 && report.split_triangles == 0))
+    return {};
+  const SolidMesh& solid = union_sdf.solid();
+  const TriangleMesh& mesh = solid.oriented;
+  const std::vector<int> component = triangle_components(mesh, weld_by_position(mesh));
+  const Eigen::Vector3d inf = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  std::vector<VdbSolid> parts;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    if (static_cast<std::size_t>(component[t]) >= parts.size())
+      parts.push_back({inf, -inf, shared});
+    VdbSolid& part = parts[component[t]];
+    for (int k = 0; k < 3; ++k) {
+      part.lo = part.lo.cwiseMin(mesh.vertices[mesh.triangles[t][k]]);
+      part.hi = part.hi.cwiseMax(mesh.vertices[mesh.triangles[t][k]]);
+    }
+  }
+  return parts;
+}
+
+std::uint64_t mesh_components_key(const TriangleMesh& mesh) {
+  Fnv1a f;
+  f.bytes("motionopt-mesh-components", 25);
+  hash_mesh(f, mesh);
+  return f.h;
+}
+
 }  // namespace
 
 namespace {
@@ -230,6 +269,7 @@ std::unique_ptr<SignedDistance> make_backend(const Terrain& terrain, const SdfOp
   // The grid is built from the union surface: faces inside another component get no band
   // (fewer voxels) and give no false depths inside overlaps.
   const TriangleMesh* grid_mesh = &mesh;
+  std::vector<VdbSolid> parts;
   if (terrain.heightfield) {  // exact for the terrain as defined (unbounded columns)
     far_field = std::make_shared<HeightfieldSignedDistance>(*terrain.heightfield);
   } else {
@@ -249,6 +289,14 @@ std::unique_ptr<SignedDistance> make_backend(const Terrain& terrain, const SdfOp
     }
     grid_mesh = &embree->solid().surface;
     far_field = embree;
+    parts = component_parts(*embree, embree);
+  }
+  if (!parts.empty()) {
+    const std::uint64_t key = mesh_components_key(mesh);
+    if (coarse_far_field(options))
+      far_field =
+          std::make_shared<VdbSignedDistance>(parts, key, coarse_options(options), far_field);
+    return std::make_unique<VdbSignedDistance>(parts, key, options, std::move(far_field));
   }
   if (coarse_far_field(options))
     far_field = std::make_shared<VdbSignedDistance>(*grid_mesh, coarse_options(options),

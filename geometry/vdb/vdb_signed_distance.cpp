@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "geometry/fnv1a_hash.h"
+#include "geometry/mesh_hash.h"
 
 namespace motionopt {
 namespace {
@@ -55,10 +56,7 @@ std::uint64_t grid_key(const TriangleMesh& mesh, const SdfOptions& o) {
   Fnv1a f = grid_options_hash("motionopt-vdb-sdf-v2", o);
   f.value(kMeshToVolumeFlags);
   f.value(static_cast<std::uint32_t>(OPENVDB_LIBRARY_VERSION_NUMBER));
-  f.value(mesh.vertices.size());
-  f.value(mesh.triangles.size());
-  for (const Eigen::Vector3d& v : mesh.vertices) f.bytes(v.data(), 3 * sizeof(double));
-  for (const Eigen::Vector3i& t : mesh.triangles) f.bytes(t.data(), 3 * sizeof(int));
+  hash_mesh(f, mesh);
   return f.h;
 }
 
@@ -156,10 +154,88 @@ void VdbSignedDistance::Impl::finish(const SdfOptions& options) {
   std::filesystem::rename(tmp, cache_file);
 }
 
-// Leaf by leaf: the solids whose grown box reaches the leaf, their values at its centre to
-// skip leaves wholly beyond the bands and solids that cannot be the minimum there (every
-// value is 1-Lipschitz: it changes by at most the leaf's half diagonal r across it), then
-// the rest at every voxel centre, in one batch per solid.
+namespace {
+
+// The sign of a signed neighbour among the 26 around voxel n (offset order) whose
+// surface-free ball overlaps n's, 0 for none.
+int diagonal_sign(const std::vector<double>& d, const std::vector<signed char>& sign, int n,
+                  double voxel) {
+  constexpr int kDim = static_cast<int>(Leaf::DIM);
+  const int x = n >> 6, y = (n >> 3) & 7, z = n & 7;
+  for (int a = std::max(x - 1, 0); a <= std::min(x + 1, kDim - 1); ++a)
+    for (int b = std::max(y - 1, 0); b <= std::min(y + 1, kDim - 1); ++b)
+      for (int c = std::max(z - 1, 0); c <= std::min(z + 1, kDim - 1); ++c) {
+        const int m = 64 * a + 8 * b + c;
+        const double apart =
+            voxel * std::sqrt(static_cast<double>((a - x) * (a - x) + (b - y) * (b - y) +
+                                                  (c - z) * (c - z)));
+        if (sign[m] && std::abs(d[m]) + d[n] > (1.0 + 1e-6) * apart) return sign[m];
+      }
+  return 0;
+}
+
+// Signs for one leaf's distances d (unsigned_distances at its voxel centres, offset order): no
+// surface lies within d of a voxel, so two neighbours whose distances add up to more than a
+// voxel have one sign (their balls overlap); a voxel no sign reaches asks the SDF for its own.
+void sign_by_spreading(const SignedDistance& sdf, const std::vector<Eigen::Vector3d>& centres,
+                       std::vector<double>& d, double voxel, std::vector<signed char>& sign,
+                       std::vector<int>& stack) {
+  constexpr int kDim = static_cast<int>(Leaf::DIM);
+  const double reach = (1.0 + 1e-6) * voxel;  // a margin for rounding in d
+  const double on_surface = 1e-6 * voxel;
+  std::fill(sign.begin(), sign.end(), 0);
+  for (;;) {
+    // The farthest voxel without a sign: far from the surface its sign is cheap to find (the
+    // winding number opens few nodes) and it carries far.
+    int seed = -1;
+    for (int n = 0; n < static_cast<int>(Leaf::SIZE); ++n)
+      if (!sign[n] && (seed < 0 || d[n] > d[seed])) seed = n;
+    if (seed < 0) break;
+    // On the surface (the grid's planes often hold faces; rounding leaves ~1e-16): a value
+    // this small reads the same with either sign.
+    if (d[seed] < on_surface) {
+      sign[seed] = 1;
+      continue;
+    }
+    // A diagonal neighbour's ball may reach it where no face neighbour's did (near a tilted
+    // face); else its sign is asked halfway to the edge of its ball, off the grid's planes: a
+    // voxel centre may lie exactly on a face buried between touching solids (stairs at
+    // multiples of the voxel), where the winding number is undefined.
+    sign[seed] = diagonal_sign(d, sign, seed, voxel);
+    if (!sign[seed]) {
+      const Eigen::Vector3d off = 0.5 * d[seed] * Eigen::Vector3d(0.5377, 0.2531, 0.8044);
+      const Eigen::Vector3d probe = centres[seed] + off;
+      double value = 0.0;
+      sdf.query(&probe, 1, &value, nullptr);
+      sign[seed] = value < 0.0 ? -1 : 1;
+    }
+    if (sign[seed] < 0) d[seed] = -d[seed];
+    stack.assign(1, seed);
+    while (!stack.empty()) {
+      const int n = stack.back();
+      stack.pop_back();
+      const int x = n >> 6, y = (n >> 3) & 7, z = n & 7;  // offset = 64 x + 8 y + z
+      const int neighbours[6][2] = {{x > 0, -64},      {x < kDim - 1, 64}, {y > 0, -8},
+                                    {y < kDim - 1, 8}, {z > 0, -1},        {z < kDim - 1, 1}};
+      for (const auto& [inside_leaf, step] : neighbours) {
+        const int m = n + step;
+        // The two surface-free balls overlap: one sign holds in both.
+        if (!inside_leaf || sign[m] || !(std::abs(d[n]) + d[m] > reach)) continue;
+        sign[m] = sign[n];
+        if (sign[n] < 0) d[m] = -d[m];
+        stack.push_back(m);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+// Leaf by leaf: the solids whose grown box reaches the leaf (a shared SDF once), their values
+// at its centre to skip leaves wholly beyond the bands and solids that cannot be the minimum
+// there (every value is 1-Lipschitz: it changes by at most the leaf's half diagonal r across
+// it), then the rest at every voxel centre, in one batch per solid: signed values, or where
+// the SDF has them, unsigned distances (capped at the bands) signed by sign_by_spreading.
 void VdbSignedDistance::Impl::fill_from_solids(const std::vector<VdbSolid>& solids,
                                                const SdfOptions& options) {
   const double exterior = options.exterior_band, interior = options.interior_band;
@@ -195,28 +271,51 @@ void VdbSignedDistance::Impl::fill_from_solids(const std::vector<VdbSolid>& soli
   const float outside_value = static_cast<float>(exterior);
   const float inside_value = static_cast<float>(-interior);
   const double r = 0.5 * (kDim - 1) * std::sqrt(3.0) * voxel;
+  // Distances at or beyond both bands only decide a voxel's sign (and a capped distance still
+  // bounds how far that sign carries).
+  const double cap_distance = std::max(exterior, interior);
+  constexpr double kInfinity = std::numeric_limits<double>::infinity();
   enum : char { kNothing, kInsideTile, kLeaf };
   std::vector<char> kind(leaves, kNothing);
   std::vector<Leaf*> built(leaves, nullptr);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves, 16), [&](const auto& range) {
     std::vector<Eigen::Vector3d> centres(Leaf::SIZE);
     std::vector<double> phi(Leaf::SIZE), v(Leaf::SIZE);
-    std::vector<std::pair<double, int>> near;
+    struct Near {
+      double lo;  // a lower bound on the part's value at the leaf centre
+      int solid;
+    };
+    std::vector<Near> near;
+    std::vector<signed char> sign(Leaf::SIZE);
+    std::vector<int> stack;
     for (std::size_t g = range.begin(); g != range.end(); ++g) {
       const std::array<int, 3>& o = entries[starts[g]].leaf;
       const Eigen::Vector3d corner = origin + voxel * Eigen::Vector3d(o[0], o[1], o[2]);
       const Eigen::Vector3d centre = corner + Eigen::Vector3d::Constant(0.5 * (kDim - 1) * voxel);
       near.clear();
-      double phi_centre = std::numeric_limits<double>::infinity();
+      // Bounds on the union's value at the centre: lo for skipping the leaf, hi for making it
+      // an inside tile and for the cut below which a part may be the minimum.
+      double phi_lo = std::numeric_limits<double>::infinity(), phi_hi = phi_lo;
       for (std::size_t k = starts[g]; k < starts[g + 1]; ++k) {
         const int i = entries[k].solid;
+        const SignedDistance& sdf = *solids[i].sdf;
+        // Parts sharing one SDF (a mesh's components, all answered by its union surface)
+        // give the same values: the first part of the leaf evaluates it.
+        if (std::any_of(near.begin(), near.end(),
+                        [&](const Near& n) { return solids[n.solid].sdf == solids[i].sdf; }))
+          continue;
+        // Near the surface the leaf is filled whatever the sign, and an unsigned distance
+        // (no winding number) bounds the value from both sides.
         double d = 0.0;
-        solids[i].sdf->query(&centre, 1, &d, nullptr);
-        near.emplace_back(d, i);
-        phi_centre = std::min(phi_centre, d);
+        const bool bounded = sdf.unsigned_distances(&centre, 1, kInfinity, &d) &&
+                             d < std::min(exterior, interior) + r;
+        if (!bounded) sdf.query(&centre, 1, &d, nullptr);
+        near.push_back({bounded ? -d : d, i});
+        phi_lo = std::min(phi_lo, near.back().lo);
+        phi_hi = std::min(phi_hi, d);
       }
-      if (phi_centre - r >= exterior) continue;
-      if (phi_centre + r <= -interior) {
+      if (phi_lo - r >= exterior) continue;
+      if (phi_hi + r <= -interior) {
         kind[g] = kInsideTile;
         continue;
       }
@@ -225,10 +324,14 @@ void VdbSignedDistance::Impl::fill_from_solids(const std::vector<VdbSolid>& soli
         centres[n] = corner + voxel * Eigen::Vector3d(c.x(), c.y(), c.z());
       }
       std::fill(phi.begin(), phi.end(), std::numeric_limits<double>::infinity());
-      const double cut = std::min(phi_centre + r, exterior);
-      for (const auto& [d, i] : near) {
-        if (!(d - r < cut)) continue;
-        solids[i].sdf->query(centres.data(), centres.size(), v.data(), nullptr);
+      const double cut = std::min(phi_hi + r, exterior);
+      for (const auto& [lo, i] : near) {
+        if (!(lo - r < cut)) continue;
+        if (solids[i].sdf->unsigned_distances(centres.data(), centres.size(), cap_distance,
+                                              v.data()))
+          sign_by_spreading(*solids[i].sdf, centres, v, voxel, sign, stack);
+        else
+          solids[i].sdf->query(centres.data(), centres.size(), v.data(), nullptr);
         for (std::size_t n = 0; n < phi.size(); ++n) phi[n] = std::min(phi[n], v[n]);
       }
       auto leaf = std::make_unique<Leaf>(openvdb::Coord(o[0], o[1], o[2]), outside_value, false);

@@ -1,9 +1,13 @@
 // "vdb": an OpenVDB narrow-band level set of a closed triangle mesh (heightfields through
 // their closed blocky mesh), built with meshToVolume(DISABLE_RENORMALIZATION) so the band
-// holds near-exact distances; or of a union of solids (a scene), filled from their own
-// signed distances at the voxel centres. A query reads the 8 voxels around the point and returns the
-// trilinear interpolant and that same interpolant's gradient, so value and gradient agree
-// (the gradient jumps across voxel faces).
+// holds near-exact distances; or of a union of solids, filled from their signed distances at
+// the voxel centres: a scene's solids each with its own, or a mesh of several closed
+// components (one OBJ of a level; make_signed_distance) each over its own box, all with the
+// union surface's exact SDF (evaluated once per leaf). Where an SDF gives unsigned distances
+// cheaply (Embree on a closed solid), a leaf takes those and carries signs from voxel to
+// voxel, asking the SDF only where no sign reaches. A query reads the 8 voxels around the
+// point and returns the trilinear interpolant and that same interpolant's gradient, so value
+// and gradient agree (the gradient jumps across voxel faces).
 //
 // Reach: a point is answered by the grid when all 8 voxel values lie inside the trusted
 // band, |v| < band - 1 voxel (exterior_band above, interior_band below the surface);
@@ -38,7 +42,8 @@ struct VdbSolid {
   // World box holding the part of the solid the grid covers (for an unbounded plane, the
   // caller's choice of extent; beyond the grid the far field answers).
   Eigen::Vector3d lo, hi;
-  std::shared_ptr<const SignedDistance> sdf;  // the solid's own signed distance
+  // The solid's own signed distance, or one shared by several parts (evaluated once per leaf).
+  std::shared_ptr<const SignedDistance> sdf;
 };
 
 class VdbSignedDistance : public SignedDistance {
@@ -47,10 +52,11 @@ class VdbSignedDistance : public SignedDistance {
   // std::invalid_argument for an empty mesh, voxel_size <= 0 or a band under 3 voxels.
   VdbSignedDistance(const TriangleMesh& mesh, const SdfOptions& options,
                     std::shared_ptr<const SignedDistance> far_field);
-  // The union of `solids` (the minimum of their signed distances, as UnionSignedDistance),
-  // its value computed at every voxel centre within the bands of some solid's box: the band
-  // holds exact values at the nodes, so outside the union a trilinear value is within
-  // sqrt(3)/2 voxel of the exact distance (the minimum is 1-Lipschitz). Voxel centres lie at
+  // The union of `solids` (the minimum of their signed distances, as UnionSignedDistance;
+  // parts may share one SDF), its value computed at every voxel centre within the bands of
+  // some solid's box: the band holds exact values at the nodes, so outside the union a
+  // trilinear value is within sqrt(3)/2 voxel of the exact distance (the minimum is
+  // 1-Lipschitz, which the leaf skipping relies on). Voxel centres lie at
   // integer multiples of voxel_size in the world. Deep inside (beyond the interior band) the
   // leaves the boxes reach are inside tiles; elsewhere untouched space reads as outside.
   // content_key names the solids in the cache (the caller's hash of their content; the boxes

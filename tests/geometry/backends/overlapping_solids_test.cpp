@@ -7,8 +7,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
+#include "geometry/embree/embree_signed_distance.h"
 #include "geometry/sdf_factory.h"
+#include "geometry/vdb/vdb_signed_distance.h"
+#include "tests/common/temp_dir.h"
 #include "tests/geometry/backends/backend_test_meshes.h"
 
 namespace motionopt {
@@ -88,6 +92,58 @@ TEST(OverlappingSolids, VdbSignsTheUnion) {
   EXPECT_GT(c.inside, 100);
   EXPECT_EQ(c.wrong, 0);
   EXPECT_LE(c.outside_max, o.voxel_size);
+}
+
+// vdb on one mesh of overlapping closed components fills its grid from the union surface's
+// exact SDF: inside an overlap the depth is the union's (as embree's), not the depth of the
+// deeper single box (0.1 here).
+TEST(OverlappingSolids, VdbDepthsInsideOverlapsAreTheUnions) {
+  TriangleMesh mesh = testing::box_mesh(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(2, 2, 2));
+  testing::append_box(mesh, Eigen::Vector3d(0.9, 0.5, 0.5), Eigen::Vector3d(1.1, 1.5, 3));
+  Terrain terrain;
+  terrain.mesh = mesh;
+  SdfOptions o;
+  o.backend = "vdb";
+  o.voxel_size = 0.02;
+  o.exterior_band = 0.1;
+  o.interior_band = 0.3;
+  const auto vdb = make_signed_distance(terrain, o);
+  const Eigen::Vector3d p(1.0, 1.0, 1.9);  // in both boxes; the union's top is 0.14 m away
+  EXPECT_NEAR(vdb->value(p), -std::sqrt(0.02), o.voxel_size);
+  o.backend = "embree";
+  EXPECT_NEAR(make_signed_distance(terrain, o)->value(p), -std::sqrt(0.02), 1e-12);
+}
+
+// The filled grid of a mesh's components is cached by the mesh's content and read back; it
+// never shares a file with the meshToVolume grid of the same union surface.
+TEST(OverlappingSolids, VdbGridOfComponentsIsCachedAndReadBack) {
+  const testing::OverlappingSolidsScene scene = testing::overlapping_solids_scene(3.0, 6, 5);
+  SdfOptions o;
+  o.backend = "vdb";
+  o.voxel_size = 0.04;
+  o.cache_dir = testing::fresh_temp_dir("vdb_components_cache");
+  const auto first = make_signed_distance(scene_terrain(scene), o);
+  const auto* first_vdb = dynamic_cast<const VdbSignedDistance*>(first.get());
+  ASSERT_NE(first_vdb, nullptr);
+  EXPECT_FALSE(first_vdb->loaded_from_cache());
+  ASSERT_TRUE(std::filesystem::exists(first_vdb->cache_file()));
+  const auto second = make_signed_distance(scene_terrain(scene), o);
+  const auto* second_vdb = dynamic_cast<const VdbSignedDistance*>(second.get());
+  ASSERT_NE(second_vdb, nullptr);
+  EXPECT_TRUE(second_vdb->loaded_from_cache());
+  EXPECT_EQ(second_vdb->cache_file(), first_vdb->cache_file());
+  const Eigen::Vector3d hi = scene.hi + Eigen::Vector3d(0, 0, 0.3);
+  for (const Eigen::Vector3d& p : testing::random_points(scene.lo, hi, 500, 23))
+    EXPECT_EQ(first->value(p), second->value(p));
+  const EmbreeSignedDistance embree(scene.mesh);
+  const VdbSignedDistance mesh_to_volume(embree.solid().surface, o, nullptr);
+  EXPECT_NE(mesh_to_volume.cache_file(), first_vdb->cache_file());
+  // A moved vertex is another mesh.
+  Terrain moved = scene_terrain(scene);
+  moved.mesh.vertices[3].z() += 0.01;
+  const auto third = make_signed_distance(moved, o);
+  EXPECT_FALSE(dynamic_cast<const VdbSignedDistance&>(*third).loaded_from_cache());
+  std::filesystem::remove_all(o.cache_dir);
 }
 
 }  // namespace

@@ -2,10 +2,15 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <vector>
 
 #include "geometry/embree/embree_signed_distance.h"
 #include "tests/common/finite_difference.h"
@@ -291,6 +296,147 @@ TEST(VdbSignedDistance, FilledFromSolidsHoldsTheUnionWithinHalfADiagonal) {
   moved[1].hi.x() += 0.01;
   EXPECT_FALSE(VdbSignedDistance(moved, 17, o, nullptr).loaded_from_cache());
   std::filesystem::remove_all(dir);
+}
+
+// Forwards to another SDF, counting the points asked; can hide its unsigned distances.
+class ForwardingSdf : public SignedDistance {
+ public:
+  ForwardingSdf(std::shared_ptr<const SignedDistance> inner, bool with_unsigned)
+      : inner_(std::move(inner)), with_unsigned_(with_unsigned) {}
+  void query(const Eigen::Vector3d* points, std::size_t count, double* values,
+             Eigen::Vector3d* gradients) const override {
+    asked_ += count;
+    inner_->query(points, count, values, gradients);
+  }
+  bool unsigned_distances(const Eigen::Vector3d* points, std::size_t count, double cap,
+                          double* distances) const override {
+    if (!with_unsigned_) return false;
+    asked_ += count;
+    return inner_->unsigned_distances(points, count, cap, distances);
+  }
+  std::string name() const override { return "forwarding"; }
+  std::size_t memory_bytes() const override { return 0; }
+  bool exact() const override { return inner_->exact(); }
+  std::size_t asked() const { return asked_; }
+
+ private:
+  std::shared_ptr<const SignedDistance> inner_;
+  bool with_unsigned_;
+  mutable std::atomic<std::size_t> asked_{0};
+};
+
+// Every value of the grid, read at the voxel centres of a box (no far field: the grid's own).
+std::vector<double> grid_values(const VdbSignedDistance& sdf, const Eigen::Vector3d& lo,
+                                const Eigen::Vector3d& hi, double voxel) {
+  std::vector<double> out;
+  const Eigen::Vector3i n = ((hi - lo) / voxel).array().ceil().cast<int>();
+  for (int x = 0; x <= n.x(); ++x)
+    for (int y = 0; y <= n.y(); ++y)
+      for (int z = 0; z <= n.z(); ++z)
+        out.push_back(
+            sdf.value(voxel * (Eigen::Vector3d(x, y, z) + (lo / voxel).array().floor().matrix())));
+  return out;
+}
+
+// A mesh of rotated, overlapping closed boxes (no face on the grid's planes), with the parts the
+// mesh path fills from: one per box, all answered by the union surface's SDF.
+struct RotatedBoxes {
+  TriangleMesh mesh;
+  std::vector<Eigen::Vector3d> lo, hi;  // per box, vertex boxes
+};
+RotatedBoxes rotated_boxes() {
+  RotatedBoxes out;
+  const Eigen::Vector3d centres[3] = {{0.3, 0.3, 0.2}, {0.6, 0.4, 0.35}, {0.45, 0.7, 0.1}};
+  for (int b = 0; b < 3; ++b) {
+    TriangleMesh box =
+        testing::box_mesh(Eigen::Vector3d(-0.25, -0.15, -0.1), Eigen::Vector3d(0.25, 0.15, 0.1));
+    const Eigen::Matrix3d rotation =
+        Eigen::AngleAxisd(0.4 + b, Eigen::Vector3d(1, 2 - b, 3).normalized()).toRotationMatrix();
+    const int base = static_cast<int>(out.mesh.vertices.size());
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
+    for (const Eigen::Vector3d& v : box.vertices) {
+      out.mesh.vertices.push_back(centres[b] + rotation * v);
+      lo = lo.cwiseMin(out.mesh.vertices.back());
+      hi = hi.cwiseMax(out.mesh.vertices.back());
+    }
+    for (const Eigen::Vector3i& t : box.triangles)
+      out.mesh.triangles.push_back(t + Eigen::Vector3i::Constant(base));
+    out.lo.push_back(lo);
+    out.hi.push_back(hi);
+  }
+  return out;
+}
+
+// Parts sharing one SDF evaluate it once per leaf; the grid is bit for bit the grid of parts
+// with an SDF each (the same one behind distinct objects), which evaluate it once per part.
+TEST(VdbSignedDistance, PartsSharingAnSdfEvaluateItOncePerLeafWithTheSameGrid) {
+  const RotatedBoxes boxes = rotated_boxes();
+  const auto union_sdf = std::make_shared<EmbreeSignedDistance>(boxes.mesh);
+  const auto shared = std::make_shared<ForwardingSdf>(union_sdf, true);
+  std::vector<VdbSolid> one_sdf, own_sdfs;
+  std::vector<std::shared_ptr<ForwardingSdf>> owns;
+  for (std::size_t b = 0; b < boxes.lo.size(); ++b) {
+    one_sdf.push_back({boxes.lo[b], boxes.hi[b], shared});
+    owns.push_back(std::make_shared<ForwardingSdf>(union_sdf, true));
+    own_sdfs.push_back({boxes.lo[b], boxes.hi[b], owns.back()});
+  }
+  const SdfOptions o = vdb_options(0.02, 0.1, 0.08);
+  const VdbSignedDistance deduped(one_sdf, 1, o, nullptr), separate(own_sdfs, 1, o, nullptr);
+  const Eigen::Vector3d lo(-0.2, -0.2, -0.3), hi(1.1, 1.1, 0.7);
+  EXPECT_EQ(grid_values(deduped, lo, hi, o.voxel_size),
+            grid_values(separate, lo, hi, o.voxel_size));
+  EXPECT_EQ(deduped.active_voxel_count(), separate.active_voxel_count());
+  std::size_t separate_asked = 0;
+  for (const auto& s : owns) separate_asked += s->asked();
+  std::printf("points asked: %zu with one shared SDF, %zu with one per part\n", shared->asked(),
+              separate_asked);
+  EXPECT_LT(shared->asked(), separate_asked * 3 / 4);
+}
+
+// Unsigned distances signed by spreading give the grid of signed values at every voxel (here
+// no voxel centre lies on a face, where the winding number is undefined).
+TEST(VdbSignedDistance, SpreadSignsGiveTheGridOfSignedValues) {
+  const RotatedBoxes boxes = rotated_boxes();
+  const auto union_sdf = std::make_shared<EmbreeSignedDistance>(boxes.mesh);
+  std::vector<VdbSolid> spread, signed_values;
+  for (std::size_t b = 0; b < boxes.lo.size(); ++b) {
+    spread.push_back({boxes.lo[b], boxes.hi[b], union_sdf});
+    signed_values.push_back(
+        {boxes.lo[b], boxes.hi[b], std::make_shared<ForwardingSdf>(union_sdf, false)});
+  }
+  const SdfOptions o = vdb_options(0.02, 0.1, 0.08);
+  const VdbSignedDistance a(spread, 1, o, nullptr), b(signed_values, 1, o, nullptr);
+  const Eigen::Vector3d lo(-0.2, -0.2, -0.3), hi(1.1, 1.1, 0.7);
+  const std::vector<double> va = grid_values(a, lo, hi, o.voxel_size);
+  const std::vector<double> vb = grid_values(b, lo, hi, o.voxel_size);
+  EXPECT_EQ(va, vb);
+  EXPECT_GT(a.active_voxel_count(), 10000u);
+  EXPECT_GT(std::count_if(va.begin(), va.end(), [](double v) { return v < 0.0; }), 1000);
+}
+
+// Boxes touching face to face on a grid plane (stairs): voxel centres on the buried face
+// are inside, though the winding number is undefined there.
+TEST(VdbSignedDistance, VoxelsOnAFaceBuriedBetweenTouchingBoxesAreInside) {
+  TriangleMesh mesh = testing::box_mesh(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.3, 0.6, 0.3));
+  testing::append_box(mesh, Eigen::Vector3d(0.3, 0, 0), Eigen::Vector3d(0.6, 0.6, 0.5));
+  const auto union_sdf = std::make_shared<EmbreeSignedDistance>(mesh);
+  const std::vector<VdbSolid> parts = {
+      {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.3, 0.6, 0.3), union_sdf},
+      {Eigen::Vector3d(0.3, 0, 0), Eigen::Vector3d(0.6, 0.6, 0.5), union_sdf}};
+  const SdfOptions o = vdb_options(0.02, 0.1, 0.1);
+  const VdbSignedDistance sdf(parts, 1, o, nullptr);
+  int checked = 0;
+  for (double y = 0.04; y < 0.57; y += 0.02)
+    for (double z = 0.04; z < 0.27; z += 0.02) {
+      const Eigen::Vector3d p(0.3, y, z);  // on the buried face x = 0.3
+      // The nearest boundary: the sides y = 0, 0.6, the floor z = 0 or the step's edge above.
+      const double exact = -std::min({y, 0.6 - y, z, 0.3 - z});
+      if (exact < -0.08) continue;  // the trusted interior band, less a voxel
+      EXPECT_LT(sdf.value(p), 0.0) << p.transpose();
+      EXPECT_NEAR(sdf.value(p), exact, o.voxel_size) << p.transpose();
+      ++checked;
+    }
+  EXPECT_GT(checked, 50);
 }
 
 TEST(VdbSignedDistance, FilledFromSolidsRejectsBadSolids) {
