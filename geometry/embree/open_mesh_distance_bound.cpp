@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -145,7 +146,14 @@ OpenMeshDistanceBound::OpenMeshDistanceBound(const SolidMesh& solid,
   slack_ = 1e-9 + 1e-6 * (hi - lo).norm();
   grid_ = BoundNodeGrid(lo.array() - options.margin, hi.array() + options.margin, options.spacing,
                         options.max_nodes);
-  const EmbreeMeshQuery surface(solid.surface), faces(all);
+  const EmbreeMeshQuery surface(solid.surface);
+  // Faces off the surface (dropped, or cut into pieces) change w too; where there are none,
+  // the surface's distance is the faces'.
+  const bool all_on_surface = solid.report.dropped_triangles == 0 &&
+                              solid.report.split_triangles == 0 &&
+                              solid.surface.triangles.size() == all.triangles.size();
+  const std::unique_ptr<EmbreeMeshQuery> off_surface =
+      all_on_surface ? nullptr : std::make_unique<EmbreeMeshQuery>(all);
   const SegmentGroups curtains(solid.curtained_rim, true), open(solid.open_rim, false);
   double open_length = 0.0;
   for (const Segment& e : solid.open_rim) open_length += (e[1] - e[0]).norm();
@@ -167,9 +175,11 @@ OpenMeshDistanceBound::OpenMeshDistanceBound(const SolidMesh& solid,
               const std::size_t node = grid_.index(i, j, k);
               const Eigen::Vector3d p = grid_.node(i, j, k);
               distance_[node] = std::sqrt(surface.closest_point(p).squared_distance);
+              const double to_faces =
+                  off_surface ? std::sqrt(off_surface->closest_point(p).squared_distance)
+                              : distance_[node];
               const double clear =
-                  std::min(std::sqrt(faces.closest_point(p).squared_distance) - slack_,
-                           curtains.nearest(p, curtain_distance));
+                  std::min(to_faces - slack_, curtains.nearest(p, curtain_distance));
               const double rim = open_edges > 0 ? open.nearest(p, segment_distance) : kInf;
               if (!(known && (low >= 0.5 || high - low <= kWindingSpread))) {
                 const double w = (*solid.winding)(p);

@@ -16,7 +16,7 @@
 // Inside the ball phi = d >= d(n) - |x - n|; elsewhere only -d <= phi <= d is claimed. Proves
 // points above a terrain sheet (and above its holes, away from them) outside. w is evaluated
 // once per column of nodes and again only below faces, curtains, or where the bound on its
-// change has grown: a 100 m x 100 m sheet of 80k triangles takes about 3 s on 2 cores.
+// change has grown: on a 100 m x 100 m sheet of 80k triangles it adds 1 to 3 s on 2 cores.
 #pragma once
 
 #include <Eigen/Core>
