@@ -253,6 +253,25 @@ MotionProblem::MotionProblem(const Model& model, const MotionFrames& source,
   if (plant) source_.plant = make_plant_data(source_.contacts, source_.states, layout_, sdf, contact);
   if (kind == ProblemKind::kTerrainContact) {
     constraints_ = resolve_body_constraints(model, body_constraints, layout_, T);
+    const int P = layout_.num_points();
+    constraint_point_begin_.assign(static_cast<size_t>(T) + 1, 0);
+    for (int t = 0; t < T; ++t) {
+      const size_t from = constraint_points_.size();
+      for (int e = constraints_.frame_begin[t]; e < constraints_.frame_begin[t + 1]; ++e) {
+        const ResolvedConstraint& c = constraints_.entries[constraints_.by_frame[e]];
+        if (c.kind == ResolvedConstraint::Kind::kSphere) continue;  // adjoints on the body
+        if (c.kind == ResolvedConstraint::Kind::kSole) {
+          for (int i : c.sole_layout_points) constraint_points_.push_back(t * P + i);
+        } else {
+          const int first = t * P + layout_.body_offset[c.body];
+          for (int i = first; i < first + c.num_sole_points; ++i) constraint_points_.push_back(i);
+        }
+      }
+      std::sort(constraint_points_.begin() + from, constraint_points_.end());
+      constraint_points_.erase(std::unique(constraint_points_.begin() + from, constraint_points_.end()),
+                               constraint_points_.end());
+      constraint_point_begin_[t + 1] = static_cast<int>(constraint_points_.size());
+    }
   } else {
     constraints_.sliding_mask.assign(static_cast<size_t>(std::max(0, T - 1)) * B, 0);
   }
@@ -304,7 +323,7 @@ MotionProblem::MotionProblem(const Model& model, const MotionFrames& source,
   const size_t num_world = static_cast<size_t>(T) * layout_.num_points();
   points_.pos.resize(num_world);
   points_.phi.resize(num_world);
-  point_adjoints_.resize(num_world);
+  point_adjoints_.assign(num_world, Vec3::Zero());  // the sparse fold relies on zeros
 }
 
 Evaluation MotionProblem::evaluate(const MotionParams& params, MotionParams* gradient) {
@@ -431,6 +450,84 @@ void MotionProblem::query_culled(bool gradients) {
   });
 }
 
+void MotionProblem::fold_point_adjoints_dense() {
+  const int T = num_frames();
+  const int B = model_.num_bodies();
+  const int P = layout_.num_points();
+  // Fold point adjoints onto their bodies: dL/dp += g, world rotation adjoint += arm x g.
+  for_each_index(T, 12.0 * P, [&](int t) {
+    for (int b = 0; b < B; ++b) {
+      const int first = t * P + layout_.body_offset[b], end = first + layout_.count(b);
+      // Most bodies get no point adjoint (culled, outside): an OR of the bit patterns
+      // (vectorised) finds them, and adding their zeros would change no sum. Only the
+      // sign bit of -0 is dropped; a NaN counts as non-zero.
+      if (first == end) continue;
+      const double* flat = point_adjoints_[first].data();
+      std::uint64_t bits = 0;
+      for (int k = 0; k < 3 * (end - first); ++k) {
+        std::uint64_t v;
+        std::memcpy(&v, flat + k, sizeof v);
+        bits |= v;
+      }
+      if ((bits << 1) == 0) continue;
+      const Vec3& p = states_.position(t, b);
+      Vec3 dp = Vec3::Zero(), dr = Vec3::Zero();
+      for (int i = first; i < end; ++i) {
+        const Vec3& g = point_adjoints_[i];
+        if (g.x() == 0.0 && g.y() == 0.0 && g.z() == 0.0) continue;
+        dp += g;
+        dr += (points_.pos[i] - p).cross(g);
+      }
+      body_adjoints_.pos[t * B + b] += dp;
+      body_adjoints_.rot[t * B + b] += dr;
+    }
+  });
+}
+
+// The dense fold's sums, in its order (ascending points, zeros skipped), over the points that
+// can be non-zero; each is zeroed once read, so the next evaluation needs no fill.
+void MotionProblem::fold_point_adjoints_sparse() {
+  const int T = num_frames();
+  const int B = model_.num_bodies();
+  const int P = layout_.num_points();
+  for_each_index(T, 4.0 * (last_query_count_ / T + 1) + 2.0 * B, [&](int t) {
+    const int* queried = query_index_.data();
+    int q = frame_query_begin_[t];
+    const int q_end = frame_query_begin_[t + 1];
+    int c = constraint_point_begin_.empty() ? 0 : constraint_point_begin_[t];
+    const int c_end = constraint_point_begin_.empty() ? 0 : constraint_point_begin_[t + 1];
+    for (int b = 0; b < B; ++b) {
+      const int first = t * P + layout_.body_offset[b], end = first + layout_.count(b);
+      if (first == end) continue;
+      const Vec3& p = states_.position(t, b);
+      Vec3 dp = Vec3::Zero(), dr = Vec3::Zero();
+      bool any = false;
+      auto take = [&](int i) {
+        Vec3& g = point_adjoints_[i];
+        if (g.x() == 0.0 && g.y() == 0.0 && g.z() == 0.0) return;
+        dp += g;
+        dr += (points_.pos[i] - p).cross(g);
+        any = true;
+        g.setZero();
+      };
+      take(first);
+      int last = first;
+      for (;;) {
+        while (q < q_end && queried[q] <= last) ++q;
+        while (c < c_end && constraint_points_[c] <= last) ++c;
+        const int next = std::min(q < q_end ? queried[q] : end, c < c_end ? constraint_points_[c] : end);
+        if (next >= end) break;
+        take(next);
+        last = next;
+      }
+      if (!any) continue;
+      body_adjoints_.pos[t * B + b] += dp;
+      body_adjoints_.rot[t * B + b] += dr;
+    }
+  });
+  point_adjoints_zero_ = true;
+}
+
 MotionProblem::~MotionProblem() = default;
 
 void MotionProblem::set_distance_bound(const DistanceBound* bound) {
@@ -515,7 +612,8 @@ LossValues MotionProblem::evaluate_terms(const MotionParams& params,
 
   if (want) {
     body_adjoints_.resize_and_zero(T, B);
-    std::fill(point_adjoints_.begin(), point_adjoints_.end(), Vec3::Zero());
+    if (!point_adjoints_zero_) std::fill(point_adjoints_.begin(), point_adjoints_.end(), Vec3::Zero());
+    point_adjoints_zero_ = false;
     if (direct_.num_frames() != T || direct_.joint_dof.cols() != model_.num_dofs()) {
       direct_ = MotionParams::zeros(T, model_.num_dofs());
     } else {
@@ -545,34 +643,14 @@ LossValues MotionProblem::evaluate_terms(const MotionParams& params,
   if (want) {
     if (profiling_) tic = now();
     if (needs_points_) {
-      // Fold point adjoints onto their bodies: dL/dp += g, world rotation adjoint += arm x g.
-      for_each_index(T, 12.0 * P, [&](int t) {
-        for (int b = 0; b < B; ++b) {
-          const int first = t * P + layout_.body_offset[b], end = first + layout_.count(b);
-          // Most bodies get no point adjoint (culled, outside): an OR of the bit patterns
-          // (vectorised) finds them, and adding their zeros would change no sum. Only the
-          // sign bit of -0 is dropped; a NaN counts as non-zero.
-          if (first == end) continue;
-          const double* flat = point_adjoints_[first].data();
-          std::uint64_t bits = 0;
-          for (int k = 0; k < 3 * (end - first); ++k) {
-            std::uint64_t v;
-            std::memcpy(&v, flat + k, sizeof v);
-            bits |= v;
-          }
-          if ((bits << 1) == 0) continue;
-          const Vec3& p = states_.position(t, b);
-          Vec3 dp = Vec3::Zero(), dr = Vec3::Zero();
-          for (int i = first; i < end; ++i) {
-            const Vec3& g = point_adjoints_[i];
-            if (g.x() == 0.0 && g.y() == 0.0 && g.z() == 0.0) continue;
-            dp += g;
-            dr += (points_.pos[i] - p).cross(g);
-          }
-          body_adjoints_.pos[t * B + b] += dp;
-          body_adjoints_.rot[t * B + b] += dr;
-        }
-      });
+      // With culling, only queried points (PENETRATION, CONTACT), constrained points
+      // (BODY_CONSTRAINT) and each body's first point (CONTACT's minimum when nothing else is
+      // below +inf) can have an adjoint; PLANT reaches every point.
+      if (points_.query_index && !enabled(LossType::kPlant)) {
+        fold_point_adjoints_sparse();
+      } else {
+        fold_point_adjoints_dense();
+      }
     }
     if (profiling_) profile_.point_adjoints += (now() - tic);
     if (profiling_) tic = now();

@@ -101,6 +101,8 @@ class MotionProblem {
                             MotionParams* gradient);
   std::string diagnose_gradient(const MotionParams& params);
   void query_culled(bool gradients);
+  void fold_point_adjoints_dense();
+  void fold_point_adjoints_sparse();
 
   const Model& model_;
   const SignedDistance* sdf_;
@@ -122,6 +124,10 @@ class MotionProblem {
   BodyAdjoints body_adjoints_;
   WorldPoints points_;
   std::vector<Vec3> point_adjoints_;
+  // Points of frame t (ascending, t * P + i) that BODY_CONSTRAINT may give an adjoint:
+  // constraint_points_[constraint_point_begin_[t] ..).
+  std::vector<int> constraint_points_, constraint_point_begin_;
+  bool point_adjoints_zero_ = true;  // every entry is +0 (the sparse fold zeroes what it reads)
   std::vector<unsigned char> query_mask_;  // T * P
   std::vector<int> frame_queries_;         // T * P: frame t's queried points from t * P on
   std::vector<int> frame_query_begin_;     // T + 1
