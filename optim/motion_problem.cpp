@@ -66,9 +66,10 @@ constexpr double kAnchorMargin = 1e-9;  // covers the rounding of |x - anchor|
 // the others (phi > 0 proven) lose it. Cheapest proofs first: the exact phi at the point's
 // anchor (phi is 1-Lipschitz), then the terrain's bound within reach 0 of the body's ball
 // (for a heightfield one window maximum for the whole body), then the point's own bounds.
+// `anchor_distance` (may be null): |x[k] - anchor[k]| where anchor_phi[k] is not NaN.
 void keep_possibly_inside(const DistanceBound& bound, const Vec3& centre, double radius,
                           const Vec3* x, int n, const Vec3* anchor, const double* anchor_phi,
-                          unsigned char* need) {
+                          const double* anchor_distance, unsigned char* need) {
   constexpr int kBatch = 64;
   int index[kBatch];
   Vec3 pos[kBatch];
@@ -78,7 +79,12 @@ void keep_possibly_inside(const DistanceBound& bound, const Vec3& centre, double
     int m = 0;
     for (int k = first; k < end; ++k) {
       if (!need[k]) continue;
-      if (anchor && anchor_phi[k] - (x[k] - anchor[k]).norm() - kAnchorMargin > 0.0) {
+      if (anchor && anchor_phi[k] -
+                            (anchor_distance && !std::isnan(anchor_phi[k])
+                                 ? anchor_distance[k]
+                                 : (x[k] - anchor[k]).norm()) -
+                            kAnchorMargin >
+                        0.0) {
         need[k] = 0;
         continue;
       }
@@ -117,24 +123,14 @@ void keep_possibly_inside(const DistanceBound& bound, const Vec3& centre, double
 // minimum; the argmin's anchor, last queried, is tight), without per-point terrain bounds.
 // `lower`, `upper`: scratch of n values. Returns false when no point needs a query (`need`
 // is then left as it was).
-// `ball_centre` / `ball_lower` (in, out): where the body's ball last was proven clear, and
-// its proven lower bound on phi over the ball (-inf: none). The ball moved by d is within the
-// old one grown by d, so (phi being 1-Lipschitz) ball_lower - d still bounds it: while that
-// stays > 0 the terrain is not asked again.
+// Without a contact label the caller has tried ball_clear first.
 bool mark_body_queries(const DistanceBound& bound, const Vec3& centre, double radius,
                        const Vec3* x, int n, bool contact, const Vec3* anchor,
-                       const double* anchor_phi, Vec3* ball_centre, double* ball_lower,
-                       double* lower, double* upper, unsigned char* need) {
+                       const double* anchor_phi, double* lower, double* upper,
+                       unsigned char* need) {
   if (!contact) {
-    if (*ball_lower - (centre - *ball_centre).norm() - kAnchorMargin > 0.0) return false;
-    const double clear = bound.ball_lower_bound(centre, radius);
-    if (clear > 0.0) {
-      *ball_centre = centre;
-      *ball_lower = clear;
-      return false;
-    }
     std::fill(need, need + n, 1);
-    keep_possibly_inside(bound, centre, radius, x, n, anchor, anchor_phi, need);
+    keep_possibly_inside(bound, centre, radius, x, n, anchor, anchor_phi, nullptr, need);
     return true;
   }
   bool surely_touching = false;
@@ -144,7 +140,8 @@ bool mark_body_queries(const DistanceBound& bound, const Vec3& centre, double ra
     for (int k = 0; k < n; ++k) {
       if (std::isnan(anchor_phi[k])) continue;
       any_anchored = true;
-      const double above = anchor_phi[k] + (x[k] - anchor[k]).norm() + kAnchorMargin;
+      upper[k] = (x[k] - anchor[k]).norm();  // kept: the checks below use it again
+      const double above = anchor_phi[k] + upper[k] + kAnchorMargin;
       surely_touching |= above <= 0.0;
       u = std::min(u, above);
     }
@@ -158,7 +155,8 @@ bool mark_body_queries(const DistanceBound& bound, const Vec3& centre, double ra
   }
   if (surely_touching) {
     std::fill(need, need + n, 1);
-    keep_possibly_inside(bound, centre, radius, x, n, anchor, anchor_phi, need);
+    keep_possibly_inside(bound, centre, radius, x, n, anchor, anchor_phi,
+                         any_anchored ? upper : nullptr, need);
     return true;
   }
   if (!(u < std::numeric_limits<double>::infinity())) {
@@ -169,9 +167,24 @@ bool mark_body_queries(const DistanceBound& bound, const Vec3& centre, double ra
   for (int k = 0; k < n; ++k) {
     need[k] = !(lower[k] > u);
     if (need[k] && anchor && !std::isnan(anchor_phi[k])) {
-      need[k] = anchor_phi[k] - (x[k] - anchor[k]).norm() - kAnchorMargin <= u;
+      need[k] = anchor_phi[k] - upper[k] - kAnchorMargin <= u;
     }
   }
+  return true;
+}
+
+// True when the body's ball (`centre`, `radius`) is proven clear of the terrain.
+// `ball_centre` / `ball_lower` (in, out): where the body's ball last was proven clear, and
+// its proven lower bound on phi over the ball (-inf: none). The ball moved by d is within the
+// old one grown by d, so (phi being 1-Lipschitz) ball_lower - d still bounds it: while that
+// stays > 0 the terrain is not asked again.
+bool ball_clear(const DistanceBound& bound, const Vec3& centre, double radius, Vec3* ball_centre,
+                double* ball_lower) {
+  if (*ball_lower - (centre - *ball_centre).norm() - kAnchorMargin > 0.0) return true;
+  const double clear = bound.ball_lower_bound(centre, radius);
+  if (!(clear > 0.0)) return false;
+  *ball_centre = centre;
+  *ball_lower = clear;
   return true;
 }
 
@@ -255,11 +268,13 @@ MotionProblem::MotionProblem(const Model& model, const MotionFrames& source,
     constraints_ = resolve_body_constraints(model, body_constraints, layout_, T);
     const int P = layout_.num_points();
     constraint_point_begin_.assign(static_cast<size_t>(T) + 1, 0);
+    point_constrained_.assign(static_cast<size_t>(T) * B, 0);
     for (int t = 0; t < T; ++t) {
       const size_t from = constraint_points_.size();
       for (int e = constraints_.frame_begin[t]; e < constraints_.frame_begin[t + 1]; ++e) {
         const ResolvedConstraint& c = constraints_.entries[constraints_.by_frame[e]];
         if (c.kind == ResolvedConstraint::Kind::kSphere) continue;  // adjoints on the body
+        point_constrained_[t * B + c.body] = 1;
         if (c.kind == ResolvedConstraint::Kind::kSole) {
           for (int i : c.sole_layout_points) constraint_points_.push_back(t * P + i);
         } else {
@@ -294,6 +309,8 @@ MotionProblem::MotionProblem(const Model& model, const MotionFrames& source,
   set(LossType::kJointLimit, true, weights.w_joint_limits);  // always reported, cheap
   set(LossType::kPlant, plant && weights.w_plant != 0.0, weights.w_plant);
   needs_points_ = full && layout_.num_points() > 0;
+  all_points_read_ = enabled(LossType::kPlant);
+  if (point_constrained_.empty()) point_constrained_.assign(static_cast<size_t>(T) * B, 0);
 
   set_distance_bound(sdf ? sdf->distance_bound() : nullptr);
   exact_sdf_ = sdf && sdf->exact();
@@ -388,12 +405,20 @@ void MotionProblem::query_culled(bool gradients) {
       // Slack for the different rounding of the world points and of the centre.
       const double radius = body_radius_[b] + 1e-14 * p.cwiseAbs().maxCoeff();
       constexpr double kInf = std::numeric_limits<double>::infinity();
-      if (!mark_body_queries(*bound_, centre, radius, &points_.pos[first], count,
-                             contact_on && source_.contacts[t * B + b] != 0.0,
+      const bool contact = contact_on && source_.contacts[t * B + b] != 0.0;
+      // A body proven clear without a contact label needs no point: its points are not
+      // queried, and no term reads them unless a constraint (or PLANT) does.
+      if (!contact && ball_clear(*bound_, centre, radius, &ball_centre_[t * B + b],
+                                 &ball_lower_[t * B + b])) {
+        if (all_points_read_ || point_constrained_[t * B + b]) place_body_points(t, b);
+        std::fill_n(&points_.phi[first], count, kInf);
+        continue;
+      }
+      place_body_points(t, b);
+      if (!mark_body_queries(*bound_, centre, radius, &points_.pos[first], count, contact,
                              exact_sdf_ ? &anchor_pos_[first] : nullptr,
-                             exact_sdf_ ? &anchor_phi_[first] : nullptr, &ball_centre_[t * B + b],
-                             &ball_lower_[t * B + b], &bound_lower_[first], &bound_upper_[first],
-                             &query_mask_[first])) {
+                             exact_sdf_ ? &anchor_phi_[first] : nullptr, &bound_lower_[first],
+                             &bound_upper_[first], &query_mask_[first])) {
         std::fill_n(&points_.phi[first], count, kInf);
         continue;
       }
@@ -528,6 +553,25 @@ void MotionProblem::fold_point_adjoints_sparse() {
   point_adjoints_zero_ = true;
 }
 
+void MotionProblem::place_body_points(int t, int b) {
+  const int P = layout_.num_points();
+  // Scalars in registers (Eigen's 3 x 3 product reloads R around the stores), summed in
+  // the order of Eigen's SSE2 product R * local + p, so results stay bit for bit.
+  const Mat3 R = states_.rotation(t, b).toRotationMatrix();
+  const Vec3& p = states_.position(t, b);
+  const double r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2), r10 = R(1, 0), r11 = R(1, 1),
+               r12 = R(1, 2), r20 = R(2, 0), r21 = R(2, 1), r22 = R(2, 2);
+  const double px = p.x(), py = p.y(), pz = p.z();
+  const double* local = layout_.local.data()->data();
+  double* world = points_.pos.data()->data() + 3 * static_cast<size_t>(t) * P;
+  for (int i = layout_.body_offset[b]; i < layout_.body_offset[b + 1]; ++i) {
+    const double lx = local[3 * i], ly = local[3 * i + 1], lz = local[3 * i + 2];
+    world[3 * i] = ((r00 * lx + r01 * ly) + r02 * lz) + px;
+    world[3 * i + 1] = ((r10 * lx + r11 * ly) + r12 * lz) + py;
+    world[3 * i + 2] = (r20 * lx + (r21 * ly + r22 * lz)) + pz;
+  }
+}
+
 MotionProblem::~MotionProblem() = default;
 
 void MotionProblem::set_distance_bound(const DistanceBound* bound) {
@@ -567,25 +611,12 @@ LossValues MotionProblem::evaluate_terms(const MotionParams& params,
                                       w[static_cast<int>(LossType::kContact)] != 0.0);
   if (needs_points_) {
     if (profiling_) tic = now();
-    for_each_index(T, 30.0 * P, [&](int t) {
-      for (int b = 0; b < B; ++b) {
-        // Scalars in registers (Eigen's 3 x 3 product reloads R around the stores), summed in
-        // the order of Eigen's SSE2 product R * local + p, so results stay bit for bit.
-        const Mat3 R = states_.rotation(t, b).toRotationMatrix();
-        const Vec3& p = states_.position(t, b);
-        const double r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2), r10 = R(1, 0), r11 = R(1, 1),
-                     r12 = R(1, 2), r20 = R(2, 0), r21 = R(2, 1), r22 = R(2, 2);
-        const double px = p.x(), py = p.y(), pz = p.z();
-        const double* local = layout_.local.data()->data();
-        double* world = points_.pos.data()->data() + 3 * static_cast<size_t>(t) * P;
-        for (int i = layout_.body_offset[b]; i < layout_.body_offset[b + 1]; ++i) {
-          const double lx = local[3 * i], ly = local[3 * i + 1], lz = local[3 * i + 2];
-          world[3 * i] = ((r00 * lx + r01 * ly) + r02 * lz) + px;
-          world[3 * i + 1] = ((r10 * lx + r11 * ly) + r12 * lz) + py;
-          world[3 * i + 2] = (r20 * lx + (r21 * ly + r22 * lz)) + pz;
-        }
-      }
-    });
+    // With culling, query_culled places each body's points when something reads them.
+    if (!bound_) {
+      for_each_index(T, 30.0 * P, [&](int t) {
+        for (int b = 0; b < B; ++b) place_body_points(t, b);
+      });
+    }
     if (profiling_) profile_.world_points += (now() - tic);
     if (profiling_) tic = now();
     if (sdf_gradients) points_.phi_grad.resize(points_.pos.size());

@@ -36,7 +36,9 @@ struct Evaluation {
 struct EvaluationProfile {
   int evaluations = 0;
   double forward_kinematics = 0, world_points = 0, sdf_query = 0, point_adjoints = 0, fk_vjp = 0;
-  double query_culling = 0;  // part of sdf_query: choosing the points that need a query
+  // Part of sdf_query: choosing the points that need a query, and with culling placing the
+  // world points of the bodies that need them (world_points is then 0).
+  double query_culling = 0;
   std::array<double, kNumLossTypes> terms{};
 };
 
@@ -66,6 +68,9 @@ class MotionProblem {
   int num_frames() const { return source_.params.num_frames(); }
   int num_points_per_frame() const { return layout_.num_points(); }
   const BodyStates& states() const { return states_; }  // FK of the last evaluation
+  // World points of the last evaluation. With culling, the points of a body proven clear of
+  // the terrain without a contact label (and not read by a constraint) are not placed: their
+  // pos is stale and their phi +inf.
   const WorldPoints& world_points() const { return points_; }
   // True when the term is computed (CONTACT and SLIDING are skipped at weight 0, as PARC;
   // PLANT only with the plant contact model).
@@ -101,6 +106,7 @@ class MotionProblem {
                             MotionParams* gradient);
   std::string diagnose_gradient(const MotionParams& params);
   void query_culled(bool gradients);
+  void place_body_points(int t, int b);  // world positions of body b's points in frame t
   void fold_point_adjoints_dense();
   void fold_point_adjoints_sparse();
 
@@ -127,7 +133,11 @@ class MotionProblem {
   // Points of frame t (ascending, t * P + i) that BODY_CONSTRAINT may give an adjoint:
   // constraint_points_[constraint_point_begin_[t] ..).
   std::vector<int> constraint_points_, constraint_point_begin_;
-  bool point_adjoints_zero_ = true;  // every entry is +0 (the sparse fold zeroes what it reads)
+  bool point_adjoints_zero_ = true;
+  // T * B: 1 where BODY_CONSTRAINT reads the body's points in that frame (culling must place
+  // them even when the body is proven clear); PLANT reads every point.
+  std::vector<unsigned char> point_constrained_;
+  bool all_points_read_ = false;  // every entry is +0 (the sparse fold zeroes what it reads)
   std::vector<unsigned char> query_mask_;  // T * P
   std::vector<int> frame_queries_;         // T * P: frame t's queried points from t * P on
   std::vector<int> frame_query_begin_;     // T + 1
