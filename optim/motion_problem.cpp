@@ -653,6 +653,7 @@ LossValues MotionProblem::evaluate_terms(const MotionParams& params,
       direct_.joint_dof.setZero();
     }
   }
+  ++scratch_.evaluation;  // invalidates what one term shared with another last time
   TermAdjoints adjoints{body_adjoints_, point_adjoints_, direct_};
   const TermInputs inputs{model_, source_, layout_, constraints_,
                           params, states_, points_, weights_.max_jerk};

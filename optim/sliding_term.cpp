@@ -22,6 +22,10 @@ double sliding_term(const TermInputs& in, double weight, TermScratch& scratch,
     scratch.vec_coef.assign(static_cast<size_t>(V) * B, Vec3::Zero());
     scratch.rot_coef.assign(static_cast<size_t>(V) * B, Vec3::Zero());
   }
+  // SMOOTHNESS (earlier in the same evaluation) has the same velocity errors, bit for bit.
+  const bool shared = scratch.evaluation > 0 &&
+                      scratch.velocity_errors_evaluation == scratch.evaluation &&
+                      scratch.velocity_error.size() == static_cast<size_t>(V) * B;
   for_each_index(V, 150.0 * B, [&](int t) {
     double sum = 0.0;
     for (int b = 0; b < B; ++b) {
@@ -33,7 +37,11 @@ double sliding_term(const TermInputs& in, double weight, TermScratch& scratch,
       Vec3 e = Vec3::Zero();
       double g = 0.0;
       Vec3 u = Vec3::Zero();
-      if (!mask[i]) {
+      if (!mask[i] && shared) {
+        e = scratch.velocity_error[i];
+        g = scratch.rotation_velocity_error[i];
+        u = scratch.rotation_velocity_axis[i];
+      } else if (!mask[i]) {
         e = (in.states.position(t + 1, b) - in.states.position(t, b)) - in.source.body_vel[i];
         const Quat& r0 = in.states.rotation(t, b);
         const Quat& r1 = in.states.rotation(t + 1, b);

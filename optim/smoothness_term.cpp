@@ -16,6 +16,9 @@ double smoothness_term(const TermInputs& in, double weight, TermScratch& scratch
     scratch.vec_coef.resize(static_cast<size_t>(V) * B);
     scratch.rot_coef.resize(static_cast<size_t>(V) * B);
   }
+  scratch.velocity_error.resize(static_cast<size_t>(V) * B);
+  scratch.rotation_velocity_error.resize(static_cast<size_t>(V) * B);
+  scratch.rotation_velocity_axis.resize(static_cast<size_t>(V) * B);
   for_each_index(V, 150.0 * B, [&](int t) {
     double sum = 0.0;
     for (int b = 0; b < B; ++b) {
@@ -26,6 +29,9 @@ double smoothness_term(const TermInputs& in, double weight, TermScratch& scratch
       const Quat& r1 = in.states.rotation(t + 1, b);
       Vec3 axis;
       const double g = angle_between_and_grad_b(r0, r1, &axis) - in.source.body_rot_vel[i];
+      scratch.velocity_error[i] = e;
+      scratch.rotation_velocity_error[i] = g;
+      scratch.rotation_velocity_axis[i] = axis;
       sum += e.squaredNorm() + g * g;
       if (adjoints) {
         scratch.vec_coef[i] = (2.0 * weight) * e;
@@ -34,6 +40,7 @@ double smoothness_term(const TermInputs& in, double weight, TermScratch& scratch
     }
     scratch.frame_sum[t] = sum;
   });
+  scratch.velocity_errors_evaluation = scratch.evaluation;
   if (adjoints) gather_velocity_adjoints(scratch, T, B, adjoints->body);
   return sum_in_order(scratch.frame_sum, V);
 }

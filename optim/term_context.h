@@ -72,6 +72,17 @@ struct TermScratch {
   std::vector<Vec3> vec_coef;     // per velocity / jerk index: position coefficient
   std::vector<Vec3> rot_coef;     // per velocity index: rotation coefficient
   std::vector<double> scalar_coef;
+  // Per velocity index (t * B + b), as SMOOTHNESS computes them for every body, for SLIDING
+  // in the same evaluation: the position velocity's error against the source, the rotation
+  // velocity's (angle) error, and that angle's gradient axis. Valid while
+  // `velocity_errors_evaluation == evaluation`, for an evaluator that counts its evaluations
+  // from 1 (states change only between them); with 0, as a term called on its own, nothing
+  // is shared.
+  std::vector<Vec3> velocity_error;
+  std::vector<double> rotation_velocity_error;
+  std::vector<Vec3> rotation_velocity_axis;
+  long evaluation = 0;
+  long velocity_errors_evaluation = 0;
 };
 
 }  // namespace motionopt
