@@ -33,57 +33,71 @@ void for_each_frame(int num_frames, const Fn& fn) {
                     });
 }
 
-// Fills states frame by frame: set_joints(t, pos, rot, joint_rot) writes the root pose
-// (pos[0], rot[0]) and the joint rotations J_j (j >= 1) of frame t; the chain then gives the
-// world pose of every body.
+// One frame of the chain: set_joints(t, pos, rot, joint_rot) writes the root pose (pos[0],
+// rot[0]) and the joint rotations J_j (j >= 1) of frame t; the chain then gives the world pose
+// of every body.
+template <typename SetJoints>
+void propagate_frame(const Model& model, int t, BodyStates& states, const SetJoints& set_joints) {
+  const int bodies = model.num_bodies();
+  const std::vector<KinematicLink>& links = model.links();
+  const size_t base = static_cast<size_t>(t) * bodies;
+  Vec3* pos = states.pos.data() + base;
+  Quat* rot = states.rot.data() + base;
+  Quat* joint_rot = states.joint_rot.data() + base;
+  joint_rot[0] = Quat::Identity();
+  set_joints(t, pos, rot, joint_rot);
+  for (int j = 1; j < bodies; ++j) {
+    const KinematicLink& link = links[j];
+    const Quat& parent_rot = rot[link.parent];
+    pos[j] = pos[link.parent] + parent_rot * link.local_pos;
+    rot[j] = parent_rot * (link.local_rot * joint_rot[j]);
+  }
+}
+
 template <typename SetJoints>
 void propagate_frames(const Model& model, int num_frames, BodyStates& states,
                       const SetJoints& set_joints) {
-  const int bodies = model.num_bodies();
-  states.resize(num_frames, bodies);
-  const std::vector<KinematicLink>& links = model.links();
-  for_each_frame(num_frames, [&](int t) {
-    const size_t base = static_cast<size_t>(t) * bodies;
-    Vec3* pos = states.pos.data() + base;
-    Quat* rot = states.rot.data() + base;
-    Quat* joint_rot = states.joint_rot.data() + base;
-    joint_rot[0] = Quat::Identity();
-    set_joints(t, pos, rot, joint_rot);
+  states.resize(num_frames, model.num_bodies());
+  for_each_frame(num_frames, [&](int t) { propagate_frame(model, t, states, set_joints); });
+}
+
+// The root pose and joint rotations of frame t from optimizer parameters.
+struct ParamsJoints {
+  const Model& model;
+  const MotionParams& params;
+  void operator()(int t, Vec3* pos, Quat* rot, Quat* joint_rot) const {
+    const std::vector<KinematicLink>& links = model.links();
+    const int bodies = model.num_bodies();
+    pos[0] = params.root_pos.row(t).transpose();
+    rot[0] = quat_from_exp_map(params.root_exp_map.row(t).transpose());
+    const double* dofs = params.joint_dof.row(t).data();
     for (int j = 1; j < bodies; ++j) {
       const KinematicLink& link = links[j];
-      const Quat& parent_rot = rot[link.parent];
-      pos[j] = pos[link.parent] + parent_rot * link.local_pos;
-      rot[j] = parent_rot * (link.local_rot * joint_rot[j]);
+      const double* d = dofs + link.dof_offset;
+      switch (link.joint) {
+        case JointType::kHinge:
+          joint_rot[j] = hinge_rotation(link.hinge_axis, d[0]);
+          break;
+        case JointType::kSpherical:
+          joint_rot[j] = quat_from_exp_map(Vec3(d[0], d[1], d[2]));
+          break;
+        default:
+          joint_rot[j] = Quat::Identity();
+      }
     }
-  });
-}
+  }
+};
 
 }  // namespace
 
 void forward_kinematics(const Model& model, const MotionParams& params, BodyStates& states) {
   validate_params(model, params, "forward_kinematics");
-  const std::vector<KinematicLink>& links = model.links();
-  const int bodies = model.num_bodies();
-  propagate_frames(model, params.num_frames(), states,
-                   [&](int t, Vec3* pos, Quat* rot, Quat* joint_rot) {
-                     pos[0] = params.root_pos.row(t).transpose();
-                     rot[0] = quat_from_exp_map(params.root_exp_map.row(t).transpose());
-                     const double* dofs = params.joint_dof.row(t).data();
-                     for (int j = 1; j < bodies; ++j) {
-                       const KinematicLink& link = links[j];
-                       const double* d = dofs + link.dof_offset;
-                       switch (link.joint) {
-                         case JointType::kHinge:
-                           joint_rot[j] = hinge_rotation(link.hinge_axis, d[0]);
-                           break;
-                         case JointType::kSpherical:
-                           joint_rot[j] = quat_from_exp_map(Vec3(d[0], d[1], d[2]));
-                           break;
-                         default:
-                           joint_rot[j] = Quat::Identity();
-                       }
-                     }
-                   });
+  propagate_frames(model, params.num_frames(), states, ParamsJoints{model, params});
+}
+
+void forward_kinematics_frame(const Model& model, const MotionParams& params, int t,
+                              BodyStates& states) {
+  propagate_frame(model, t, states, ParamsJoints{model, params});
 }
 
 void forward_kinematics(const Model& model, const MotionFrames& motion, BodyStates& states) {

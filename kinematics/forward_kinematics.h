@@ -51,6 +51,10 @@ struct KinematicsWorkspace {
 
 // Parallel over frames (TBB); results do not depend on the thread count.
 void forward_kinematics(const Model& model, const MotionParams& params, BodyStates& states);
+// Frame t of the above, bit for bit, for callers that fuse it with their own per-frame work:
+// `params` must be valid for `model` and `states` sized for them (BodyStates::resize).
+void forward_kinematics_frame(const Model& model, const MotionParams& params, int t,
+                              BodyStates& states);
 // Same from stored quaternions (root_rot and joint_rot of a motion file, normalised first;
 // hinge rotations are used as stored, not projected onto the axis).
 void forward_kinematics(const Model& model, const MotionFrames& motion, BodyStates& states);

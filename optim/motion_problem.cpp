@@ -79,14 +79,14 @@ void keep_possibly_inside(const DistanceBound& bound, const Vec3& centre, double
     int m = 0;
     for (int k = first; k < end; ++k) {
       if (!need[k]) continue;
-      if (anchor && anchor_phi[k] -
-                            (anchor_distance && !std::isnan(anchor_phi[k])
+      if (anchor) {
+        const double moved = anchor_distance && !std::isnan(anchor_phi[k])
                                  ? anchor_distance[k]
-                                 : (x[k] - anchor[k]).norm()) -
-                            kAnchorMargin >
-                        0.0) {
-        need[k] = 0;
-        continue;
+                                 : (x[k] - anchor[k]).norm();
+        if (anchor_phi[k] - moved - kAnchorMargin > 0.0) {
+          need[k] = 0;
+          continue;
+        }
       }
       index[m] = k;
       pos[m++] = x[k];
@@ -382,7 +382,7 @@ std::string MotionProblem::diagnose_gradient(const MotionParams& params) {
   return "non-finite gradient from " + culprits;
 }
 
-void MotionProblem::query_culled(bool gradients) {
+void MotionProblem::query_culled(bool gradients, const MotionParams* fk_params) {
   const int T = num_frames();
   const int B = model_.num_bodies();
   const int P = layout_.num_points();
@@ -394,7 +394,8 @@ void MotionProblem::query_culled(bool gradients) {
   bound_upper_.resize(points_.pos.size());
   frame_query_begin_.assign(static_cast<size_t>(T) + 1, 0);
   // Mark (per frame), count, prefix-sum in frame order, gather: deterministic.
-  for_each_index(T, 10.0 * P, [&](int t) {
+  for_each_index(T, 10.0 * P + (fk_params ? 1250.0 : 0.0), [&](int t) {
+    if (fk_params) forward_kinematics_frame(model_, *fk_params, t, states_);
     int n = 0;
     for (int b = 0; b < B; ++b) {
       const int first = t * P + layout_.body_offset[b];
@@ -596,6 +597,7 @@ LossValues MotionProblem::evaluate_terms(const MotionParams& params,
   const int P = layout_.num_points();
   if (params.num_frames() != T || params.joint_dof.cols() != model_.num_dofs() ||
       params.root_pos.cols() != 3 || params.root_exp_map.rows() != T ||
+      params.root_exp_map.cols() != 3 ||
       params.joint_dof.rows() != T) {
     throw std::invalid_argument("MotionProblem::evaluate: params have " +
                                 std::to_string(params.num_frames()) + " frames and " +
@@ -604,7 +606,14 @@ LossValues MotionProblem::evaluate_terms(const MotionParams& params,
   }
   const bool want = gradient != nullptr;
   double tic = profiling_ ? now() : 0.0;
-  forward_kinematics(model_, params, states_);
+  // With culling, each frame's kinematics runs in the culling pass (one parallel loop, the
+  // frame's data still in cache); profiling keeps it apart so that it can be timed.
+  const bool fuse_kinematics = needs_points_ && bound_ && !profiling_;
+  if (fuse_kinematics) {
+    states_.resize(T, B);
+  } else {
+    forward_kinematics(model_, params, states_);
+  }
   if (profiling_) profile_.forward_kinematics += (now() - tic);
 
   const bool sdf_gradients = want && (w[static_cast<int>(LossType::kPenetration)] != 0.0 ||
@@ -623,7 +632,7 @@ LossValues MotionProblem::evaluate_terms(const MotionParams& params,
     points_.query_index = nullptr;
     points_.frame_query_begin = nullptr;
     if (bound_) {
-      query_culled(sdf_gradients);
+      query_culled(sdf_gradients, fuse_kinematics ? &params : nullptr);
       points_.query_index = query_index_.data();
       points_.frame_query_begin = frame_query_begin_.data();
     } else {

@@ -105,7 +105,8 @@ class MotionProblem {
   LossValues evaluate_terms(const MotionParams& params, const std::array<double, kNumLossTypes>& w,
                             MotionParams* gradient);
   std::string diagnose_gradient(const MotionParams& params);
-  void query_culled(bool gradients);
+  // `fk_params`: run each frame's forward kinematics first (null: states_ are current).
+  void query_culled(bool gradients, const MotionParams* fk_params);
   void place_body_points(int t, int b);  // world positions of body b's points in frame t
   void fold_point_adjoints_dense();
   void fold_point_adjoints_sparse();

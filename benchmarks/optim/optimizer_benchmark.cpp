@@ -80,7 +80,7 @@ double peak_rss_mb() {
 }
 
 // Adam iterations exactly as motion_contact_optimization runs them; per-stage times as
-// counters (seconds per iteration).
+// counters (milliseconds per iteration, from 200 profiled iterations after the timed ones).
 // state.range(0) = TBB threads. With 1 thread, stages are timed with the thread's CPU clock
 // (robust to other load on the machine); with more, with the wall clock.
 void run_iterations(benchmark::State& state, int frames, const std::string& backend) {
@@ -95,10 +95,14 @@ void run_iterations(benchmark::State& state, int frames, const std::string& back
   AdamOptions adam;
   adam.learning_rate = s.c.yaml.at("step_size");
   adam.max_iterations = 1;
-  problem.set_profiling(true, threads == 1);
   for (auto _ : state) {
     adam_minimize(objective, adam, x);  // one evaluation + one step
   }
+  // Stage times from further iterations: profiling reads a clock around every stage (a
+  // system call for the thread CPU clock) and keeps forward kinematics out of the culling
+  // pass to time it, so it stays out of the timed loop above.
+  problem.set_profiling(true, threads == 1);
+  for (int k = 0; k < 200; ++k) adam_minimize(objective, adam, x);
   const EvaluationProfile& p = problem.profile();
   const double n = std::max(1, p.evaluations);
   state.counters["frames"] = frames;
