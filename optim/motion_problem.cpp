@@ -124,10 +124,9 @@ void keep_possibly_inside(const DistanceBound& bound, const Vec3& centre, double
 // `lower`, `upper`: scratch of n values. Returns false when no point needs a query (`need`
 // is then left as it was).
 // Without a contact label the caller has tried ball_clear first.
-bool mark_body_queries(const DistanceBound& bound, const Vec3& centre, double radius,
-                       const Vec3* x, int n, bool contact, const Vec3* anchor,
-                       const double* anchor_phi, double* lower, double* upper,
-                       unsigned char* need) {
+bool mark_body_queries(const DistanceBound& bound, const Vec3& centre, double radius, const Vec3* x,
+                       int n, bool contact, const Vec3* anchor, const double* anchor_phi,
+                       double* lower, double* upper, unsigned char* need) {
   if (!contact) {
     std::fill(need, need + n, 1);
     keep_possibly_inside(bound, centre, radius, x, n, anchor, anchor_phi, nullptr, need);
@@ -283,8 +282,9 @@ MotionProblem::MotionProblem(const Model& model, const MotionFrames& source,
         }
       }
       std::sort(constraint_points_.begin() + from, constraint_points_.end());
-      constraint_points_.erase(std::unique(constraint_points_.begin() + from, constraint_points_.end()),
-                               constraint_points_.end());
+      constraint_points_.erase(
+          std::unique(constraint_points_.begin() + from, constraint_points_.end()),
+          constraint_points_.end());
       constraint_point_begin_[t + 1] = static_cast<int>(constraint_points_.size());
     }
   } else {
@@ -409,8 +409,8 @@ void MotionProblem::query_culled(bool gradients, const MotionParams* fk_params) 
       const bool contact = contact_on && source_.contacts[t * B + b] != 0.0;
       // A body proven clear without a contact label needs no point: its points are not
       // queried, and no term reads them unless a constraint (or PLANT) does.
-      if (!contact && ball_clear(*bound_, centre, radius, &ball_centre_[t * B + b],
-                                 &ball_lower_[t * B + b])) {
+      if (!contact &&
+          ball_clear(*bound_, centre, radius, &ball_centre_[t * B + b], &ball_lower_[t * B + b])) {
         if (all_points_read_ || point_constrained_[t * B + b]) place_body_points(t, b);
         std::fill_n(&points_.phi[first], count, kInf);
         continue;
@@ -541,7 +541,8 @@ void MotionProblem::fold_point_adjoints_sparse() {
       for (;;) {
         while (q < q_end && queried[q] <= last) ++q;
         while (c < c_end && constraint_points_[c] <= last) ++c;
-        const int next = std::min(q < q_end ? queried[q] : end, c < c_end ? constraint_points_[c] : end);
+        const int next =
+            std::min(q < q_end ? queried[q] : end, c < c_end ? constraint_points_[c] : end);
         if (next >= end) break;
         take(next);
         last = next;
@@ -597,8 +598,7 @@ LossValues MotionProblem::evaluate_terms(const MotionParams& params,
   const int P = layout_.num_points();
   if (params.num_frames() != T || params.joint_dof.cols() != model_.num_dofs() ||
       params.root_pos.cols() != 3 || params.root_exp_map.rows() != T ||
-      params.root_exp_map.cols() != 3 ||
-      params.joint_dof.rows() != T) {
+      params.root_exp_map.cols() != 3 || params.joint_dof.rows() != T) {
     throw std::invalid_argument("MotionProblem::evaluate: params have " +
                                 std::to_string(params.num_frames()) + " frames and " +
                                 std::to_string(params.joint_dof.cols()) + " dofs, expected " +
@@ -652,7 +652,8 @@ LossValues MotionProblem::evaluate_terms(const MotionParams& params,
 
   if (want) {
     body_adjoints_.resize_and_zero(T, B);
-    if (!point_adjoints_zero_) std::fill(point_adjoints_.begin(), point_adjoints_.end(), Vec3::Zero());
+    if (!point_adjoints_zero_)
+      std::fill(point_adjoints_.begin(), point_adjoints_.end(), Vec3::Zero());
     point_adjoints_zero_ = false;
     if (direct_.num_frames() != T || direct_.joint_dof.cols() != model_.num_dofs()) {
       direct_ = MotionParams::zeros(T, model_.num_dofs());

@@ -650,7 +650,6 @@ TEST(MotionProblem, QueryCullingUnderAnUnboundedScenePlaneChangesNothing) {
     expect_culling_changes_nothing(model, *sdf, seed, "far floor " + std::to_string(seed));
 }
 
-
 // With culling, point adjoints are folded only where a term can write them (queried points,
 // constrained points, each body's first point) and zeroed as they are read, not refilled:
 // every gradient must still equal an unculled problem's (which folds every point), across
@@ -670,26 +669,27 @@ TEST(MotionProblem, SparsePointAdjointFoldMatchesTheDenseOneAcrossEvaluations) {
   // Near the terrain most points are queried; 1 m above it few are, and the box rule's
   // constrained points are reached only through the constraint list.
   for (const double height : {0.2, 1.0}) {
-  const MotionFrames source = testing::random_motion(model, T, 21, height, 0.1);
-  MotionProblem culled(model, source, testing::make_test_body_points(model), &sdf, constraints,
+    const MotionFrames source = testing::random_motion(model, T, 21, height, 0.1);
+    MotionProblem culled(model, source, testing::make_test_body_points(model), &sdf, constraints,
+                         LossWeights());
+    MotionProblem full(model, source, testing::make_test_body_points(model), &sdf, constraints,
                        LossWeights());
-  MotionProblem full(model, source, testing::make_test_body_points(model), &sdf, constraints,
-                     LossWeights());
-  full.set_distance_bound(nullptr);
-  for (unsigned step = 0; step < 8; ++step) {
-    const MotionParams p = testing::perturbed(culled.source().params, 0.03 * (step % 3 + 1), step);
-    MotionParams g1, g2;
-    if (step % 2 == 1) culled.evaluate(p, nullptr);  // no adjoints written
-    const LossValues v1 = culled.evaluate(p, &g1).losses;
-    const LossValues v2 = full.evaluate(p, &g2).losses;
-    ASSERT_GT(v1[LossType::kBodyConstraint], 0.0);
-    ASSERT_GT(v1[LossType::kContact], 0.0);
-    EXPECT_EQ(v1.total(), v2.total()) << step;
-    EXPECT_TRUE(g1.root_pos == g2.root_pos && g1.root_exp_map == g2.root_exp_map &&
-                g1.joint_dof == g2.joint_dof)
-        << "height " << height << " step " << step;
-    EXPECT_LT(culled.last_query_count(), full.last_query_count());
-  }
+    full.set_distance_bound(nullptr);
+    for (unsigned step = 0; step < 8; ++step) {
+      const MotionParams p =
+          testing::perturbed(culled.source().params, 0.03 * (step % 3 + 1), step);
+      MotionParams g1, g2;
+      if (step % 2 == 1) culled.evaluate(p, nullptr);  // no adjoints written
+      const LossValues v1 = culled.evaluate(p, &g1).losses;
+      const LossValues v2 = full.evaluate(p, &g2).losses;
+      ASSERT_GT(v1[LossType::kBodyConstraint], 0.0);
+      ASSERT_GT(v1[LossType::kContact], 0.0);
+      EXPECT_EQ(v1.total(), v2.total()) << step;
+      EXPECT_TRUE(g1.root_pos == g2.root_pos && g1.root_exp_map == g2.root_exp_map &&
+                  g1.joint_dof == g2.joint_dof)
+          << "height " << height << " step " << step;
+      EXPECT_LT(culled.last_query_count(), full.last_query_count());
+    }
   }
 }
 
