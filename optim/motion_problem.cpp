@@ -516,7 +516,11 @@ void MotionProblem::fold_point_adjoints_sparse() {
   const int T = num_frames();
   const int B = model_.num_bodies();
   const int P = layout_.num_points();
-  for_each_index(T, 4.0 * (last_query_count_ / T + 1) + 2.0 * B, [&](int t) {
+  // Each point read is likely a cache miss on a long clip (the arrays outgrow the cache):
+  // counted as 40 flops, so that long clips fold in parallel.
+  const double reads_per_frame =
+      static_cast<double>(last_query_count_ + constraint_points_.size()) / T + B;
+  for_each_index(T, 40.0 * reads_per_frame, [&](int t) {
     const int* queried = query_index_.data();
     int q = frame_query_begin_[t];
     const int q_end = frame_query_begin_[t + 1];
