@@ -263,11 +263,11 @@ MotionProblem::MotionProblem(const Model& model, const MotionFrames& source,
   layout_ = kind == ProblemKind::kTerrainContact ? make_body_point_layout(body_points, B)
                                                  : make_body_point_layout(BodyPoints(B), B);
   if (plant) source_.plant = make_plant_data(source_.contacts, source_.states, layout_, sdf, contact);
+  point_constrained_.assign(static_cast<size_t>(T) * B, 0);
   if (kind == ProblemKind::kTerrainContact) {
     constraints_ = resolve_body_constraints(model, body_constraints, layout_, T);
     const int P = layout_.num_points();
     constraint_point_begin_.assign(static_cast<size_t>(T) + 1, 0);
-    point_constrained_.assign(static_cast<size_t>(T) * B, 0);
     for (int t = 0; t < T; ++t) {
       const size_t from = constraint_points_.size();
       for (int e = constraints_.frame_begin[t]; e < constraints_.frame_begin[t + 1]; ++e) {
@@ -309,8 +309,6 @@ MotionProblem::MotionProblem(const Model& model, const MotionFrames& source,
   set(LossType::kJointLimit, true, weights.w_joint_limits);  // always reported, cheap
   set(LossType::kPlant, plant && weights.w_plant != 0.0, weights.w_plant);
   needs_points_ = full && layout_.num_points() > 0;
-  all_points_read_ = enabled(LossType::kPlant);
-  if (point_constrained_.empty()) point_constrained_.assign(static_cast<size_t>(T) * B, 0);
 
   set_distance_bound(sdf ? sdf->distance_bound() : nullptr);
   exact_sdf_ = sdf && sdf->exact();
@@ -387,6 +385,7 @@ void MotionProblem::query_culled(bool gradients, const MotionParams* fk_params) 
   const int B = model_.num_bodies();
   const int P = layout_.num_points();
   const bool contact_on = enabled(LossType::kContact);
+  const bool plant_on = enabled(LossType::kPlant);  // PLANT reads every point
   const double cull_tic = profiling_ ? now() : 0.0;
   query_mask_.resize(points_.pos.size());
   frame_queries_.resize(points_.pos.size());
@@ -411,7 +410,7 @@ void MotionProblem::query_culled(bool gradients, const MotionParams* fk_params) 
       // queried, and no term reads them unless a constraint (or PLANT) does.
       if (!contact &&
           ball_clear(*bound_, centre, radius, &ball_centre_[t * B + b], &ball_lower_[t * B + b])) {
-        if (all_points_read_ || point_constrained_[t * B + b]) place_body_points(t, b);
+        if (plant_on || point_constrained_[t * B + b]) place_body_points(t, b);
         std::fill_n(&points_.phi[first], count, kInf);
         continue;
       }

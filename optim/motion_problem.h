@@ -134,11 +134,10 @@ class MotionProblem {
   // Points of frame t (ascending, t * P + i) that BODY_CONSTRAINT may give an adjoint:
   // constraint_points_[constraint_point_begin_[t] ..).
   std::vector<int> constraint_points_, constraint_point_begin_;
-  bool point_adjoints_zero_ = true;
+  bool point_adjoints_zero_ = true;  // every entry is +0 (the sparse fold zeroes what it reads)
   // T * B: 1 where BODY_CONSTRAINT reads the body's points in that frame (culling must place
   // them even when the body is proven clear); PLANT reads every point.
   std::vector<unsigned char> point_constrained_;
-  bool all_points_read_ = false;  // every entry is +0 (the sparse fold zeroes what it reads)
   std::vector<unsigned char> query_mask_;  // T * P
   std::vector<int> frame_queries_;         // T * P: frame t's queried points from t * P on
   std::vector<int> frame_query_begin_;     // T + 1
