@@ -2,6 +2,7 @@
 #include <iostream>
 #include <string>
 
+#include "experiments/app/huge_page_heap.h"
 #include "experiments/app/nearest_key.h"
 #include "experiments/app/usage_error.h"
 #include "experiments/cli/commands.h"
@@ -58,6 +59,8 @@ std::string one_line(std::string text) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Only a speed-up: when the kernel or the C library says no, memory works as before.
+  motionopt::reserve_huge_page_heap(std::size_t{512} << 20);
   CLI::App app{
       "motionopt: makes character motion physically plausible on terrain (PARC's motion "
       "optimizer in C++).",

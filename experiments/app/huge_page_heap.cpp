@@ -1,0 +1,39 @@
+#include "experiments/app/huge_page_heap.h"
+
+#include <malloc.h>
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+
+namespace motionopt {
+
+std::string reserve_huge_page_heap(std::size_t bytes) {
+  // glibc's largest mmap threshold on 64-bit systems.
+  constexpr int kLargestHeapBlock = 32 << 20;
+  constexpr std::uintptr_t kHugePage = 2u << 20;
+  if (bytes < 2 * kHugePage) return "reserve of " + std::to_string(bytes) + " bytes is too small";
+  if (mallopt(M_MMAP_THRESHOLD, kLargestHeapBlock) == 0) return "mallopt(M_MMAP_THRESHOLD) refused";
+  // Never give the top of the heap back: the reserve is the point.
+  if (mallopt(M_TRIM_THRESHOLD, static_cast<int>(1u << 30)) == 0)
+    return "mallopt(M_TRIM_THRESHOLD) refused";
+  // The next growth of the heap takes the whole reserve at once; later growths are normal.
+  if (mallopt(M_TOP_PAD, static_cast<int>(bytes)) == 0) return "mallopt(M_TOP_PAD) refused";
+  // A block larger than the free top of the heap makes it grow (by the block and the pad).
+  const std::size_t probe_size = mallinfo2().keepcost + (1u << 20);
+  void* probe = std::malloc(probe_size);
+  mallopt(M_TOP_PAD, 128 << 10);  // glibc's default
+  if (probe == nullptr) return "malloc of " + std::to_string(probe_size) + " bytes failed";
+  const auto from = (reinterpret_cast<std::uintptr_t>(probe) + kHugePage - 1) & ~(kHugePage - 1);
+  const auto to = reinterpret_cast<std::uintptr_t>(sbrk(0)) & ~(kHugePage - 1);
+  std::free(probe);
+  if (to < from + bytes / 2) return "the heap did not grow by the reserve";
+  if (madvise(reinterpret_cast<void*>(from), to - from, MADV_HUGEPAGE) != 0)
+    return std::string("madvise(MADV_HUGEPAGE): ") + std::strerror(errno);
+  return {};
+}
+
+}  // namespace motionopt

@@ -1,0 +1,65 @@
+#include "experiments/app/huge_page_heap.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace motionopt {
+namespace {
+
+bool huge_pages_configurable() {
+  std::ifstream in("/sys/kernel/mm/transparent_hugepage/enabled");
+  std::string modes;
+  return std::getline(in, modes) && modes.find("[never]") == std::string::npos;
+}
+
+// The VmFlags of the mapping that holds `address` ("hg": advised for huge pages), from
+// /proc/self/smaps; empty when no mapping holds it.
+std::string mapping_flags(const void* address) {
+  const auto at = reinterpret_cast<std::uintptr_t>(address);
+  std::ifstream smaps("/proc/self/smaps");
+  std::string line;
+  bool inside = false;
+  while (std::getline(smaps, line)) {
+    std::uintptr_t begin = 0, end = 0;
+    char dash = 0;
+    std::istringstream range(line);
+    if (range >> std::hex >> begin >> dash >> end && dash == '-') {
+      inside = begin <= at && at < end;
+      continue;
+    }
+    if (inside && line.rfind("VmFlags:", 0) == 0) return line.substr(8) + " ";
+  }
+  return {};
+}
+
+TEST(HugePageHeap, LargeBlocksComeFromHugePageMemoryAfterTheReserve) {
+  if (!huge_pages_configurable()) GTEST_SKIP() << "transparent huge pages are off here";
+  // Before: glibc maps a large block on its own, without the advice.
+  std::vector<double> before(1 << 20, 1.0);
+  const std::string before_flags = mapping_flags(before.data());
+  ASSERT_FALSE(before_flags.empty());
+  EXPECT_EQ(before_flags.find(" hg "), std::string::npos) << before_flags;
+
+  ASSERT_EQ(reserve_huge_page_heap(std::size_t{64} << 20), "");
+  std::vector<double> after(1 << 20, 2.0);  // 8 MiB
+  const std::string after_flags = mapping_flags(after.data() + after.size() / 2);
+  EXPECT_NE(after_flags.find(" hg "), std::string::npos) << after_flags;
+  // Freed and allocated again: still from the reserve, and memory still works.
+  after = std::vector<double>();
+  std::vector<double> again(1 << 19, 3.0);
+  EXPECT_NE(mapping_flags(again.data() + again.size() / 2).find(" hg "), std::string::npos);
+  EXPECT_EQ(again.front() + again.back(), 6.0);
+}
+
+TEST(HugePageHeap, RefusesAReserveSmallerThanTwoHugePages) {
+  const std::string why = reserve_huge_page_heap(1 << 20);
+  EXPECT_NE(why.find("too small"), std::string::npos) << why;
+}
+
+}  // namespace
+}  // namespace motionopt
