@@ -18,7 +18,7 @@
 #include "geometry/sampled_distance_bound.h"
 #include "geometry/solid_tessellation.h"
 #include "geometry/union_signed_distance.h"
-#include "geometry/vdb/vdb_signed_distance.h"
+#include "geometry/vdb_backend_loader.h"
 
 namespace motionopt {
 namespace {
@@ -181,8 +181,8 @@ std::unique_ptr<SignedDistance> make_scene_vdb(const Terrain& terrain, const Sdf
       std::move(members), std::move(member_boxes), "scene union");
   const std::uint64_t key = solids_content_hash(terrain.solids);
   if (coarse_far_field(options))
-    far_field = std::make_shared<VdbSignedDistance>(parts, key, coarse_options(options), far_field);
-  return std::make_unique<VdbSignedDistance>(parts, key, options, std::move(far_field));
+    far_field = vdb_backend().from_solids(parts, key, coarse_options(options), far_field);
+  return vdb_backend().from_solids(parts, key, options, std::move(far_field));
 }
 
 // A closed mesh of overlapping components on vdb (one OBJ of a level): one part per component
@@ -229,13 +229,6 @@ namespace {
 
 std::unique_ptr<SignedDistance> make_backend(const Terrain& terrain, const SdfOptions& options) {
   const std::string& name = options.backend;
-  if (!terrain.grid_file.empty()) {
-    if (name != "vdb")
-      throw std::invalid_argument(where(terrain, options) + ": the terrain is the cached grid '" +
-                                  terrain.grid_file +
-                                  "', without mesh or heightfield; only backend \"vdb\" reads it");
-    return VdbSignedDistance::open_grid_file(terrain.grid_file);
-  }
   if (name == "heightfield") {
     if (!terrain.heightfield)
       throw std::invalid_argument(
@@ -294,14 +287,31 @@ std::unique_ptr<SignedDistance> make_backend(const Terrain& terrain, const SdfOp
   if (!parts.empty()) {
     const std::uint64_t key = mesh_components_key(mesh);
     if (coarse_far_field(options))
-      far_field =
-          std::make_shared<VdbSignedDistance>(parts, key, coarse_options(options), far_field);
-    return std::make_unique<VdbSignedDistance>(parts, key, options, std::move(far_field));
+      far_field = vdb_backend().from_solids(parts, key, coarse_options(options), far_field);
+    return vdb_backend().from_solids(parts, key, options, std::move(far_field));
   }
   if (coarse_far_field(options))
-    far_field = std::make_shared<VdbSignedDistance>(*grid_mesh, coarse_options(options),
-                                                    far_field);
-  return std::make_unique<VdbSignedDistance>(*grid_mesh, options, std::move(far_field));
+    far_field = vdb_backend().from_mesh(*grid_mesh, coarse_options(options), far_field);
+  return vdb_backend().from_mesh(*grid_mesh, options, std::move(far_field));
+}
+
+// A cached grid on its own: clamped to its band (background beyond its box), and trusted
+// within about a voxel like any vdb grid.
+std::unique_ptr<SignedDistance> open_cached_grid(const Terrain& terrain,
+                                                 const SdfOptions& options) {
+  if (options.backend != "vdb")
+    throw std::invalid_argument(where(terrain, options) + ": the terrain is the cached grid '" +
+                                terrain.grid_file +
+                                "', without mesh or heightfield; only backend \"vdb\" reads it");
+  VdbGridFile grid = vdb_backend().open_grid_file(terrain.grid_file);
+  if (grid.has_box) {
+    SampledDistanceBoundOptions o;
+    o.slack = grid.voxel_size;
+    o.ceiling = grid.background;
+    grid.sdf->set_distance_bound(
+        std::make_shared<SampledDistanceBound>(*grid.sdf, grid.lo, grid.hi, o));
+  }
+  return std::move(grid.sdf);
 }
 
 // The bound of the solid the backend answers for: the blocky heightfield's own (vdb on a
@@ -345,23 +355,10 @@ std::shared_ptr<const DistanceBound> make_distance_bound(const Terrain& terrain,
 
 std::unique_ptr<SignedDistance> make_signed_distance(const Terrain& terrain,
                                                      const SdfOptions& options) {
+  if (!terrain.grid_file.empty()) return open_cached_grid(terrain, options);
   std::unique_ptr<SignedDistance> sdf = make_backend(terrain, options);
   // A backend that brings its own bound keeps it.
-  if (sdf->distance_bound()) return sdf;
-  if (terrain.grid_file.empty()) {
-    sdf->set_distance_bound(make_distance_bound(terrain, options, *sdf));
-  } else {
-    // A cached grid on its own: clamped to its band (background beyond its box), and trusted
-    // within about a voxel like any vdb grid.
-    const auto& grid = static_cast<const VdbSignedDistance&>(*sdf);
-    Eigen::Vector3d lo, hi;
-    if (grid.grid_box(&lo, &hi)) {
-      SampledDistanceBoundOptions o;
-      o.slack = grid.voxel_size();
-      o.ceiling = grid.background();
-      sdf->set_distance_bound(std::make_shared<SampledDistanceBound>(*sdf, lo, hi, o));
-    }
-  }
+  if (!sdf->distance_bound()) sdf->set_distance_bound(make_distance_bound(terrain, options, *sdf));
   return sdf;
 }
 

@@ -37,3 +37,7 @@ endforeach()
 # `cmake --install build --prefix P` puts the package in P/python (PYTHONPATH=P/python).
 install(TARGETS motionopt_python LIBRARY DESTINATION python/motionopt)
 install(FILES ${MOTIONOPT_PY_FILES} DESTINATION python/motionopt)
+# The vdb backend's module, which the package opens from beside its extension module.
+if(TARGET motionopt_vdb)
+  install(TARGETS motionopt_vdb LIBRARY DESTINATION python/motionopt)
+endif()

@@ -16,6 +16,9 @@ if(TARGET motionopt_sdf)
   motionopt_test(motionopt_sdf_tests SOURCES ${BACKEND_TEST_DIR}/sdf_factory_test.cpp
     ${BACKEND_TEST_DIR}/open_mesh_distance_bound_test.cpp
     LIBS motionopt_sdf motionopt_geometry_vdb motionopt_geometry_embree motionopt_geometry_cgal)
+  # The factory alone: "vdb" through its module (links no OpenVDB of its own).
+  motionopt_test(motionopt_vdb_module_tests SOURCES ${BACKEND_TEST_DIR}/vdb_module_test.cpp
+    LIBS motionopt_sdf)
   # Reads PARC's terrains through io.
   motionopt_test(motionopt_sdf_accuracy_tests
     SOURCES ${BACKEND_TEST_DIR}/sdf_backend_accuracy_test.cpp
