@@ -34,8 +34,8 @@ const VdbBackend& open_backend() {
     // RTLD_LOCAL: the module's copy of our code never stands in for the caller's.
     void* module = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (module == nullptr) {
-      const char* why = dlerror();
-      tried += (tried.empty() ? "" : "; ") + path + ": " + (why ? why : "not loadable");
+      const char* why = dlerror();  // names the file
+      tried += (tried.empty() ? "" : "; ") + (why ? std::string(why) : path + ": not loadable");
       continue;
     }
     using Entry = const VdbBackend* (*)();
@@ -50,8 +50,9 @@ const VdbBackend& open_backend() {
     }
     return *backend;  // kept open for the rest of the process
   }
-  throw std::runtime_error("backend \"vdb\": cannot load its module (" + tried +
-                           "); rebuild motionopt, which builds it beside the program");
+  throw std::runtime_error("backend \"vdb\": cannot load its module " + std::string(kModuleName) +
+                           " (" + tried +
+                           "); rebuild motionopt, or put the module beside the program");
 }
 
 }  // namespace
