@@ -1,5 +1,7 @@
 #include "optim/motion_optimization.h"
 
+#include <tbb/task_arena.h>
+
 #include <stdexcept>
 
 #include "optim/motion_objective.h"
@@ -30,10 +32,10 @@ MotionFrames optimize(MotionProblem& problem, const MotionFrames& source,
   std::vector<LossType> logged;
   for (int i = 0; i < kNumLossTypes - 1; ++i) {
     const LossType t = static_cast<LossType>(i);
-    const bool defined = problem.kind() == ProblemKind::kTerrainContact
-                             ? t != LossType::kJerkSimple &&
-                                   (t != LossType::kPlant || problem.enabled(t))
-                             : problem.enabled(t);
+    const bool defined =
+        problem.kind() == ProblemKind::kTerrainContact
+            ? t != LossType::kJerkSimple && (t != LossType::kPlant || problem.enabled(t))
+            : problem.enabled(t);
     if (defined) logged.push_back(t);
   }
   LoggerOptions lo;
@@ -72,7 +74,7 @@ MotionFrames optimize(MotionProblem& problem, const MotionFrames& source,
     r.iterations = r.lbfgs.iterations;
     r.evaluations = r.lbfgs.evaluations;
     r.error = r.lbfgs.termination == LbfgsTermination::kNumericalFailure ? r.lbfgs.message
-                                                                          : std::string();
+                                                                         : std::string();
   } else {
     AdamOptions adam;
     adam.max_iterations = options.num_iters;
@@ -88,7 +90,7 @@ MotionFrames optimize(MotionProblem& problem, const MotionFrames& source,
     r.iterations = r.adam.iterations;
     // Stopped at iterate k (a NaN, the callback, stop_at_total): k + 1 evaluations, k steps.
     r.evaluations = r.adam.termination == AdamTermination::kMaxIterations ? r.adam.iterations
-                                                                           : r.adam.iterations + 1;
+                                                                          : r.adam.iterations + 1;
     r.error =
         r.adam.termination == AdamTermination::kNumericalFailure ? r.adam.message : std::string();
   }
@@ -108,8 +110,7 @@ LossResult motion_terrain_contact_loss(const MotionParams& target, const MotionF
                                        const BodyPoints& body_points, const SignedDistance& terrain,
                                        const Model& char_model, const LossWeights& weights,
                                        const BodyConstraints& body_constraints,
-                                       MotionParams* gradient,
-                                       const ContactModelOptions& contact) {
+                                       MotionParams* gradient, const ContactModelOptions& contact) {
   MotionProblem problem(char_model, source, body_points, &terrain, body_constraints, weights,
                         ProblemKind::kTerrainContact, contact);
   return to_result(problem, problem.evaluate(target, gradient));
@@ -138,6 +139,18 @@ MotionFrames motion_contact_optimization(const MotionFrames& src_motion_frames,
                                          OptimizationReport* report) {
   MotionProblem problem(char_model, src_motion_frames, body_points, &terrain, body_constraints,
                         options.weights, ProblemKind::kTerrainContact, options.contact);
+  // Below this many body points per evaluation each parallel loop lasts a few microseconds
+  // and waking a second thread for it costs more than it saves. Measured at 2 threads, ms per
+  // iteration with all loops serial against as now: SFU (15 frames x 304 points) 0.080-0.081
+  // against 0.083-0.089; TEASER's first 32 frames 0.149-0.153 against 0.156-0.159; its first
+  // 40 (12,160 points) 0.21-0.23 against 0.186-0.192. The results do not depend on threads.
+  constexpr long kSerialBelowPoints = 10000;
+  if (static_cast<long>(problem.num_frames()) * problem.num_points_per_frame() <
+      kSerialBelowPoints) {
+    tbb::task_arena one_thread(1);
+    return one_thread.execute(
+        [&] { return optimize(problem, src_motion_frames, options, report); });
+  }
   return optimize(problem, src_motion_frames, options, report);
 }
 

@@ -3,6 +3,8 @@
 #include "optim/motion_optimization.h"
 
 #include <tbb/global_control.h>
+#include <tbb/info.h>
+#include <tbb/task_arena.h>
 
 #include <cstdio>
 #include <fstream>
@@ -101,6 +103,32 @@ TEST(MotionContactOptimization, LbfgsIsBitIdenticalForOneAndTwoThreadsOnTeaser) 
   EXPECT_TRUE(one.params.root_pos == two.params.root_pos);
   EXPECT_TRUE(one.params.root_exp_map == two.params.root_exp_map);
   EXPECT_TRUE(one.params.joint_dof == two.params.joint_dof);
+}
+
+// Small problems run on the calling thread alone (motion_contact_optimization says why):
+// SFU has 15 x 304 body points, TEASER 58 x 304.
+TEST(MotionContactOptimization, RunsProblemsUnderTenThousandPointsOnOneThread) {
+  for (const char* name : {"sfu", "teaser"}) {
+    const testing::ParcCase c = testing::load_parc_case(name);
+    const HeightfieldSignedDistance sdf(c.heightfield);
+    OptimizationOptions o;
+    o.num_iters = 2;
+    o.weights = c.weights;
+    o.print_progress = false;
+    int concurrency = 0;
+    o.on_iteration = [&](int, double, const LossValues&) {
+      concurrency = tbb::this_task_arena::max_concurrency();
+      return true;
+    };
+    OptimizationReport report;
+    motion_contact_optimization(c.input, c.body_points, sdf, c.model, o, c.constraints, &report);
+    ASSERT_TRUE(report.ok()) << report.error;
+    if (std::string(name) == "sfu") {
+      EXPECT_EQ(concurrency, 1);
+    } else {
+      EXPECT_EQ(concurrency, tbb::info::default_concurrency());
+    }
+  }
 }
 
 TEST(MotionContactOptimization, WritesOneJsonLinePerLoggedIteration) {
