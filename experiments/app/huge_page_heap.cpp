@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 
 namespace motionopt {
 
@@ -16,6 +17,8 @@ std::string reserve_huge_page_heap(std::size_t bytes) {
   constexpr int kLargestHeapBlock = 32 << 20;
   constexpr std::uintptr_t kHugePage = 2u << 20;
   if (bytes < 2 * kHugePage) return "reserve of " + std::to_string(bytes) + " bytes is too small";
+  if (bytes > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+    return "reserve of " + std::to_string(bytes) + " bytes is too large (mallopt takes an int)";
   if (mallopt(M_MMAP_THRESHOLD, kLargestHeapBlock) == 0) return "mallopt(M_MMAP_THRESHOLD) refused";
   // Never give the top of the heap back: the reserve is the point.
   if (mallopt(M_TRIM_THRESHOLD, static_cast<int>(1u << 30)) == 0)

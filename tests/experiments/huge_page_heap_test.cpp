@@ -56,9 +56,11 @@ TEST(HugePageHeap, LargeBlocksComeFromHugePageMemoryAfterTheReserve) {
   EXPECT_EQ(again.front() + again.back(), 6.0);
 }
 
-TEST(HugePageHeap, RefusesAReserveSmallerThanTwoHugePages) {
-  const std::string why = reserve_huge_page_heap(1 << 20);
-  EXPECT_NE(why.find("too small"), std::string::npos) << why;
+TEST(HugePageHeap, RefusesAReserveSmallerThanTwoHugePagesOrBeyondAnInt) {
+  const std::string small = reserve_huge_page_heap(1 << 20);
+  EXPECT_NE(small.find("too small"), std::string::npos) << small;
+  const std::string large = reserve_huge_page_heap(std::size_t{3} << 30);
+  EXPECT_NE(large.find("too large"), std::string::npos) << large;
 }
 
 }  // namespace
