@@ -32,10 +32,10 @@ MotionFrames optimize(MotionProblem& problem, const MotionFrames& source,
   std::vector<LossType> logged;
   for (int i = 0; i < kNumLossTypes - 1; ++i) {
     const LossType t = static_cast<LossType>(i);
-    const bool defined =
-        problem.kind() == ProblemKind::kTerrainContact
-            ? t != LossType::kJerkSimple && (t != LossType::kPlant || problem.enabled(t))
-            : problem.enabled(t);
+    const bool defined = problem.kind() == ProblemKind::kTerrainContact
+                             ? t != LossType::kJerkSimple &&
+                                   (t != LossType::kPlant || problem.enabled(t))
+                             : problem.enabled(t);
     if (defined) logged.push_back(t);
   }
   LoggerOptions lo;
@@ -74,7 +74,7 @@ MotionFrames optimize(MotionProblem& problem, const MotionFrames& source,
     r.iterations = r.lbfgs.iterations;
     r.evaluations = r.lbfgs.evaluations;
     r.error = r.lbfgs.termination == LbfgsTermination::kNumericalFailure ? r.lbfgs.message
-                                                                         : std::string();
+                                                                          : std::string();
   } else {
     AdamOptions adam;
     adam.max_iterations = options.num_iters;
@@ -90,7 +90,7 @@ MotionFrames optimize(MotionProblem& problem, const MotionFrames& source,
     r.iterations = r.adam.iterations;
     // Stopped at iterate k (a NaN, the callback, stop_at_total): k + 1 evaluations, k steps.
     r.evaluations = r.adam.termination == AdamTermination::kMaxIterations ? r.adam.iterations
-                                                                          : r.adam.iterations + 1;
+                                                                           : r.adam.iterations + 1;
     r.error =
         r.adam.termination == AdamTermination::kNumericalFailure ? r.adam.message : std::string();
   }
@@ -110,7 +110,8 @@ LossResult motion_terrain_contact_loss(const MotionParams& target, const MotionF
                                        const BodyPoints& body_points, const SignedDistance& terrain,
                                        const Model& char_model, const LossWeights& weights,
                                        const BodyConstraints& body_constraints,
-                                       MotionParams* gradient, const ContactModelOptions& contact) {
+                                       MotionParams* gradient,
+                                       const ContactModelOptions& contact) {
   MotionProblem problem(char_model, source, body_points, &terrain, body_constraints, weights,
                         ProblemKind::kTerrainContact, contact);
   return to_result(problem, problem.evaluate(target, gradient));
