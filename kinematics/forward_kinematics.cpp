@@ -20,6 +20,7 @@ void BodyAdjoints::resize_and_zero(int frames, int bodies) {
   const size_t n = static_cast<size_t>(frames) * bodies;
   pos.assign(n, Vec3::Zero());
   rot.assign(n, Vec3::Zero());
+  joint_rot.assign(n, Vec3::Zero());
 }
 
 namespace {

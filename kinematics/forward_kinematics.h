@@ -37,6 +37,10 @@ struct BodyAdjoints {
   int num_bodies = 0;
   std::vector<Vec3> pos;   // dL/dp_tb, world
   std::vector<Vec3> rot;   // world-frame rotation adjoint (see above)
+  // Adjoints of a scalar of the joint rotations themselves (JOINT_ROT), for J' = J exp(eps)
+  // in the joint's frame: the reverse pass adds them where it meets each joint, which saves
+  // the term an exp-map Jacobian of its own. Empty: none.
+  std::vector<Vec3> joint_rot;
   void resize_and_zero(int frames, int bodies);
 };
 

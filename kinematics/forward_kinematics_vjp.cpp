@@ -3,9 +3,10 @@
 // Per frame, bodies in reverse order: with d = p_j - p_i, a left perturbation delta of R_i
 // moves p_j by delta x d and turns R_j by the same delta, so body i collects
 //   g_pos_i += g_pos_j,   g_rot_i += g_rot_j + d x g_pos_j.
-// A joint's own dofs see only g_rot_j: hinge  dL/dtheta = g_rot_j . (R_j a);
-// spherical (R_j' = R_j exp(eps), eps = 2 vec(conj(J) dJ))  dL/domega = 2 (dJ/domega)^T
-// (J (x) (R_j^T g_rot_j, 0)). The same formula with q_0 gives the root exp map.
+// A joint's own dofs see g_rot_j and the adjoint g_joint_j on J itself (J' = J exp(eps)):
+// hinge  dL/dtheta = g_rot_j . (R_j a) + g_joint_j . a;  spherical (R_j' = R_j exp(eps),
+// eps = 2 vec(conj(J) dJ))  dL/domega = 2 (dJ/domega)^T (J (x) (R_j^T g_rot_j + g_joint_j, 0)).
+// The same formula with q_0 gives the root exp map (without g_joint).
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -17,10 +18,11 @@ namespace motionopt {
 
 namespace {
 
-// Gradient on an exp map omega whose quaternion q turns a body with world adjoint g_rot.
+// Gradient on an exp map omega whose quaternion q turns a body with world adjoint g_rot,
+// plus `g_joint`, an adjoint on q itself in the joint's frame.
 inline Vec3 exp_map_gradient(const Vec3& omega, const Quat& q, const Quat& body_rot,
-                             const Vec3& g_rot) {
-  const Vec3 g_local = body_rot.conjugate() * g_rot;
+                             const Vec3& g_rot, const Vec3& g_joint) {
+  const Vec3 g_local = body_rot.conjugate() * g_rot + g_joint;
   const Quat h = q * Quat(0.0, g_local.x(), g_local.y(), g_local.z());
   return 2.0 * quat_from_exp_map_vjp(omega, h.coeffs());
 }
@@ -48,7 +50,8 @@ void forward_kinematics_vjp(const Model& model, const MotionParams& params,
                                 std::to_string(frames) + " frames of " + std::to_string(bodies) +
                                 " bodies (forward_kinematics of params)");
   if (adjoints.num_frames != frames || adjoints.num_bodies != bodies ||
-      adjoints.pos.size() != size || adjoints.rot.size() != size)
+      adjoints.pos.size() != size || adjoints.rot.size() != size ||
+      (!adjoints.joint_rot.empty() && adjoints.joint_rot.size() != size))
     throw std::invalid_argument("forward_kinematics_vjp: adjoints: expected " +
                                 std::to_string(frames) + " frames of " + std::to_string(bodies) +
                                 " bodies");
@@ -73,18 +76,22 @@ void forward_kinematics_vjp(const Model& model, const MotionParams& params,
             g_pos[b] = adjoints.pos[base + b];
             g_rot[b] = adjoints.rot[base + b];
           }
+          const Vec3* g_joint =
+              adjoints.joint_rot.empty() ? nullptr : adjoints.joint_rot.data() + base;
           const double* dof = params.joint_dof.row(t).data();
           double* dof_grad = grad.joint_dof.row(t).data();
           for (int j = bodies - 1; j >= 1; --j) {
             const KinematicLink& link = links[j];
             switch (link.joint) {
               case JointType::kHinge:
+                // A hinge's own rotation leaves its axis fixed: J^-1 a = a.
                 dof_grad[link.dof_offset] = g_rot[j].dot(rot[j] * link.hinge_axis);
+                if (g_joint) dof_grad[link.dof_offset] += g_joint[j].dot(link.hinge_axis);
                 break;
               case JointType::kSpherical: {
                 const double* d = dof + link.dof_offset;
-                const Vec3 g =
-                    exp_map_gradient(Vec3(d[0], d[1], d[2]), joint_rot[j], rot[j], g_rot[j]);
+                const Vec3 g = exp_map_gradient(Vec3(d[0], d[1], d[2]), joint_rot[j], rot[j],
+                                                g_rot[j], g_joint ? g_joint[j] : Vec3::Zero());
                 dof_grad[link.dof_offset] = g.x();
                 dof_grad[link.dof_offset + 1] = g.y();
                 dof_grad[link.dof_offset + 2] = g.z();
@@ -99,7 +106,8 @@ void forward_kinematics_vjp(const Model& model, const MotionParams& params,
           }
           grad.root_pos.row(t) = g_pos[0].transpose();
           const Vec3 omega = params.root_exp_map.row(t).transpose();
-          grad.root_exp_map.row(t) = exp_map_gradient(omega, rot[0], rot[0], g_rot[0]).transpose();
+          grad.root_exp_map.row(t) =
+              exp_map_gradient(omega, rot[0], rot[0], g_rot[0], Vec3::Zero()).transpose();
         }
       });
 }

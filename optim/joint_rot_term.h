@@ -1,6 +1,6 @@
 // JOINT_ROT = sum_t sum_{j>=1} angle(J^_tj, J_tj)^2   (SPEC term 3; J: local joint rotation).
-// Gradient directly on the dofs: with u = d angle / d(left perturbation of J),
-// hinge: u . axis; spherical (exp map w): u . 2 vec((dq/dw_k) conj(q)) per component.
+// Gradient on the joint rotations themselves (BodyAdjoints::joint_rot): the reverse pass of
+// forward kinematics turns it into dof gradients with the exp-map VJP it computes anyway.
 #pragma once
 
 #include "optim/term_context.h"

@@ -61,7 +61,7 @@ struct TermInputs {
 };
 
 struct TermAdjoints {
-  BodyAdjoints& body;        // on body positions and (world-frame) rotations
+  BodyAdjoints& body;        // on body positions, world-frame rotations, joint rotations
   std::vector<Vec3>& point;  // T * P, on world sample points
   MotionParams& params;      // direct, added after the FK VJP
 };

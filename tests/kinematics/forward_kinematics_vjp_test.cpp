@@ -14,12 +14,14 @@ constexpr double kPi = 3.14159265358979323846;
 
 // A random scalar of the FK output: a linear functional of positions, weighted angles to
 // random target rotations, and dot products of rotated body vectors with random vectors.
+// With `joint_angles`, also weighted angles of the joint rotations to random targets (as
+// JOINT_ROT), whose adjoints go in BodyAdjoints::joint_rot.
 struct RandomFunctional {
   std::vector<Vec3> pos_weight, body_vector, world_vector;
-  std::vector<Quat> target;
-  std::vector<double> angle_weight;
+  std::vector<Quat> target, joint_target;
+  std::vector<double> angle_weight, joint_weight;
 
-  RandomFunctional(int frames, int bodies, unsigned seed) {
+  RandomFunctional(int frames, int bodies, unsigned seed, bool joint_angles = false) {
     std::mt19937 rng(seed);
     std::normal_distribution<double> n(0.0, 1.0);
     for (int i = 0; i < frames * bodies; ++i) {
@@ -29,6 +31,10 @@ struct RandomFunctional {
       target.push_back(Quat(n(rng), n(rng), n(rng), n(rng)).normalized());
       angle_weight.push_back(n(rng));
     }
+    for (int i = 0; joint_angles && i < frames * bodies; ++i) {
+      joint_target.push_back(Quat(n(rng), n(rng), n(rng), n(rng)).normalized());
+      joint_weight.push_back(n(rng));
+    }
   }
 
   double value(const BodyStates& s) const {
@@ -37,6 +43,9 @@ struct RandomFunctional {
       sum += pos_weight[i].dot(s.pos[i]);
       sum += angle_weight[i] * angle_between(target[i], s.rot[i]);
       sum += (s.rot[i] * body_vector[i]).dot(world_vector[i]);
+      // The root's and fixed joints' rotations are constants: the pass must ignore them.
+      if (!joint_target.empty())
+        sum += joint_weight[i] * angle_between(joint_target[i], s.joint_rot[i]);
     }
     return sum;
   }
@@ -49,6 +58,10 @@ struct RandomFunctional {
       // d/d delta of (exp(delta) R u) . w = (R u) x w.
       a.rot[i] = angle_weight[i] * angle_between_grad_b(target[i], s.rot[i]) +
                  (s.rot[i] * body_vector[i]).cross(world_vector[i]);
+      // The angle's gradient is for J' = exp(eps) J; the adjoint is for J' = J exp(eps).
+      if (!joint_target.empty())
+        a.joint_rot[i] = s.joint_rot[i].conjugate() *
+                         (joint_weight[i] * angle_between_grad_b(joint_target[i], s.joint_rot[i]));
     }
     return a;
   }
@@ -129,8 +142,8 @@ class VjpTest : public ::testing::Test {
     return pack(grad);
   }
 
-  void check(const MotionParams& p, unsigned seed, double step) const {
-    const RandomFunctional f(kFrames, model_.num_bodies(), seed);
+  void check(const MotionParams& p, unsigned seed, double step, bool joint_angles = false) const {
+    const RandomFunctional f(kFrames, model_.num_bodies(), seed, joint_angles);
     testing::FiniteDifferenceOptions options;
     options.step = step;
     EXPECT_TRUE(testing::check_gradient([&](const Eigen::VectorXd& x) { return loss(f, x); },
@@ -165,6 +178,29 @@ TEST_F(VjpTest, MatchesFiniteDifferencesNearPiAndAcrossTheWrap) {
     const MotionParams p = random_pose(9, [radius](std::mt19937&) { return radius; });
     check(p, 19, 1e-5);
   }
+}
+
+TEST_F(VjpTest, MatchesFiniteDifferencesWithJointRotationAdjoints) {
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    SCOPED_TRACE(seed);
+    const MotionParams p = random_pose(seed, [](std::mt19937& rng) {
+      return std::uniform_real_distribution<double>(0.2, 3.0)(rng);
+    });
+    check(p, 200 + seed, 1e-5, true);
+  }
+  const MotionParams near_pi = random_pose(9, [](std::mt19937&) { return kPi - 1e-3; });
+  check(near_pi, 29, 1e-5, true);
+}
+
+TEST_F(VjpTest, RejectsJointAdjointsOfTheWrongSize) {
+  const MotionParams p = random_pose(5, [](std::mt19937&) { return 1.0; });
+  const RandomFunctional f(kFrames, model_.num_bodies(), 5, true);
+  BodyStates states;
+  forward_kinematics(model_, p, states);
+  BodyAdjoints adjoints = f.adjoints(states);
+  adjoints.joint_rot.pop_back();
+  MotionParams grad;
+  EXPECT_THROW(forward_kinematics_vjp(model_, p, states, adjoints, grad), std::invalid_argument);
 }
 
 TEST_F(VjpTest, ExpMapGradientIsZeroInsideTheIdentityCutOff) {
