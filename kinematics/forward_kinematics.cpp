@@ -12,6 +12,7 @@ void BodyStates::resize(int frames, int bodies) {
   pos.resize(n);
   rot.resize(n);
   joint_rot.resize(n);
+  half_angle_sin.resize(n);
 }
 
 void BodyAdjoints::resize_and_zero(int frames, int bodies) {
@@ -66,21 +67,24 @@ void propagate_frames(const Model& model, int num_frames, BodyStates& states,
 struct ParamsJoints {
   const Model& model;
   const MotionParams& params;
+  BodyStates& states;  // for half_angle_sin
   void operator()(int t, Vec3* pos, Quat* rot, Quat* joint_rot) const {
     const std::vector<KinematicLink>& links = model.links();
     const int bodies = model.num_bodies();
+    double* half_sin = states.half_angle_sin.data() + static_cast<size_t>(t) * bodies;
     pos[0] = params.root_pos.row(t).transpose();
-    rot[0] = quat_from_exp_map(params.root_exp_map.row(t).transpose());
+    rot[0] = quat_from_exp_map(params.root_exp_map.row(t).transpose(), &half_sin[0]);
     const double* dofs = params.joint_dof.row(t).data();
     for (int j = 1; j < bodies; ++j) {
       const KinematicLink& link = links[j];
       const double* d = dofs + link.dof_offset;
+      half_sin[j] = 0.0;
       switch (link.joint) {
         case JointType::kHinge:
           joint_rot[j] = hinge_rotation(link.hinge_axis, d[0]);
           break;
         case JointType::kSpherical:
-          joint_rot[j] = quat_from_exp_map(Vec3(d[0], d[1], d[2]));
+          joint_rot[j] = quat_from_exp_map(Vec3(d[0], d[1], d[2]), &half_sin[j]);
           break;
         default:
           joint_rot[j] = Quat::Identity();
@@ -93,12 +97,12 @@ struct ParamsJoints {
 
 void forward_kinematics(const Model& model, const MotionParams& params, BodyStates& states) {
   validate_params(model, params, "forward_kinematics");
-  propagate_frames(model, params.num_frames(), states, ParamsJoints{model, params});
+  propagate_frames(model, params.num_frames(), states, ParamsJoints{model, params, states});
 }
 
 void forward_kinematics_frame(const Model& model, const MotionParams& params, int t,
                               BodyStates& states) {
-  propagate_frame(model, t, states, ParamsJoints{model, params});
+  propagate_frame(model, t, states, ParamsJoints{model, params, states});
 }
 
 void forward_kinematics(const Model& model, const MotionFrames& motion, BodyStates& states) {

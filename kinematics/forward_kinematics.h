@@ -25,6 +25,9 @@ struct BodyStates {
   // Local joint rotations J_tj (index t * B + j; identity for the root), kept for the VJP
   // and for JOINT_ROT.
   std::vector<Quat> joint_rot;
+  // sin of half the wrapped exp-map angle of the root (t * B) and of each spherical joint, from
+  // forward kinematics of params, so that the VJP need not recompute it (0 elsewhere).
+  std::vector<double> half_angle_sin;
 
   const Vec3& position(int t, int b) const { return pos[t * num_bodies + b]; }
   const Quat& rotation(int t, int b) const { return rot[t * num_bodies + b]; }

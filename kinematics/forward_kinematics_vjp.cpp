@@ -20,11 +20,12 @@ namespace {
 
 // Gradient on an exp map omega whose quaternion q turns a body with world adjoint g_rot,
 // plus `g_joint`, an adjoint on q itself in the joint's frame.
-inline Vec3 exp_map_gradient(const Vec3& omega, const Quat& q, const Quat& body_rot,
-                             const Vec3& g_rot, const Vec3& g_joint) {
+// `half_angle_sin` is forward kinematics' (BodyStates::half_angle_sin).
+inline Vec3 exp_map_gradient(const Vec3& omega, const Quat& q, double half_angle_sin,
+                             const Quat& body_rot, const Vec3& g_rot, const Vec3& g_joint) {
   const Vec3 g_local = body_rot.conjugate() * g_rot + g_joint;
   const Quat h = q * Quat(0.0, g_local.x(), g_local.y(), g_local.z());
-  return 2.0 * quat_from_exp_map_vjp(omega, h.coeffs());
+  return 2.0 * quat_from_exp_map_vjp(omega, q, half_angle_sin, h.coeffs());
 }
 
 }  // namespace
@@ -45,7 +46,8 @@ void forward_kinematics_vjp(const Model& model, const MotionParams& params,
   const int dofs = model.num_dofs();
   const size_t size = static_cast<size_t>(frames) * bodies;
   if (states.num_frames != frames || states.num_bodies != bodies || states.pos.size() != size ||
-      states.rot.size() != size || states.joint_rot.size() != size)
+      states.rot.size() != size || states.joint_rot.size() != size ||
+      states.half_angle_sin.size() != size)
     throw std::invalid_argument("forward_kinematics_vjp: states: expected " +
                                 std::to_string(frames) + " frames of " + std::to_string(bodies) +
                                 " bodies (forward_kinematics of params)");
@@ -72,6 +74,7 @@ void forward_kinematics_vjp(const Model& model, const MotionParams& params,
           const Vec3* pos = states.pos.data() + base;
           const Quat* rot = states.rot.data() + base;
           const Quat* joint_rot = states.joint_rot.data() + base;
+          const double* half_sin = states.half_angle_sin.data() + base;
           for (int b = 0; b < bodies; ++b) {
             g_pos[b] = adjoints.pos[base + b];
             g_rot[b] = adjoints.rot[base + b];
@@ -90,8 +93,9 @@ void forward_kinematics_vjp(const Model& model, const MotionParams& params,
                 break;
               case JointType::kSpherical: {
                 const double* d = dof + link.dof_offset;
-                const Vec3 g = exp_map_gradient(Vec3(d[0], d[1], d[2]), joint_rot[j], rot[j],
-                                                g_rot[j], g_joint ? g_joint[j] : Vec3::Zero());
+                const Vec3 g =
+                    exp_map_gradient(Vec3(d[0], d[1], d[2]), joint_rot[j], half_sin[j], rot[j],
+                                     g_rot[j], g_joint ? g_joint[j] : Vec3::Zero());
                 dof_grad[link.dof_offset] = g.x();
                 dof_grad[link.dof_offset + 1] = g.y();
                 dof_grad[link.dof_offset + 2] = g.z();
@@ -107,7 +111,8 @@ void forward_kinematics_vjp(const Model& model, const MotionParams& params,
           grad.root_pos.row(t) = g_pos[0].transpose();
           const Vec3 omega = params.root_exp_map.row(t).transpose();
           grad.root_exp_map.row(t) =
-              exp_map_gradient(omega, rot[0], rot[0], g_rot[0], Vec3::Zero()).transpose();
+              exp_map_gradient(omega, rot[0], half_sin[0], rot[0], g_rot[0], Vec3::Zero())
+                  .transpose();
         }
       });
 }

@@ -29,10 +29,20 @@ Quat quat_from_axis_angle(const Vec3& unit_axis, double angle) {
 }
 
 Quat quat_from_exp_map(const Vec3& omega) {
+  double half_angle_sin;
+  return quat_from_exp_map(omega, &half_angle_sin);
+}
+
+Quat quat_from_exp_map(const Vec3& omega, double* half_angle_sin) {
   const double norm = omega.norm();
   const double angle = wrap_angle(norm);
+  *half_angle_sin = 0.0;
   if (std::abs(angle) <= kSmallAngle) return Quat::Identity();
-  return quat_from_axis_angle(omega / norm, angle);
+  const Vec3 u = omega / norm;
+  const double half = 0.5 * angle;  // as quat_from_axis_angle
+  const double s = std::sin(half);
+  *half_angle_sin = s;
+  return Quat(std::cos(half), u.x() * s, u.y() * s, u.z() * s);
 }
 
 Eigen::Matrix<double, 4, 3> quat_from_exp_map_jacobian(const Vec3& omega) {
@@ -51,12 +61,19 @@ Eigen::Matrix<double, 4, 3> quat_from_exp_map_jacobian(const Vec3& omega) {
 }
 
 Vec3 quat_from_exp_map_vjp(const Vec3& omega, const Eigen::Vector4d& quat_adjoint) {
+  double s;
+  const Quat q = quat_from_exp_map(omega, &s);
+  return quat_from_exp_map_vjp(omega, q, s, quat_adjoint);
+}
+
+Vec3 quat_from_exp_map_vjp(const Vec3& omega, const Quat& q, double half_angle_sin,
+                           const Eigen::Vector4d& quat_adjoint) {
   const double norm = omega.norm();
   const double angle = wrap_angle(norm);
   if (std::abs(angle) <= kSmallAngle) return Vec3::Zero();
   const Vec3 u = omega / norm;
-  const double s = std::sin(0.5 * angle);
-  const double c = std::cos(0.5 * angle);
+  const double s = half_angle_sin;
+  const double c = q.w();
   const Vec3 g = quat_adjoint.head<3>();
   const double u_dot_g = u.dot(g);
   // Same as quat_from_exp_map_jacobian(omega).transpose() * quat_adjoint.

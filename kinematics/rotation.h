@@ -17,11 +17,17 @@ inline constexpr double kSmallAngle = 1e-5;
 // Exp map -> quaternion: angle |omega| wrapped to [-pi, pi], axis omega/|omega|;
 // identity when |wrapped angle| <= kSmallAngle.
 Quat quat_from_exp_map(const Vec3& omega);
+// The same, also giving sin of half the wrapped angle (0 in the identity region), which the
+// VJP below takes instead of recomputing it.
+Quat quat_from_exp_map(const Vec3& omega, double* half_angle_sin);
 // d(x, y, z, w)/d(omega), 4 by 3, of exactly quat_from_exp_map (zero in the identity region).
 Eigen::Matrix<double, 4, 3> quat_from_exp_map_jacobian(const Vec3& omega);
 // Vector-Jacobian product of quat_from_exp_map: quat_adjoint^T * d(x, y, z, w)/d(omega),
 // without forming the 4 by 3 matrix (quat_adjoint in (x, y, z, w) order).
 Vec3 quat_from_exp_map_vjp(const Vec3& omega, const Eigen::Vector4d& quat_adjoint);
+// The same bits, given q = quat_from_exp_map(omega, &half_angle_sin): its w is the cosine.
+Vec3 quat_from_exp_map_vjp(const Vec3& omega, const Quat& q, double half_angle_sin,
+                           const Eigen::Vector4d& quat_adjoint);
 // Quaternion -> exp map: axis * angle after flipping to w >= 0 (so |result| <= pi); zero
 // when |v| <= kSmallAngle * |q| (PARC's cut-off on sin(angle / 2)). q need not be unit.
 Vec3 exp_map_from_quat(const Quat& q);

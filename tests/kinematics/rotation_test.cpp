@@ -113,6 +113,37 @@ TEST(ExpMap, VjpEqualsJacobianTransposeProduct) {
   }
 }
 
+TEST(ExpMap, HalfAngleSineVariantsGiveTheSameBits) {
+  // Forward kinematics keeps sin(angle / 2) and the VJP reuses it: the bits must not move.
+  std::mt19937 rng(6);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (double radius : {1e-6, 1e-4, 1.0, 3.1, 3.5, 7.0, 2 * kPi + 3e-6, 20.0}) {
+    SCOPED_TRACE(radius);
+    const Vec3 omega = random_direction(rng) * radius;
+    double s = -1.0;
+    const Quat q = quat_from_exp_map(omega, &s);
+    const Eigen::Vector4d adjoint(n(rng), n(rng), n(rng), n(rng));
+    const double norm = omega.norm();
+    const double angle = wrap_angle(norm);
+    if (std::abs(angle) <= kSmallAngle) {
+      EXPECT_EQ(q.coeffs(), Quat::Identity().coeffs());
+      EXPECT_EQ(s, 0.0);
+      EXPECT_EQ(quat_from_exp_map_vjp(omega, q, s, adjoint), Vec3::Zero());
+      continue;
+    }
+    // Written out as the two functions were before they shared the sine.
+    const Vec3 u = omega / norm;
+    EXPECT_EQ(q.coeffs(), quat_from_axis_angle(u, angle).coeffs());
+    const double s_ref = std::sin(0.5 * angle), c_ref = std::cos(0.5 * angle);
+    EXPECT_EQ(s, s_ref);
+    const Vec3 g = adjoint.head<3>();
+    const Vec3 expected = (s_ref / norm) * (g - u * u.dot(g)) +
+                          (0.5 * c_ref * u.dot(g) - 0.5 * s_ref * adjoint[3]) * u;
+    EXPECT_EQ(quat_from_exp_map_vjp(omega, q, s, adjoint), expected);
+    EXPECT_EQ(quat_from_exp_map_vjp(omega, adjoint), expected);
+  }
+}
+
 TEST(AxisAngle, FlipsToPositiveW) {
   const Vec3 u = Vec3(0, 0.6, 0.8);
   const Quat q = quat_from_axis_angle(u, 1.0);
