@@ -9,6 +9,9 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# Nothing here reads errno after a math function; without it the compiler inlines sqrt (no
+# library fallback) and vectorises Adam's update. IEEE results are unchanged, bit for bit.
+add_compile_options(-fno-math-errno)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
