@@ -3,6 +3,8 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
+
 namespace motionopt {
 
 void BodyStates::resize(int frames, int bodies) {
@@ -117,6 +119,8 @@ void forward_kinematics(const Model& model, const MotionFrames& motion, BodyStat
                      for (int j = 1; j < bodies; ++j)
                        joint_rot[j] = motion.joint_rot[t][j - 1].normalized();
                    });
+  // No exp maps here: nothing stale from an earlier call on the same states.
+  std::fill(states.half_angle_sin.begin(), states.half_angle_sin.end(), 0.0);
 }
 
 }  // namespace motionopt

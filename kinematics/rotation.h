@@ -20,7 +20,8 @@ Quat quat_from_exp_map(const Vec3& omega);
 // The same, also giving sin of half the wrapped angle (0 in the identity region), which the
 // VJP below takes instead of recomputing it.
 Quat quat_from_exp_map(const Vec3& omega, double* half_angle_sin);
-// d(x, y, z, w)/d(omega), 4 by 3, of exactly quat_from_exp_map (zero in the identity region).
+// d(x, y, z, w)/d(omega), 4 by 3, of exactly quat_from_exp_map (zero in the identity region);
+// the reference the VJP below is tested against.
 Eigen::Matrix<double, 4, 3> quat_from_exp_map_jacobian(const Vec3& omega);
 // Vector-Jacobian product of quat_from_exp_map: quat_adjoint^T * d(x, y, z, w)/d(omega),
 // without forming the 4 by 3 matrix (quat_adjoint in (x, y, z, w) order).

@@ -67,6 +67,31 @@ TEST_P(ParcCaseTest, ForwardKinematicsOfDofsMatchesParc) {
   expect_matches_reference_fk(model_, states, reference_);
 }
 
+TEST_P(ParcCaseTest, KeepsHalfAngleSinesOnlyForExpMaps) {
+  // From dofs: sin(angle / 2) of the root and of every spherical joint, for the VJP. From
+  // stored quaternions there are none, and none is left from an earlier call.
+  const MotionParams params = params_from_motion(model_, motion_);
+  BodyStates states;
+  forward_kinematics(model_, params, states);
+  const int B = model_.num_bodies();
+  int nonzero = 0;
+  for (int t = 0; t < states.num_frames; ++t) {
+    for (int b = 0; b < B; ++b) {
+      const double s = states.half_angle_sin[t * B + b];
+      const bool exp_map = b == 0 || model_.body(b).joint == JointType::kSpherical;
+      if (!exp_map) EXPECT_EQ(s, 0.0) << "frame " << t << " body " << b;
+      if (exp_map) {
+        const Quat& q = b == 0 ? states.rot[t * B] : states.joint_rot[t * B + b];
+        EXPECT_NEAR(std::abs(s), q.vec().norm(), 1e-12) << "frame " << t << " body " << b;
+      }
+      nonzero += s != 0.0;
+    }
+  }
+  EXPECT_GT(nonzero, states.num_frames);
+  forward_kinematics(model_, motion_, states);
+  for (double s : states.half_angle_sin) EXPECT_EQ(s, 0.0);
+}
+
 TEST_P(ParcCaseTest, JointDofsMatchParc) {
   const MotionParams params = params_from_motion(model_, motion_);
   const auto& joint_dof = reference_["joint_dof"];
