@@ -22,10 +22,21 @@ double wrap_angle(double angle) {
   return std::atan2(std::sin(angle), std::cos(angle));
 }
 
-Quat quat_from_axis_angle(const Vec3& unit_axis, double angle) {
+namespace {
+
+// Also gives the sine of half the angle, which the exp map's VJP reuses.
+Quat quat_from_axis_angle(const Vec3& unit_axis, double angle, double* half_angle_sin) {
   const double half = 0.5 * angle;
   const double s = std::sin(half);
+  *half_angle_sin = s;
   return Quat(std::cos(half), unit_axis.x() * s, unit_axis.y() * s, unit_axis.z() * s);
+}
+
+}  // namespace
+
+Quat quat_from_axis_angle(const Vec3& unit_axis, double angle) {
+  double half_angle_sin;
+  return quat_from_axis_angle(unit_axis, angle, &half_angle_sin);
 }
 
 Quat quat_from_exp_map(const Vec3& omega) {
@@ -38,11 +49,7 @@ Quat quat_from_exp_map(const Vec3& omega, double* half_angle_sin) {
   const double angle = wrap_angle(norm);
   *half_angle_sin = 0.0;
   if (std::abs(angle) <= kSmallAngle) return Quat::Identity();
-  const Vec3 u = omega / norm;
-  const double half = 0.5 * angle;  // as quat_from_axis_angle
-  const double s = std::sin(half);
-  *half_angle_sin = s;
-  return Quat(std::cos(half), u.x() * s, u.y() * s, u.z() * s);
+  return quat_from_axis_angle(omega / norm, angle, half_angle_sin);
 }
 
 Eigen::Matrix<double, 4, 3> quat_from_exp_map_jacobian(const Vec3& omega) {
