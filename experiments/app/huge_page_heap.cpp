@@ -16,6 +16,7 @@ std::string reserve_huge_page_heap(std::size_t bytes) {
   // glibc's largest mmap threshold on 64-bit systems.
   constexpr int kLargestHeapBlock = 32 << 20;
   constexpr std::uintptr_t kHugePage = 2u << 20;
+  constexpr std::size_t kChunkHeader = 16;  // glibc's per-block header on 64-bit systems
   if (bytes < 2 * kHugePage) return "reserve of " + std::to_string(bytes) + " bytes is too small";
   if (bytes > static_cast<std::size_t>(std::numeric_limits<int>::max()))
     return "reserve of " + std::to_string(bytes) + " bytes is too large (mallopt takes an int)";
@@ -30,12 +31,30 @@ std::string reserve_huge_page_heap(std::size_t bytes) {
   void* probe = std::malloc(probe_size);
   mallopt(M_TOP_PAD, 128 << 10);  // glibc's default
   if (probe == nullptr) return "malloc of " + std::to_string(probe_size) + " bytes failed";
-  const auto from = (reinterpret_cast<std::uintptr_t>(probe) + kHugePage - 1) & ~(kHugePage - 1);
+  // glibc wrote the free top's header just past the probe. A 2 MiB range with one small page
+  // already in it never gets a huge page, so the advised range starts above that header.
+  const auto probe_at = reinterpret_cast<std::uintptr_t>(probe);
+  const auto from = (probe_at + probe_size + kChunkHeader + kHugePage - 1) & ~(kHugePage - 1);
   const auto to = reinterpret_cast<std::uintptr_t>(sbrk(0)) & ~(kHugePage - 1);
   std::free(probe);
   if (to < from + bytes / 2) return "the heap did not grow by the reserve";
   if (madvise(reinterpret_cast<void*>(from), to - from, MADV_HUGEPAGE) != 0)
     return std::string("madvise(MADV_HUGEPAGE): ") + std::strerror(errno);
+  // The heap hands out its lowest free address first, so without this the next megabytes
+  // would come from the small pages below `from`: one fault per 4 KiB (about 200 in a
+  // 15-frame run). The filler takes that gap and is never touched past its header, so it
+  // costs address space, not memory. Kept reachable (no leak report) and never freed.
+  static void* below_huge_pages = nullptr;
+  const std::size_t gap = from - probe_at;
+  if (below_huge_pages == nullptr && gap > 2 * kChunkHeader) {
+    // A chunk of gap bytes from the free top, which starts at the probe's chunk: the block
+    // after it begins at `from` and the top's new header lies just below it.
+    void* filler = std::malloc(gap - kChunkHeader);
+    if (filler == probe)
+      below_huge_pages = filler;
+    else
+      std::free(filler);  // served from elsewhere: the reserve works, only less well
+  }
   return {};
 }
 

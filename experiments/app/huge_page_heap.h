@@ -13,7 +13,8 @@ namespace motionopt {
 // Makes blocks up to 32 MiB come from the main heap (glibc otherwise maps each large block
 // apart, faults it page by page and unmaps it on free), grows the heap by `bytes` of address
 // space (committed only where touched) and asks the kernel to back that range with huge
-// pages; freed memory stays in the heap for reuse. Call once, at the start of main, before
+// pages; the blocks that follow come from that range, not from the small pages below it;
+// freed memory stays in the heap for reuse. Call once, at the start of main, before
 // other threads exist. Returns an empty string, or why the heap was left as it was (memory
 // then behaves as before: nothing else depends on it).
 std::string reserve_huge_page_heap(std::size_t bytes);

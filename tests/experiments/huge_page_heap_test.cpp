@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -37,6 +38,36 @@ std::string mapping_flags(const void* address) {
   return {};
 }
 
+// The kB of huge pages in the mapping that holds `address`, from /proc/self/smaps.
+long mapping_huge_kb(const void* address) {
+  const auto at = reinterpret_cast<std::uintptr_t>(address);
+  std::ifstream smaps("/proc/self/smaps");
+  std::string line;
+  bool inside = false;
+  while (std::getline(smaps, line)) {
+    std::uintptr_t begin = 0, end = 0;
+    char dash = 0;
+    std::istringstream range(line);
+    if (range >> std::hex >> begin >> dash >> end && dash == '-') {
+      inside = begin <= at && at < end;
+      continue;
+    }
+    long kb = 0;
+    if (inside && std::sscanf(line.c_str(), "AnonHugePages: %ld kB", &kb) == 1) return kb;
+  }
+  return -1;
+}
+
+// Times the kernel could not give a huge page where one was due (/proc/vmstat).
+long huge_page_fallbacks() {
+  std::ifstream vmstat("/proc/vmstat");
+  std::string key;
+  long value = 0;
+  while (vmstat >> key >> value)
+    if (key == "thp_fault_fallback") return value;
+  return 0;
+}
+
 TEST(HugePageHeap, LargeBlocksComeFromHugePageMemoryAfterTheReserve) {
   if (!huge_pages_configurable()) GTEST_SKIP() << "transparent huge pages are off here";
   // Before: glibc maps a large block on its own, without the advice.
@@ -46,6 +77,15 @@ TEST(HugePageHeap, LargeBlocksComeFromHugePageMemoryAfterTheReserve) {
   EXPECT_EQ(before_flags.find(" hg "), std::string::npos) << before_flags;
 
   ASSERT_EQ(reserve_huge_page_heap(std::size_t{64} << 20), "");
+  // The next block, even a middling one, comes from the advised range rather than from the
+  // small pages below it, and its first touch brings a whole huge page.
+  const long fallbacks = huge_page_fallbacks();
+  std::vector<char> first(std::size_t{512} << 10, 'x');
+  EXPECT_NE(mapping_flags(first.data()).find(" hg "), std::string::npos)
+      << mapping_flags(first.data());
+  if (huge_page_fallbacks() == fallbacks) {
+    EXPECT_GE(mapping_huge_kb(first.data()), 2048);
+  }
   std::vector<double> after(1 << 20, 2.0);  // 8 MiB
   const std::string after_flags = mapping_flags(after.data() + after.size() / 2);
   EXPECT_NE(after_flags.find(" hg "), std::string::npos) << after_flags;
