@@ -1,12 +1,13 @@
 #include "geometry/heightfield_sdf.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+
+#include "kinematics/serial_scope.h"
 
 namespace motionopt {
 namespace {
@@ -113,10 +114,10 @@ void for_each_point(std::size_t count, const Fn& fn) {
     for (std::size_t k = 0; k < count; ++k) fn(k);
     return;
   }
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, kParallelGrain),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t k = r.begin(); k != r.end(); ++k) fn(k);
-                    });
+  parallel_for_unless_serial(tbb::blocked_range<std::size_t>(0, count, kParallelGrain),
+                             [&](const tbb::blocked_range<std::size_t>& r) {
+                               for (std::size_t k = r.begin(); k != r.end(); ++k) fn(k);
+                             });
 }
 
 }  // namespace

@@ -1,9 +1,10 @@
 #include "kinematics/forward_kinematics.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
+
+#include "kinematics/serial_scope.h"
 
 namespace motionopt {
 
@@ -31,10 +32,10 @@ namespace {
 // Frames are independent, so any split over threads gives the same bits.
 template <typename Fn>
 void for_each_frame(int num_frames, const Fn& fn) {
-  tbb::parallel_for(tbb::blocked_range<int>(0, num_frames, 8),
-                    [&](const tbb::blocked_range<int>& range) {
-                      for (int t = range.begin(); t != range.end(); ++t) fn(t);
-                    });
+  parallel_for_unless_serial(tbb::blocked_range<int>(0, num_frames, 8),
+                             [&](const tbb::blocked_range<int>& range) {
+                               for (int t = range.begin(); t != range.end(); ++t) fn(t);
+                             });
 }
 
 // One frame of the chain: set_joints(t, pos, rot, joint_rot) writes the root pose (pos[0],

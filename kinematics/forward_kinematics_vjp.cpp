@@ -8,11 +8,11 @@
 // eps = 2 vec(conj(J) dJ))  dL/domega = 2 (dJ/domega)^T (J (x) (R_j^T g_rot_j + g_joint_j, 0)).
 // The same formula with q_0 gives the root exp map (without g_joint).
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <stdexcept>
 
 #include "kinematics/forward_kinematics.h"
+#include "kinematics/serial_scope.h"
 
 namespace motionopt {
 
@@ -65,7 +65,7 @@ void forward_kinematics_vjp(const Model& model, const MotionParams& params,
 
   const std::vector<KinematicLink>& links = model.links();
   if (workspace.frame_adjoints.size() < 2 * size) workspace.frame_adjoints.resize(2 * size);
-  tbb::parallel_for(
+  parallel_for_unless_serial(
       tbb::blocked_range<int>(0, frames, 8), [&](const tbb::blocked_range<int>& range) {
         for (int t = range.begin(); t != range.end(); ++t) {
           const size_t base = static_cast<size_t>(t) * bodies;

@@ -1,9 +1,9 @@
 #include "optim/motion_optimization.h"
 
-#include <tbb/task_arena.h>
-
+#include <optional>
 #include <stdexcept>
 
+#include "kinematics/serial_scope.h"
 #include "optim/motion_objective.h"
 #include "optim/motion_problem.h"
 #include "optim/optimization_logger.h"
@@ -132,26 +132,29 @@ LossResult simplified_motion_loss(const MotionParams& target, const MotionFrames
   return to_result(problem, problem.evaluate(target, gradient));
 }
 
-MotionFrames motion_contact_optimization(const MotionFrames& src_motion_frames,
-                                         const BodyPoints& body_points,
-                                         const SignedDistance& terrain, const Model& char_model,
-                                         const OptimizationOptions& options,
-                                         const BodyConstraints& body_constraints,
-                                         OptimizationReport* report) {
-  MotionProblem problem(char_model, src_motion_frames, body_points, &terrain, body_constraints,
-                        options.weights, ProblemKind::kTerrainContact, options.contact);
+bool runs_on_one_thread(int num_frames, const BodyPoints& body_points) {
   // Below this many body points per evaluation each parallel loop lasts a few microseconds
   // and waking a second thread for it costs more than it saves. Measured at 2 threads, ms per
   // iteration with all loops serial against as now: SFU (15 frames x 304 points) 0.080-0.081
   // against 0.083-0.089; TEASER's first 32 frames 0.149-0.153 against 0.156-0.159; its first
   // 40 (12,160 points) 0.21-0.23 against 0.186-0.192. The results do not depend on threads.
   constexpr long kSerialBelowPoints = 10000;
-  if (static_cast<long>(problem.num_frames()) * problem.num_points_per_frame() <
-      kSerialBelowPoints) {
-    tbb::task_arena one_thread(1);
-    return one_thread.execute(
-        [&] { return optimize(problem, src_motion_frames, options, report); });
-  }
+  long points_per_frame = 0;
+  for (const auto& body : body_points) points_per_frame += static_cast<long>(body.size());
+  return static_cast<long>(num_frames) * points_per_frame < kSerialBelowPoints;
+}
+
+MotionFrames motion_contact_optimization(const MotionFrames& src_motion_frames,
+                                         const BodyPoints& body_points,
+                                         const SignedDistance& terrain, const Model& char_model,
+                                         const OptimizationOptions& options,
+                                         const BodyConstraints& body_constraints,
+                                         OptimizationReport* report) {
+  // Opened before the problem exists, so that TBB never starts for a short clip.
+  std::optional<SerialScope> serial;
+  if (runs_on_one_thread(src_motion_frames.num_frames(), body_points)) serial.emplace();
+  MotionProblem problem(char_model, src_motion_frames, body_points, &terrain, body_constraints,
+                        options.weights, ProblemKind::kTerrainContact, options.contact);
   return optimize(problem, src_motion_frames, options, report);
 }
 

@@ -90,6 +90,12 @@ MotionFrames motion_contact_optimization(const MotionFrames& src_motion_frames,
                                          const OptimizationOptions& options,
                                          const BodyConstraints& body_constraints = {},
                                          OptimizationReport* report = nullptr);
+
+// True when a terrain-contact problem this small runs all its loops on the calling thread,
+// without TBB (motion_contact_optimization does so by itself; callers may do the same for
+// the work around it).
+bool runs_on_one_thread(int num_frames, const BodyPoints& body_points);
+
 MotionFrames simplified_motion_optimization(const MotionFrames& src_motion_frames,
                                             const Model& char_model,
                                             const OptimizationOptions& options,

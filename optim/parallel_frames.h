@@ -2,11 +2,12 @@
 #pragma once
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <numeric>
 #include <vector>
+
+#include "kinematics/serial_scope.h"
 
 namespace motionopt {
 
@@ -20,9 +21,10 @@ void for_each_index(int n, double work_per_item, const Fn& fn) {
     return;
   }
   const int grain = std::max(1, static_cast<int>(1e4 / std::max(1.0, work_per_item)));
-  tbb::parallel_for(tbb::blocked_range<int>(0, n, grain), [&](const tbb::blocked_range<int>& r) {
-    for (int t = r.begin(); t != r.end(); ++t) fn(t);
-  });
+  parallel_for_unless_serial(tbb::blocked_range<int>(0, n, grain),
+                             [&](const tbb::blocked_range<int>& r) {
+                               for (int t = r.begin(); t != r.end(); ++t) fn(t);
+                             });
 }
 
 // Sum in index order (fixed, so results do not depend on threads).

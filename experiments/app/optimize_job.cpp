@@ -5,6 +5,7 @@
 #include <chrono>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "experiments/app/character_input.h"
 #include "experiments/app/clip_input.h"
@@ -14,6 +15,7 @@
 #include "experiments/app/terrain_input.h"
 #include "experiments/app/usage_error.h"
 #include "io/atomic_file.h"
+#include "kinematics/serial_scope.h"
 #include "optim/joint_limit_term.h"
 #include "optim/motion_optimization.h"
 #include "optim/resolved_constraints.h"
@@ -183,6 +185,8 @@ OptimizeReport run_optimize(const OptimizeRequest& request) {
   report.joint_limits_before = joint_limit_violations(model, params_from_motion(model, source));
   report.joint_limits_after = joint_limit_violations(model, result.params);
   if (!request.simplified) {
+    std::optional<SerialScope> serial;  // as the optimizer ran: TBB may not have started yet
+    if (runs_on_one_thread(source.num_frames(), body_points)) serial.emplace();
     report.metrics_before = contact_metrics(model, source, body_points, *sdf.sdf);
     report.metrics_after = contact_metrics(model, optimized, body_points, *sdf.sdf);
   }

@@ -3,14 +3,13 @@
 #include "optim/motion_optimization.h"
 
 #include <tbb/global_control.h>
-#include <tbb/info.h>
-#include <tbb/task_arena.h>
 
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 
 #include "geometry/heightfield_sdf.h"
+#include "kinematics/serial_scope.h"
 #include "optim/motion_problem.h"
 #include "optim_test_support.h"
 
@@ -115,19 +114,18 @@ TEST(MotionContactOptimization, RunsProblemsUnderTenThousandPointsOnOneThread) {
     o.num_iters = 2;
     o.weights = c.weights;
     o.print_progress = false;
-    int concurrency = 0;
+    bool serial = false;
     o.on_iteration = [&](int, double, const LossValues&) {
-      concurrency = tbb::this_task_arena::max_concurrency();
+      serial = SerialScope::active();
       return true;
     };
     OptimizationReport report;
     motion_contact_optimization(c.input, c.body_points, sdf, c.model, o, c.constraints, &report);
     ASSERT_TRUE(report.ok()) << report.error;
-    if (std::string(name) == "sfu") {
-      EXPECT_EQ(concurrency, 1);
-    } else {
-      EXPECT_EQ(concurrency, tbb::info::default_concurrency());
-    }
+    const bool small = std::string(name) == "sfu";  // 15 x 304 points; TEASER 58 x 304
+    EXPECT_EQ(serial, small) << name;
+    EXPECT_EQ(runs_on_one_thread(c.input.num_frames(), c.body_points), small) << name;
+    EXPECT_FALSE(SerialScope::active());  // closed with the optimization
   }
 }
 
