@@ -13,6 +13,7 @@
 #include "experiments/app/optimization_options.h"
 #include "experiments/app/optimized_motion_file.h"
 #include "experiments/app/terrain_input.h"
+#include "experiments/app/thread_pool_warmup.h"
 #include "experiments/app/usage_error.h"
 #include "io/atomic_file.h"
 #include "kinematics/serial_scope.h"
@@ -129,6 +130,10 @@ OptimizeReport run_optimize(const OptimizeRequest& request) {
       report.contact_cleanup, model,
       input.motion.contacts.empty() ? 0 : static_cast<int>(input.motion.contacts[0].size()));
   report.motion_seconds = seconds_since(mark);
+  // While the terrain loads. One thread has no workers to start, nor has a short clip.
+  std::optional<ThreadPoolWarmup> warmup;
+  if (report.threads > 1 && !runs_on_one_thread(input.motion.num_frames(), body_points))
+    warmup.emplace();
 
   // Terrain: --terrain, then terrain.file, then the motion file's own heightfield.
   const std::string terrain_path = terrain_path_of(request.terrain_path, config);
