@@ -18,9 +18,9 @@ bool huge_pages_configurable() {
   return std::getline(in, modes) && modes.find("[never]") == std::string::npos;
 }
 
-// The VmFlags of the mapping that holds `address` ("hg": advised for huge pages), from
-// /proc/self/smaps; empty when no mapping holds it.
-std::string mapping_flags(const void* address) {
+// The rest of the line starting with `key` in the /proc/self/smaps entry of the mapping that
+// holds `address`; empty when no mapping holds it.
+std::string mapping_field(const void* address, const std::string& key) {
   const auto at = reinterpret_cast<std::uintptr_t>(address);
   std::ifstream smaps("/proc/self/smaps");
   std::string line;
@@ -33,29 +33,21 @@ std::string mapping_flags(const void* address) {
       inside = begin <= at && at < end;
       continue;
     }
-    if (inside && line.rfind("VmFlags:", 0) == 0) return line.substr(8) + " ";
+    if (inside && line.rfind(key, 0) == 0) return line.substr(key.size());
   }
   return {};
 }
 
-// The kB of huge pages in the mapping that holds `address`, from /proc/self/smaps.
+// The mapping's VmFlags ("hg": advised for huge pages), space-separated with one at the end.
+std::string mapping_flags(const void* address) {
+  const std::string flags = mapping_field(address, "VmFlags:");
+  return flags.empty() ? flags : flags + " ";
+}
+
+// The kB of huge pages in the mapping; -1 when unknown.
 long mapping_huge_kb(const void* address) {
-  const auto at = reinterpret_cast<std::uintptr_t>(address);
-  std::ifstream smaps("/proc/self/smaps");
-  std::string line;
-  bool inside = false;
-  while (std::getline(smaps, line)) {
-    std::uintptr_t begin = 0, end = 0;
-    char dash = 0;
-    std::istringstream range(line);
-    if (range >> std::hex >> begin >> dash >> end && dash == '-') {
-      inside = begin <= at && at < end;
-      continue;
-    }
-    long kb = 0;
-    if (inside && std::sscanf(line.c_str(), "AnonHugePages: %ld kB", &kb) == 1) return kb;
-  }
-  return -1;
+  long kb = -1;
+  return std::sscanf(mapping_field(address, "AnonHugePages:").c_str(), "%ld", &kb) == 1 ? kb : -1;
 }
 
 // Times the kernel could not give a huge page where one was due (/proc/vmstat).
