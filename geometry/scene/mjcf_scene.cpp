@@ -261,7 +261,7 @@ class SceneReader {
       if (tag == "mesh") {
         if (!meshes_.emplace(name, MeshAsset{node, nullptr}).second)
           fail(node, element, "name", "a second mesh of this name");
-      } else if (!heightfields_.emplace(name, HeightfieldAsset{node, nullptr, {}}).second) {
+      } else if (!heightfields_.emplace(name, HeightfieldAsset{node, nullptr}).second) {
         fail(node, element, "name", "a second hfield of this name");
       }
     }
