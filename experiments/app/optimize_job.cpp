@@ -130,10 +130,11 @@ OptimizeReport run_optimize(const OptimizeRequest& request) {
       report.contact_cleanup, model,
       input.motion.contacts.empty() ? 0 : static_cast<int>(input.motion.contacts[0].size()));
   report.motion_seconds = seconds_since(mark);
+  // Decided once for the job: a short clip runs without TBB, optimization and metrics alike.
+  const bool short_clip = runs_on_one_thread(input.motion.num_frames(), body_points);
   // While the terrain loads. One thread has no workers to start, nor has a short clip.
   std::optional<ThreadPoolWarmup> warmup;
-  if (report.threads > 1 && !runs_on_one_thread(input.motion.num_frames(), body_points))
-    warmup.emplace();
+  if (report.threads > 1 && !short_clip) warmup.emplace();
 
   // Terrain: --terrain, then terrain.file, then the motion file's own heightfield.
   const std::string terrain_path = terrain_path_of(request.terrain_path, config);
@@ -190,8 +191,8 @@ OptimizeReport run_optimize(const OptimizeRequest& request) {
   report.joint_limits_before = joint_limit_violations(model, params_from_motion(model, source));
   report.joint_limits_after = joint_limit_violations(model, result.params);
   if (!request.simplified) {
-    std::optional<SerialScope> serial;  // as the optimizer ran: TBB may not have started yet
-    if (runs_on_one_thread(source.num_frames(), body_points)) serial.emplace();
+    std::optional<SerialScope> serial;
+    if (short_clip) serial.emplace();
     report.metrics_before = contact_metrics(model, source, body_points, *sdf.sdf);
     report.metrics_after = contact_metrics(model, optimized, body_points, *sdf.sdf);
   }
