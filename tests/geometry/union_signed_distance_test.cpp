@@ -56,8 +56,11 @@ TEST(UnionSignedDistance, IsTheMinimumOfItsMembers) {
   EXPECT_GT(inside, 20);
   std::vector<double> values_only(points.size());
   united.query(points.data(), points.size(), values_only.data(), nullptr);
-  for (size_t k = 0; k < points.size(); ++k)
-    if (k != 700) ASSERT_EQ(values_only[k], b[k]);
+  for (size_t k = 0; k < points.size(); ++k) {
+    if (k != 700) {
+      ASSERT_EQ(values_only[k], b[k]);
+    }
+  }
   // With each member's box: the same bits, fewer questions.
   std::vector<std::pair<Vector3d, Vector3d>> boxes;
   for (const Solid& s : solids) {

@@ -79,10 +79,11 @@ TEST_P(ParcCaseTest, KeepsHalfAngleSinesOnlyForExpMaps) {
     for (int b = 0; b < B; ++b) {
       const double s = states.half_angle_sin[t * B + b];
       const bool exp_map = b == 0 || model_.body(b).joint == JointType::kSpherical;
-      if (!exp_map) EXPECT_EQ(s, 0.0) << "frame " << t << " body " << b;
       if (exp_map) {
         const Quat& q = b == 0 ? states.rot[t * B] : states.joint_rot[t * B + b];
         EXPECT_NEAR(std::abs(s), q.vec().norm(), 1e-12) << "frame " << t << " body " << b;
+      } else {
+        EXPECT_EQ(s, 0.0) << "frame " << t << " body " << b;
       }
       nonzero += s != 0.0;
     }

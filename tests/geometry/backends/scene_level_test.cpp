@@ -224,7 +224,9 @@ TEST_P(MeshBackendOnLevel, SignsTheOverlappingSolids) {
               e.inside, e.max_outside_error, sdf->report().c_str());
   EXPECT_GT(e.inside, kPoints / 20);
   EXPECT_EQ(e.sign_beyond, 0);
-  if (!vdb) EXPECT_EQ(e.sign, 0);
+  if (!vdb) {
+    EXPECT_EQ(e.sign, 0);
+  }
   // vdb: the scene's grid holds the union's exact value at every node, so outside it is within
   // sqrt(3)/2 voxel (a 1-Lipschitz function interpolated trilinearly); measured 0.40 voxel.
   // (Built from the tessellation by meshToVolume it was 1.26 voxels.)
