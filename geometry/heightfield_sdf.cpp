@@ -132,6 +132,7 @@ HeightfieldSignedDistance::HeightfieldSignedDistance(const Heightfield& heightfi
   Level base;
   base.nx = hf_.nx;
   base.ny = hf_.ny;
+  base.block_width = hf_.dx;
   base.max_h = hf_.heights;
   base.min_h = hf_.heights;
   levels_.push_back(std::move(base));
@@ -140,6 +141,7 @@ HeightfieldSignedDistance::HeightfieldSignedDistance(const Heightfield& heightfi
     Level coarse;
     coarse.nx = (fine.nx + 1) / 2;
     coarse.ny = (fine.ny + 1) / 2;
+    coarse.block_width = std::ldexp(hf_.dx, static_cast<int>(levels_.size()));
     coarse.max_h.assign(static_cast<size_t>(coarse.nx) * coarse.ny, -kInf);
     coarse.min_h.assign(static_cast<size_t>(coarse.nx) * coarse.ny, kInf);
     for (int i = 0; i < fine.nx; ++i) {
@@ -234,7 +236,7 @@ HeightfieldSdfSample HeightfieldSignedDistance::search(const Eigen::Vector3d& p,
     const int top = static_cast<int>(levels_.size()) - 1;
     const double radius = std::sqrt(best_d2);
     int start = 0;
-    while (start < top && std::ldexp(dx, start) < radius) ++start;
+    while (start < top && levels_[start].block_width < radius) ++start;
 
     struct Node {
       int level, i, j;
@@ -269,7 +271,7 @@ HeightfieldSdfSample HeightfieldSignedDistance::search(const Eigen::Vector3d& p,
     };
 
     {
-      const double block = std::ldexp(dx, start);
+      const double block = levels_[start].block_width;
       const int bmax_i = (region.i_end - 1) >> start, bmin_i = region.i_begin >> start;
       const int bmax_j = (region.j_end - 1) >> start, bmin_j = region.j_begin >> start;
       int bi0 = bmin_i, bi1 = bmax_i, bj0 = bmin_j, bj1 = bmax_j;

@@ -88,6 +88,7 @@ class HeightfieldSignedDistance : public SignedDistance {
  private:
   struct Level {
     int nx = 0, ny = 0;
+    double block_width = 0.0;          // 2^l dx, kept: the search asks for it per level
     std::vector<double> max_h, min_h;  // per 2^l x 2^l block, index I * ny + J
   };
   HeightfieldSdfSample sample_impl(const Eigen::Vector3d& p, const HeightfieldCellRect& region,

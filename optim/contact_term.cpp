@@ -15,6 +15,7 @@ double contact_term(const TermInputs& in, double weight, TermScratch& scratch,
   zero_fill(scratch.frame_sum, T);
   const int* queried = in.points.query_index;
   const int* frame_begin = in.points.frame_query_begin;
+  const int* frame_end = in.points.frame_query_end;
   for_each_index(T, 2.0 * P, [&](int t) {
     double sum = 0.0;
     // With culling, frame t's queried points in ascending order: a body's candidates start
@@ -25,7 +26,7 @@ double contact_term(const TermInputs& in, double weight, TermScratch& scratch,
       const int begin = t * P + in.layout.body_offset[b];
       const int end = t * P + in.layout.body_offset[b + 1];
       if (queried) {
-        while (cursor < frame_begin[t + 1] && queried[cursor] < begin) ++cursor;
+        while (cursor < frame_end[t] && queried[cursor] < begin) ++cursor;
       }
       if (c == 0.0 || begin == end) continue;
       // First index of the minimum of max(0, phi), as torch.min reports it.
@@ -41,8 +42,7 @@ double contact_term(const TermInputs& in, double weight, TermScratch& scratch,
         }
       };
       if (queried) {
-        for (int k = cursor; k < frame_begin[t + 1] && queried[k] < end && !std::isnan(best_value);
-             ++k)
+        for (int k = cursor; k < frame_end[t] && queried[k] < end && !std::isnan(best_value); ++k)
           if (queried[k] != begin) consider(queried[k]);
       } else {
         for (int i = begin + 1; i < end && !std::isnan(best_value); ++i) consider(i);

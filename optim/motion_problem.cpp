@@ -387,15 +387,22 @@ void MotionProblem::query_culled(bool gradients, const MotionParams* fk_params) 
   const bool contact_on = enabled(LossType::kContact);
   const bool plant_on = enabled(LossType::kPlant);  // PLANT reads every point
   const double cull_tic = profiling_ ? now() : 0.0;
-  query_mask_.resize(points_.pos.size());
-  frame_queries_.resize(points_.pos.size());
-  bound_lower_.resize(points_.pos.size());
-  bound_upper_.resize(points_.pos.size());
-  frame_query_begin_.assign(static_cast<size_t>(T) + 1, 0);
-  // Mark (per frame), count, prefix-sum in frame order, gather: deterministic.
-  for_each_index(T, 10.0 * P + (fk_params ? 1250.0 : 0.0), [&](int t) {
+  const std::size_t slots = points_.pos.size();
+  query_mask_.resize(slots);
+  frame_queries_.resize(slots);
+  bound_lower_.resize(slots);
+  bound_upper_.resize(slots);
+  query_pos_.resize(slots);
+  query_phi_.resize(slots);
+  if (gradients) query_grad_.resize(slots);
+  query_hints_.resize(slots);
+  frame_query_begin_.resize(T);
+  frame_query_end_.resize(T);
+  // Frame t's queried points, ascending, from slot t * P on: the marks of a frame decide its
+  // queries alone, so no pass over the whole clip is needed between the two.
+  auto mark_frame = [&](int t) {
     if (fk_params) forward_kinematics_frame(model_, *fk_params, t, states_);
-    int n = 0;
+    int n = t * P;
     for (int b = 0; b < B; ++b) {
       const int first = t * P + layout_.body_offset[b];
       const int count = layout_.count(b);
@@ -424,55 +431,54 @@ void MotionProblem::query_culled(bool gradients, const MotionParams* fk_params) 
       }
       for (int i = first; i < first + count; ++i) {
         if (query_mask_[i]) {
-          frame_queries_[t * P + n++] = i;
+          frame_queries_[n++] = i;
         } else {
           points_.phi[i] = kInf;
         }
       }
     }
-    frame_query_begin_[t + 1] = n;
-  });
-  frame_query_begin_[0] = 0;
-  for (int t = 0; t < T; ++t) frame_query_begin_[t + 1] += frame_query_begin_[t];
-  const int total = frame_query_begin_[T];
-  last_query_count_ = total;
-  query_index_.resize(total);
-  query_pos_.resize(total);
-  query_phi_.resize(total);
-  if (gradients) query_grad_.resize(total);
-  query_hints_.resize(total);
-  for_each_index(T, 10.0 * (total / T + 1), [&](int t) {
-    const int begin = frame_query_begin_[t], count = frame_query_begin_[t + 1] - begin;
-    for (int q = 0; q < count; ++q) {
-      const int i = frame_queries_[t * P + q];
-      query_index_[begin + q] = i;
-      query_hints_[begin + q] = hint_cells_[i];
-      query_pos_[begin + q] = points_.pos[i];
+    frame_query_begin_[t] = t * P;
+    frame_query_end_[t] = n;
+  };
+  // Each point's answer is its own, so asking frame by frame changes no result.
+  auto query_frame = [&](int t) {
+    const int begin = frame_query_begin_[t], count = frame_query_end_[t] - begin;
+    if (count == 0) return;
+    for (int k = begin; k < begin + count; ++k) {
+      query_hints_[k] = hint_cells_[frame_queries_[k]];
+      query_pos_[k] = points_.pos[frame_queries_[k]];
     }
-  });
-  if (profiling_) profile_.query_culling += now() - cull_tic;
-  // Queries near the terrain cost thousands of flops each (a search of the terrain), and a
-  // few hundred of them are the whole batch on a short clip: about 16 chunks keep every
-  // thread busy. Each point's answer is its own, so the split changes no result.
-  const int kChunk = std::clamp(total / 16, 32, 2048);
-  const int chunks = (total + kChunk - 1) / kChunk;
-  for_each_index(chunks, 1e5, [&](int c) {
-    const int first = c * kChunk;
-    const int count = std::min(total, first + kChunk) - first;
     // The hint (the backend's last answer for this point) only speeds the search up.
-    sdf_->query_with_hints(query_pos_.data() + first, count, query_phi_.data() + first,
-                           gradients ? query_grad_.data() + first : nullptr,
-                           query_hints_.data() + first);
-    for (int k = first; k < first + count; ++k) {
-      hint_cells_[query_index_[k]] = query_hints_[k];
+    sdf_->query_with_hints(query_pos_.data() + begin, count, query_phi_.data() + begin,
+                           gradients ? query_grad_.data() + begin : nullptr,
+                           query_hints_.data() + begin);
+    for (int k = begin; k < begin + count; ++k) {
+      const int i = frame_queries_[k];
+      hint_cells_[i] = query_hints_[k];
       if (exact_sdf_) {
-        anchor_pos_[query_index_[k]] = query_pos_[k];
-        anchor_phi_[query_index_[k]] = query_phi_[k];
+        anchor_pos_[i] = query_pos_[k];
+        anchor_phi_[i] = query_phi_[k];
       }
-      points_.phi[query_index_[k]] = query_phi_[k];
-      if (gradients) points_.phi_grad[query_index_[k]] = query_grad_[k];
+      points_.phi[i] = query_phi_[k];
+      if (gradients) points_.phi_grad[i] = query_grad_[k];
     }
-  });
+  };
+  // Marking costs about 10 flops a point; a query near the terrain thousands, and frames
+  // differ in how many they have: the loop's grain keeps several frames per thread's task.
+  const double mark_work = 10.0 * P + (fk_params ? 1250.0 : 0.0);
+  if (profiling_) {  // two loops, so that each can be timed
+    for_each_index(T, mark_work, mark_frame);
+    profile_.query_culling += now() - cull_tic;
+    for_each_index(T, mark_work, query_frame);
+  } else {
+    for_each_index(T, mark_work, [&](int t) {
+      mark_frame(t);
+      query_frame(t);
+    });
+  }
+  std::size_t total = 0;
+  for (int t = 0; t < T; ++t) total += frame_query_end_[t] - frame_query_begin_[t];
+  last_query_count_ = total;
 }
 
 void MotionProblem::fold_point_adjoints_dense() {
@@ -520,9 +526,9 @@ void MotionProblem::fold_point_adjoints_sparse() {
   const double reads_per_frame =
       static_cast<double>(last_query_count_ + constraint_points_.size()) / T + B;
   for_each_index(T, 40.0 * reads_per_frame, [&](int t) {
-    const int* queried = query_index_.data();
+    const int* queried = frame_queries_.data();
     int q = frame_query_begin_[t];
-    const int q_end = frame_query_begin_[t + 1];
+    const int q_end = frame_query_end_[t];
     int c = constraint_point_begin_.empty() ? 0 : constraint_point_begin_[t];
     const int c_end = constraint_point_begin_.empty() ? 0 : constraint_point_begin_[t + 1];
     for (int b = 0; b < B; ++b) {
@@ -634,10 +640,12 @@ LossValues MotionProblem::evaluate_terms(const MotionParams& params,
     if (sdf_gradients) points_.phi_grad.resize(points_.pos.size());
     points_.query_index = nullptr;
     points_.frame_query_begin = nullptr;
+    points_.frame_query_end = nullptr;
     if (bound_) {
       query_culled(sdf_gradients, fuse_kinematics ? &params : nullptr);
-      points_.query_index = query_index_.data();
+      points_.query_index = frame_queries_.data();
       points_.frame_query_begin = frame_query_begin_.data();
+      points_.frame_query_end = frame_query_end_.data();
     } else {
       const int chunk_frames = std::max(1, 2048 / std::max(1, P));
       const int chunks = (T + chunk_frames - 1) / chunk_frames;

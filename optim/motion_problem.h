@@ -139,9 +139,10 @@ class MotionProblem {
   // them even when the body is proven clear); PLANT reads every point.
   std::vector<unsigned char> point_constrained_;
   std::vector<unsigned char> query_mask_;  // T * P
-  std::vector<int> frame_queries_;         // T * P: frame t's queried points from t * P on
-  std::vector<int> frame_query_begin_;     // T + 1
-  std::vector<int> query_index_;           // compact -> world point index
+  // T * P: frame t's queried points at [frame_query_begin_[t], frame_query_end_[t]), from
+  // t * P on; the query_* arrays hold the backend's inputs and answers in the same slots.
+  std::vector<int> frame_queries_;
+  std::vector<int> frame_query_begin_, frame_query_end_;  // T
   std::vector<Vec3> query_pos_, query_grad_;
   std::vector<double> query_phi_;
   std::vector<int> hint_cells_, query_hints_;  // the backend's warm starts, per point

@@ -11,6 +11,7 @@ double penetration_term(const TermInputs& in, double weight, TermScratch& scratc
   zero_fill(scratch.frame_sum, T);
   const int* queried = in.points.query_index;
   const int* frame_begin = in.points.frame_query_begin;
+  const int* frame_end = in.points.frame_query_end;
   for_each_index(T, 4.0 * P, [&](int t) {
     double sum = 0.0;
     auto add = [&](int i) {
@@ -20,7 +21,7 @@ double penetration_term(const TermInputs& in, double weight, TermScratch& scratc
       if (adjoints && !(phi > 0.0)) adjoints->point[i] -= weight * in.points.phi_grad[i];
     };
     if (queried) {  // the others are at +inf: they add nothing, in the same order
-      for (int k = frame_begin[t]; k < frame_begin[t + 1]; ++k) add(queried[k]);
+      for (int k = frame_begin[t]; k < frame_end[t]; ++k) add(queried[k]);
     } else {
       for (int i = t * P; i < (t + 1) * P; ++i) add(i);
     }

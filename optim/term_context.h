@@ -43,10 +43,11 @@ struct WorldPoints {
   std::vector<double> phi;     // signed distance, negative inside the terrain
   std::vector<Vec3> phi_grad;  // d phi / d x (only filled when a gradient is wanted)
   // With query culling: the points sent to the SDF, frame t's in ascending order at
-  // [frame_query_begin[t], frame_query_begin[t + 1]) of query_index; every other point has
+  // [frame_query_begin[t], frame_query_end[t]) of query_index; every other point has
   // phi = +inf. Null when every point was queried.
   const int* query_index = nullptr;
   const int* frame_query_begin = nullptr;
+  const int* frame_query_end = nullptr;
 };
 
 struct TermInputs {
