@@ -79,5 +79,15 @@ void forward_kinematics_vjp(const Model& model, const MotionParams& params,
 void forward_kinematics_vjp(const Model& model, const MotionParams& params,
                             const BodyStates& states, const BodyAdjoints& adjoints,
                             MotionParams& grad, KinematicsWorkspace& workspace);
+// The same in two parts, for callers that fuse each frame with their own per-frame work:
+// `prepare` checks the sizes (throws as above) and sizes `grad` and `workspace`; then
+// `frame` writes frame t's gradient rows, bit for bit those of the whole call. Frames may run
+// in any order and on any threads, once adjoints of their own frame are final.
+void prepare_forward_kinematics_vjp(const Model& model, const MotionParams& params,
+                                    const BodyStates& states, const BodyAdjoints& adjoints,
+                                    MotionParams& grad, KinematicsWorkspace& workspace);
+void forward_kinematics_vjp_frame(const Model& model, const MotionParams& params,
+                                  const BodyStates& states, const BodyAdjoints& adjoints, int t,
+                                  MotionParams& grad, KinematicsWorkspace& workspace);
 
 }  // namespace motionopt

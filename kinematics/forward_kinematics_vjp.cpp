@@ -37,9 +37,9 @@ void forward_kinematics_vjp(const Model& model, const MotionParams& params,
   forward_kinematics_vjp(model, params, states, adjoints, grad, workspace);
 }
 
-void forward_kinematics_vjp(const Model& model, const MotionParams& params,
-                            const BodyStates& states, const BodyAdjoints& adjoints,
-                            MotionParams& grad, KinematicsWorkspace& workspace) {
+void prepare_forward_kinematics_vjp(const Model& model, const MotionParams& params,
+                                    const BodyStates& states, const BodyAdjoints& adjoints,
+                                    MotionParams& grad, KinematicsWorkspace& workspace) {
   validate_params(model, params, "forward_kinematics_vjp");
   const int frames = params.num_frames();
   const int bodies = model.num_bodies();
@@ -61,60 +61,69 @@ void forward_kinematics_vjp(const Model& model, const MotionParams& params,
       grad.root_exp_map.rows() != frames || grad.root_exp_map.cols() != 3 ||
       grad.joint_dof.rows() != frames || grad.joint_dof.cols() != dofs)
     grad = MotionParams::zeros(frames, dofs);
-  // Every dof belongs to exactly one joint and is written below: no zeroing needed.
-
-  const std::vector<KinematicLink>& links = model.links();
+  // Every dof belongs to exactly one joint and is written by the frame pass: no zeroing.
   if (workspace.frame_adjoints.size() < 2 * size) workspace.frame_adjoints.resize(2 * size);
-  parallel_for_unless_serial(
-      tbb::blocked_range<int>(0, frames, 8), [&](const tbb::blocked_range<int>& range) {
-        for (int t = range.begin(); t != range.end(); ++t) {
-          const size_t base = static_cast<size_t>(t) * bodies;
-          Vec3* g_pos = workspace.frame_adjoints.data() + 2 * base;
-          Vec3* g_rot = g_pos + bodies;
-          const Vec3* pos = states.pos.data() + base;
-          const Quat* rot = states.rot.data() + base;
-          const Quat* joint_rot = states.joint_rot.data() + base;
-          const double* half_sin = states.half_angle_sin.data() + base;
-          for (int b = 0; b < bodies; ++b) {
-            g_pos[b] = adjoints.pos[base + b];
-            g_rot[b] = adjoints.rot[base + b];
-          }
-          const Vec3* g_joint =
-              adjoints.joint_rot.empty() ? nullptr : adjoints.joint_rot.data() + base;
-          const double* dof = params.joint_dof.row(t).data();
-          double* dof_grad = grad.joint_dof.row(t).data();
-          for (int j = bodies - 1; j >= 1; --j) {
-            const KinematicLink& link = links[j];
-            switch (link.joint) {
-              case JointType::kHinge:
-                // A hinge's own rotation leaves its axis fixed: J^-1 a = a.
-                dof_grad[link.dof_offset] = g_rot[j].dot(rot[j] * link.hinge_axis);
-                if (g_joint) dof_grad[link.dof_offset] += g_joint[j].dot(link.hinge_axis);
-                break;
-              case JointType::kSpherical: {
-                const double* d = dof + link.dof_offset;
-                const Vec3 g =
-                    exp_map_gradient(Vec3(d[0], d[1], d[2]), joint_rot[j], half_sin[j], rot[j],
-                                     g_rot[j], g_joint ? g_joint[j] : Vec3::Zero());
-                dof_grad[link.dof_offset] = g.x();
-                dof_grad[link.dof_offset + 1] = g.y();
-                dof_grad[link.dof_offset + 2] = g.z();
-                break;
-              }
-              default:
-                break;
-            }
-            const int i = link.parent;
-            g_rot[i] += g_rot[j] + (pos[j] - pos[i]).cross(g_pos[j]);
-            g_pos[i] += g_pos[j];
-          }
-          grad.root_pos.row(t) = g_pos[0].transpose();
-          const Vec3 omega = params.root_exp_map.row(t).transpose();
-          grad.root_exp_map.row(t) =
-              exp_map_gradient(omega, rot[0], half_sin[0], rot[0], g_rot[0], Vec3::Zero())
-                  .transpose();
-        }
-      });
+}
+
+void forward_kinematics_vjp_frame(const Model& model, const MotionParams& params,
+                                  const BodyStates& states, const BodyAdjoints& adjoints, int t,
+                                  MotionParams& grad, KinematicsWorkspace& workspace) {
+  const int bodies = model.num_bodies();
+  const std::vector<KinematicLink>& links = model.links();
+  const size_t base = static_cast<size_t>(t) * bodies;
+  Vec3* g_pos = workspace.frame_adjoints.data() + 2 * base;
+  Vec3* g_rot = g_pos + bodies;
+  const Vec3* pos = states.pos.data() + base;
+  const Quat* rot = states.rot.data() + base;
+  const Quat* joint_rot = states.joint_rot.data() + base;
+  const double* half_sin = states.half_angle_sin.data() + base;
+  for (int b = 0; b < bodies; ++b) {
+    g_pos[b] = adjoints.pos[base + b];
+    g_rot[b] = adjoints.rot[base + b];
+  }
+  const Vec3* g_joint = adjoints.joint_rot.empty() ? nullptr : adjoints.joint_rot.data() + base;
+  const double* dof = params.joint_dof.row(t).data();
+  double* dof_grad = grad.joint_dof.row(t).data();
+  for (int j = bodies - 1; j >= 1; --j) {
+    const KinematicLink& link = links[j];
+    switch (link.joint) {
+      case JointType::kHinge:
+        // A hinge's own rotation leaves its axis fixed: J^-1 a = a.
+        dof_grad[link.dof_offset] = g_rot[j].dot(rot[j] * link.hinge_axis);
+        if (g_joint) dof_grad[link.dof_offset] += g_joint[j].dot(link.hinge_axis);
+        break;
+      case JointType::kSpherical: {
+        const double* d = dof + link.dof_offset;
+        const Vec3 g = exp_map_gradient(Vec3(d[0], d[1], d[2]), joint_rot[j], half_sin[j], rot[j],
+                                        g_rot[j], g_joint ? g_joint[j] : Vec3::Zero());
+        dof_grad[link.dof_offset] = g.x();
+        dof_grad[link.dof_offset + 1] = g.y();
+        dof_grad[link.dof_offset + 2] = g.z();
+        break;
+      }
+      default:
+        break;
+    }
+    const int i = link.parent;
+    g_rot[i] += g_rot[j] + (pos[j] - pos[i]).cross(g_pos[j]);
+    g_pos[i] += g_pos[j];
+  }
+  grad.root_pos.row(t) = g_pos[0].transpose();
+  const Vec3 omega = params.root_exp_map.row(t).transpose();
+  grad.root_exp_map.row(t) =
+      exp_map_gradient(omega, rot[0], half_sin[0], rot[0], g_rot[0], Vec3::Zero()).transpose();
+}
+
+void forward_kinematics_vjp(const Model& model, const MotionParams& params,
+                            const BodyStates& states, const BodyAdjoints& adjoints,
+                            MotionParams& grad, KinematicsWorkspace& workspace) {
+  prepare_forward_kinematics_vjp(model, params, states, adjoints, grad, workspace);
+  parallel_for_unless_serial(tbb::blocked_range<int>(0, params.num_frames(), 8),
+                             [&](const tbb::blocked_range<int>& range) {
+                               for (int t = range.begin(); t != range.end(); ++t)
+                                 forward_kinematics_vjp_frame(model, params, states, adjoints, t,
+                                                              grad, workspace);
+                             });
 }
 
 }  // namespace motionopt

@@ -481,87 +481,76 @@ void MotionProblem::query_culled(bool gradients, const MotionParams* fk_params) 
   last_query_count_ = total;
 }
 
-void MotionProblem::fold_point_adjoints_dense() {
-  const int T = num_frames();
+void MotionProblem::fold_point_adjoints_dense(int t) {
   const int B = model_.num_bodies();
   const int P = layout_.num_points();
   // Fold point adjoints onto their bodies: dL/dp += g, world rotation adjoint += arm x g.
-  for_each_index(T, 12.0 * P, [&](int t) {
-    for (int b = 0; b < B; ++b) {
-      const int first = t * P + layout_.body_offset[b], end = first + layout_.count(b);
-      // Most bodies get no point adjoint (culled, outside): an OR of the bit patterns
-      // (vectorised) finds them, and adding their zeros would change no sum. Only the
-      // sign bit of -0 is dropped; a NaN counts as non-zero.
-      if (first == end) continue;
-      const double* flat = point_adjoints_[first].data();
-      std::uint64_t bits = 0;
-      for (int k = 0; k < 3 * (end - first); ++k) {
-        std::uint64_t v;
-        std::memcpy(&v, flat + k, sizeof v);
-        bits |= v;
-      }
-      if ((bits << 1) == 0) continue;
-      const Vec3& p = states_.position(t, b);
-      Vec3 dp = Vec3::Zero(), dr = Vec3::Zero();
-      for (int i = first; i < end; ++i) {
-        const Vec3& g = point_adjoints_[i];
-        if (g.x() == 0.0 && g.y() == 0.0 && g.z() == 0.0) continue;
-        dp += g;
-        dr += (points_.pos[i] - p).cross(g);
-      }
-      body_adjoints_.pos[t * B + b] += dp;
-      body_adjoints_.rot[t * B + b] += dr;
+  for (int b = 0; b < B; ++b) {
+    const int first = t * P + layout_.body_offset[b], end = first + layout_.count(b);
+    // Most bodies get no point adjoint (culled, outside): an OR of the bit patterns
+    // (vectorised) finds them, and adding their zeros would change no sum. Only the
+    // sign bit of -0 is dropped; a NaN counts as non-zero.
+    if (first == end) continue;
+    const double* flat = point_adjoints_[first].data();
+    std::uint64_t bits = 0;
+    for (int k = 0; k < 3 * (end - first); ++k) {
+      std::uint64_t v;
+      std::memcpy(&v, flat + k, sizeof v);
+      bits |= v;
     }
-  });
+    if ((bits << 1) == 0) continue;
+    const Vec3& p = states_.position(t, b);
+    Vec3 dp = Vec3::Zero(), dr = Vec3::Zero();
+    for (int i = first; i < end; ++i) {
+      const Vec3& g = point_adjoints_[i];
+      if (g.x() == 0.0 && g.y() == 0.0 && g.z() == 0.0) continue;
+      dp += g;
+      dr += (points_.pos[i] - p).cross(g);
+    }
+    body_adjoints_.pos[t * B + b] += dp;
+    body_adjoints_.rot[t * B + b] += dr;
+  }
 }
 
 // The dense fold's sums, in its order (ascending points, zeros skipped), over the points that
 // can be non-zero; each is zeroed once read, so the next evaluation needs no fill.
-void MotionProblem::fold_point_adjoints_sparse() {
-  const int T = num_frames();
+void MotionProblem::fold_point_adjoints_sparse(int t) {
   const int B = model_.num_bodies();
   const int P = layout_.num_points();
-  // Each point read is likely a cache miss on a long clip (the arrays outgrow the cache):
-  // counted as 40 flops, so that long clips fold in parallel.
-  const double reads_per_frame =
-      static_cast<double>(last_query_count_ + constraint_points_.size()) / T + B;
-  for_each_index(T, 40.0 * reads_per_frame, [&](int t) {
-    const int* queried = frame_queries_.data();
-    int q = frame_query_begin_[t];
-    const int q_end = frame_query_end_[t];
-    int c = constraint_point_begin_.empty() ? 0 : constraint_point_begin_[t];
-    const int c_end = constraint_point_begin_.empty() ? 0 : constraint_point_begin_[t + 1];
-    for (int b = 0; b < B; ++b) {
-      const int first = t * P + layout_.body_offset[b], end = first + layout_.count(b);
-      if (first == end) continue;
-      const Vec3& p = states_.position(t, b);
-      Vec3 dp = Vec3::Zero(), dr = Vec3::Zero();
-      bool any = false;
-      auto take = [&](int i) {
-        Vec3& g = point_adjoints_[i];
-        if (g.x() == 0.0 && g.y() == 0.0 && g.z() == 0.0) return;
-        dp += g;
-        dr += (points_.pos[i] - p).cross(g);
-        any = true;
-        g.setZero();
-      };
-      take(first);
-      int last = first;
-      for (;;) {
-        while (q < q_end && queried[q] <= last) ++q;
-        while (c < c_end && constraint_points_[c] <= last) ++c;
-        const int next =
-            std::min(q < q_end ? queried[q] : end, c < c_end ? constraint_points_[c] : end);
-        if (next >= end) break;
-        take(next);
-        last = next;
-      }
-      if (!any) continue;
-      body_adjoints_.pos[t * B + b] += dp;
-      body_adjoints_.rot[t * B + b] += dr;
+  const int* queried = frame_queries_.data();
+  int q = frame_query_begin_[t];
+  const int q_end = frame_query_end_[t];
+  int c = constraint_point_begin_.empty() ? 0 : constraint_point_begin_[t];
+  const int c_end = constraint_point_begin_.empty() ? 0 : constraint_point_begin_[t + 1];
+  for (int b = 0; b < B; ++b) {
+    const int first = t * P + layout_.body_offset[b], end = first + layout_.count(b);
+    if (first == end) continue;
+    const Vec3& p = states_.position(t, b);
+    Vec3 dp = Vec3::Zero(), dr = Vec3::Zero();
+    bool any = false;
+    auto take = [&](int i) {
+      Vec3& g = point_adjoints_[i];
+      if (g.x() == 0.0 && g.y() == 0.0 && g.z() == 0.0) return;
+      dp += g;
+      dr += (points_.pos[i] - p).cross(g);
+      any = true;
+      g.setZero();
+    };
+    take(first);
+    int last = first;
+    for (;;) {
+      while (q < q_end && queried[q] <= last) ++q;
+      while (c < c_end && constraint_points_[c] <= last) ++c;
+      const int next =
+          std::min(q < q_end ? queried[q] : end, c < c_end ? constraint_points_[c] : end);
+      if (next >= end) break;
+      take(next);
+      last = next;
     }
-  });
-  point_adjoints_zero_ = true;
+    if (!any) continue;
+    body_adjoints_.pos[t * B + b] += dp;
+    body_adjoints_.rot[t * B + b] += dr;
+  }
 }
 
 void MotionProblem::place_body_points(int t, int b) {
@@ -694,24 +683,50 @@ LossValues MotionProblem::evaluate_terms(const MotionParams& params,
   losses[LossType::kTotal] = total;
 
   if (want) {
-    if (profiling_) tic = now();
-    if (needs_points_) {
-      // With culling, only queried points (PENETRATION, CONTACT), constrained points
-      // (BODY_CONSTRAINT) and each body's first point (CONTACT's minimum when nothing else is
-      // below +inf) can have an adjoint; PLANT reaches every point.
-      if (points_.query_index && !enabled(LossType::kPlant)) {
-        fold_point_adjoints_sparse();
+    // With culling, only queried points (PENETRATION, CONTACT), constrained points
+    // (BODY_CONSTRAINT) and each body's first point (CONTACT's minimum when nothing else is
+    // below +inf) can have an adjoint; PLANT reaches every point.
+    const bool sparse = points_.query_index && !enabled(LossType::kPlant);
+    auto fold = [&](int t) {
+      if (!needs_points_) return;
+      if (sparse) {
+        fold_point_adjoints_sparse(t);
       } else {
-        fold_point_adjoints_dense();
+        fold_point_adjoints_dense(t);
       }
+    };
+    prepare_forward_kinematics_vjp(model_, params, states_, body_adjoints_, *gradient,
+                                   fk_workspace_);
+    auto backward = [&](int t) {
+      forward_kinematics_vjp_frame(model_, params, states_, body_adjoints_, t, *gradient,
+                                   fk_workspace_);
+      gradient->root_pos.row(t) += direct_.root_pos.row(t);
+      gradient->root_exp_map.row(t) += direct_.root_exp_map.row(t);
+      gradient->joint_dof.row(t) += direct_.joint_dof.row(t);
+    };
+    // Each point read of the sparse fold is likely a cache miss on a long clip (the arrays
+    // outgrow the cache): counted as 40 flops, so that long clips fold in parallel.
+    const double fold_work =
+        !needs_points_ ? 0.0
+        : sparse
+            ? 40.0 * (static_cast<double>(last_query_count_ + constraint_points_.size()) / T + B)
+            : 12.0 * P;
+    const double backward_work = 150.0 * B;
+    if (profiling_) {  // two loops, so that each can be timed
+      tic = now();
+      for_each_index(T, fold_work, fold);
+      profile_.point_adjoints += (now() - tic);
+      tic = now();
+      for_each_index(T, backward_work, backward);
+      profile_.fk_vjp += (now() - tic);
+    } else {
+      // A frame's body adjoints are final once its points are folded: one loop for both.
+      for_each_index(T, fold_work + backward_work, [&](int t) {
+        fold(t);
+        backward(t);
+      });
     }
-    if (profiling_) profile_.point_adjoints += (now() - tic);
-    if (profiling_) tic = now();
-    forward_kinematics_vjp(model_, params, states_, body_adjoints_, *gradient, fk_workspace_);
-    gradient->root_pos += direct_.root_pos;
-    gradient->root_exp_map += direct_.root_exp_map;
-    gradient->joint_dof += direct_.joint_dof;
-    if (profiling_) profile_.fk_vjp += (now() - tic);
+    if (needs_points_ && sparse) point_adjoints_zero_ = true;
   }
   if (profiling_) ++profile_.evaluations;
   return losses;

@@ -108,8 +108,10 @@ class MotionProblem {
   // `fk_params`: run each frame's forward kinematics first (null: states_ are current).
   void query_culled(bool gradients, const MotionParams* fk_params);
   void place_body_points(int t, int b);  // world positions of body b's points in frame t
-  void fold_point_adjoints_dense();
-  void fold_point_adjoints_sparse();
+  // Frame t's point adjoints onto its bodies: every point, or only those that can be non-zero
+  // (which it zeroes once read).
+  void fold_point_adjoints_dense(int t);
+  void fold_point_adjoints_sparse(int t);
 
   const Model& model_;
   const SignedDistance* sdf_;

@@ -270,6 +270,32 @@ TEST_F(VjpTest, ReusedWorkspaceGivesTheSameBitsAsAFreshOne) {
   }
 }
 
+TEST_F(VjpTest, FramePassInAnyOrderGivesTheBitsOfTheWholeCall) {
+  // Callers fuse the frame pass with their own per-frame work, in whatever order their
+  // threads take the frames; the last frame first and the first last here.
+  const MotionParams p = random_pose(13, [](std::mt19937&) { return 1.0; });
+  const RandomFunctional f(kFrames, model_.num_bodies(), 13);
+  BodyStates states;
+  forward_kinematics(model_, p, states);
+  const BodyAdjoints adjoints = f.adjoints(states);
+  MotionParams whole, by_frame;
+  forward_kinematics_vjp(model_, p, states, adjoints, whole);
+  KinematicsWorkspace workspace;
+  prepare_forward_kinematics_vjp(model_, p, states, adjoints, by_frame, workspace);
+  ASSERT_EQ(by_frame.num_frames(), kFrames);
+  for (int t = kFrames - 1; t >= 0; --t)
+    forward_kinematics_vjp_frame(model_, p, states, adjoints, t, by_frame, workspace);
+  EXPECT_EQ(whole.root_pos, by_frame.root_pos);
+  EXPECT_EQ(whole.root_exp_map, by_frame.root_exp_map);
+  EXPECT_EQ(whole.joint_dof, by_frame.joint_dof);
+  // And prepare checks the sizes as the whole call does.
+  BodyStates short_states = states;
+  short_states.joint_rot.clear();
+  EXPECT_THROW(
+      prepare_forward_kinematics_vjp(model_, p, short_states, adjoints, by_frame, workspace),
+      std::invalid_argument);
+}
+
 TEST_F(VjpTest, RejectsStatesWhoseArraysDoNotMatchTheirCounts) {
   const MotionParams p = random_pose(5, [](std::mt19937&) { return 1.0; });
   const RandomFunctional f(kFrames, model_.num_bodies(), 5);
