@@ -61,6 +61,10 @@ TermFunction term_function(LossType type) {
 }
 
 constexpr double kAnchorMargin = 1e-9;  // covers the rounding of |x - anchor|
+// How far above a contact body's minimum its other points are proven to lie, at most (m): the
+// room its motion has before the candidates must be marked again. The terrain's window grows
+// with it, which weakens the bound near steps.
+constexpr double kCandidateReach = 0.01;
 
 // The points of x[0..n) whose `need` is set and that may be inside or on the terrain keep it;
 // the others (phi > 0 proven) lose it. Cheapest proofs first: the exact phi at the point's
@@ -335,6 +339,15 @@ MotionProblem::MotionProblem(const Model& model, const MotionFrames& source,
       body_radius_[b] = std::max(body_radius_[b],
                                  (layout_.local[i] - body_centre_[b]).norm() * (1.0 + 1e-12) + 1e-12);
   }
+  body_reach_.assign(B, 0.0);
+  for (int b = 0; b < B; ++b) {
+    for (int i = layout_.body_offset[b]; i < layout_.body_offset[b + 1]; ++i)
+      body_reach_[b] = std::max(body_reach_[b], layout_.local[i].norm() * (1.0 + 1e-12) + 1e-12);
+  }
+  candidates_rot_.assign(static_cast<size_t>(T) * B, Quat::Identity());
+  candidates_pos_.assign(candidates_rot_.size(), Vec3::Zero());
+  candidates_lower_.assign(candidates_rot_.size(), -std::numeric_limits<double>::infinity());
+  candidates_pending_.assign(candidates_rot_.size(), 0);
   const size_t num_world = static_cast<size_t>(T) * layout_.num_points();
   points_.pos.resize(num_world);
   points_.phi.resize(num_world);
@@ -398,15 +411,16 @@ void MotionProblem::query_culled(bool gradients, const MotionParams* fk_params) 
   query_hints_.resize(slots);
   frame_query_begin_.resize(T);
   frame_query_end_.resize(T);
+  frame_kept_candidates_.resize(T);
   // Frame t's queried points, ascending, from slot t * P on: the marks of a frame decide its
   // queries alone, so no pass over the whole clip is needed between the two.
   auto mark_frame = [&](int t) {
     if (fk_params) forward_kinematics_frame(model_, *fk_params, t, states_);
-    int n = t * P;
+    int n = t * P, kept = 0;
     for (int b = 0; b < B; ++b) {
       const int first = t * P + layout_.body_offset[b];
       const int count = layout_.count(b);
-      if (count == 0) continue;
+      if (count <= 0) continue;
       const Vec3& p = states_.position(t, b);
       const Vec3 centre = states_.rotation(t, b) * body_centre_[b] + p;
       // Slack for the different rounding of the world points and of the centre.
@@ -421,6 +435,11 @@ void MotionProblem::query_culled(bool gradients, const MotionParams* fk_params) 
         std::fill_n(&points_.phi[first], count, kInf);
         continue;
       }
+      if (contact && exact_sdf_ && keep_contact_candidates(t, b, &n)) {
+        ++kept;
+        continue;
+      }
+      if (contact && exact_sdf_) candidates_lower_[t * B + b] = -kInf;
       place_body_points(t, b);
       if (!mark_body_queries(*bound_, centre, radius, &points_.pos[first], count, contact,
                              exact_sdf_ ? &anchor_pos_[first] : nullptr,
@@ -429,6 +448,7 @@ void MotionProblem::query_culled(bool gradients, const MotionParams* fk_params) 
         std::fill_n(&points_.phi[first], count, kInf);
         continue;
       }
+      if (contact && exact_sdf_) candidates_pending_[t * B + b] = 1;
       for (int i = first; i < first + count; ++i) {
         if (query_mask_[i]) {
           frame_queries_[n++] = i;
@@ -439,19 +459,20 @@ void MotionProblem::query_culled(bool gradients, const MotionParams* fk_params) 
     }
     frame_query_begin_[t] = t * P;
     frame_query_end_[t] = n;
+    frame_kept_candidates_[t] = kept;
   };
   // Each point's answer is its own, so asking frame by frame changes no result.
   auto query_frame = [&](int t) {
     const int begin = frame_query_begin_[t], count = frame_query_end_[t] - begin;
-    if (count == 0) return;
     for (int k = begin; k < begin + count; ++k) {
       query_hints_[k] = hint_cells_[frame_queries_[k]];
       query_pos_[k] = points_.pos[frame_queries_[k]];
     }
     // The hint (the backend's last answer for this point) only speeds the search up.
-    sdf_->query_with_hints(query_pos_.data() + begin, count, query_phi_.data() + begin,
-                           gradients ? query_grad_.data() + begin : nullptr,
-                           query_hints_.data() + begin);
+    if (count > 0)
+      sdf_->query_with_hints(query_pos_.data() + begin, count, query_phi_.data() + begin,
+                             gradients ? query_grad_.data() + begin : nullptr,
+                             query_hints_.data() + begin);
     for (int k = begin; k < begin + count; ++k) {
       const int i = frame_queries_[k];
       hint_cells_[i] = query_hints_[k];
@@ -461,6 +482,10 @@ void MotionProblem::query_culled(bool gradients, const MotionParams* fk_params) 
       }
       points_.phi[i] = query_phi_[k];
       if (gradients) points_.phi_grad[i] = query_grad_[k];
+    }
+    if (!exact_sdf_ || !contact_on) return;
+    for (int b = 0; b < B; ++b) {
+      if (candidates_pending_[t * B + b]) certify_contact_candidates(t, b);
     }
   };
   // Marking costs about 10 flops a point; a query near the terrain thousands, and frames
@@ -476,9 +501,93 @@ void MotionProblem::query_culled(bool gradients, const MotionParams* fk_params) 
       query_frame(t);
     });
   }
-  std::size_t total = 0;
-  for (int t = 0; t < T; ++t) total += frame_query_end_[t] - frame_query_begin_[t];
+  std::size_t total = 0, kept = 0;
+  for (int t = 0; t < T; ++t) {
+    total += frame_query_end_[t] - frame_query_begin_[t];
+    kept += frame_kept_candidates_[t];
+  }
   last_query_count_ = total;
+  last_kept_candidate_bodies_ = kept;
+}
+
+// Of a contact-labelled body, CONTACT reads the first minimum of max(0, phi) over its points and
+// PENETRATION the points with phi <= 0. A full marking (mark_body_queries) finds the points
+// that may be either (the candidates); certify_contact_candidates then proves a lower bound L
+// on phi at all the others, from their anchors. A rigid motion moves every point of the body
+// by at most |p - p0| + 2 |vec(q q0*)| r (r: the farthest point from the body's origin), so
+// while L minus that still exceeds the candidates' upper bound on the minimum, the others can
+// be neither, and only the candidates need placing and querying. The others' phi stays +inf.
+bool MotionProblem::keep_contact_candidates(int t, int b, int* n) {
+  const int B = model_.num_bodies();
+  const int tb = t * B + b;
+  const double lower = candidates_lower_[tb];
+  if (!(lower > -std::numeric_limits<double>::infinity())) return false;
+  const Quat& q = states_.rotation(t, b);
+  const Vec3& p = states_.position(t, b);
+  const double turn = 2.0 * (q * candidates_rot_[tb].conjugate()).vec().norm();
+  // Slack for the rounding of both placements, as for the body's ball.
+  const double moved = (p - candidates_pos_[tb]).norm() + turn * body_reach_[b] + kAnchorMargin +
+                       1e-14 * p.cwiseAbs().maxCoeff();
+  const double others_above = lower - moved;  // phi > others_above at every non-candidate
+  if (!(others_above > 0.0)) return false;
+  const int first = t * layout_.num_points() + layout_.body_offset[b];
+  const int end = first + layout_.count(b);
+  const bool all = enabled(LossType::kPlant) || point_constrained_[tb];
+  place_body_points(t, b, all ? nullptr : &query_mask_[first]);
+  double u = std::numeric_limits<double>::infinity();
+  for (int i = first; i < end; ++i) {
+    if (!query_mask_[i]) continue;
+    if (std::isnan(anchor_phi_[i])) return false;
+    u = std::min(u, std::max(0.0, anchor_phi_[i] + (points_.pos[i] - anchor_pos_[i]).norm() +
+                                      kAnchorMargin));
+  }
+  if (!(others_above > u)) return false;
+  for (int i = first; i < end; ++i) {
+    if (query_mask_[i]) frame_queries_[(*n)++] = i;
+  }
+  return true;
+}
+
+// After a full marking's queries: the bound L of keep_contact_candidates, at this pose. Where a
+// non-candidate's anchor cannot prove it above the minimum, the terrain's bound within a reach
+// of the minimum plus kCandidateReach does (phi <= reach implies phi >= that bound).
+void MotionProblem::certify_contact_candidates(int t, int b) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const int B = model_.num_bodies();
+  const int tb = t * B + b;
+  candidates_pending_[tb] = 0;
+  const int first = t * layout_.num_points() + layout_.body_offset[b];
+  const int end = first + layout_.count(b);
+  double u = kInf;
+  bool any = false;
+  for (int i = first; i < end; ++i) {
+    if (!query_mask_[i]) continue;
+    any = true;
+    u = std::min(u, std::max(0.0, points_.phi[i]));
+  }
+  if (!any || !(u < kInf)) return;
+  const double reach = u + kCandidateReach;
+  const Vec3& p = states_.position(t, b);
+  const Vec3 centre = states_.rotation(t, b) * body_centre_[b] + p;
+  const double radius = body_radius_[b] + 1e-14 * p.cwiseAbs().maxCoeff();
+  double* terrain = &bound_lower_[first];
+  bound_->lower_bounds_within_reach(centre, radius, reach, &points_.pos[first], end - first,
+                                    terrain);
+  double lower = kInf;
+  for (int i = first; i < end; ++i) {
+    if (query_mask_[i]) continue;
+    double bound = std::min(terrain[i - first], reach);
+    if (!std::isnan(anchor_phi_[i]))
+      bound = std::max(bound,
+                       anchor_phi_[i] - (points_.pos[i] - anchor_pos_[i]).norm() - kAnchorMargin);
+    lower = std::min(lower, bound);
+  }
+  // Every point a candidate (the marking had no bound on the minimum, as before the first
+  // queries): marking again is what narrows them down.
+  if (!(lower < kInf)) return;
+  candidates_rot_[tb] = states_.rotation(t, b);
+  candidates_pos_[tb] = p;
+  candidates_lower_[tb] = lower;
 }
 
 void MotionProblem::fold_point_adjoints_dense(int t) {
@@ -553,7 +662,7 @@ void MotionProblem::fold_point_adjoints_sparse(int t) {
   }
 }
 
-void MotionProblem::place_body_points(int t, int b) {
+void MotionProblem::place_body_points(int t, int b, const unsigned char* only) {
   const int P = layout_.num_points();
   // Scalars in registers (Eigen's 3 x 3 product reloads R around the stores), summed in
   // the order of Eigen's SSE2 product R * local + p, so results stay bit for bit.
@@ -564,11 +673,19 @@ void MotionProblem::place_body_points(int t, int b) {
   const double px = p.x(), py = p.y(), pz = p.z();
   const double* local = layout_.local.data()->data();
   double* world = points_.pos.data()->data() + 3 * static_cast<size_t>(t) * P;
-  for (int i = layout_.body_offset[b]; i < layout_.body_offset[b + 1]; ++i) {
+  auto place = [&](int i) {
     const double lx = local[3 * i], ly = local[3 * i + 1], lz = local[3 * i + 2];
     world[3 * i] = ((r00 * lx + r01 * ly) + r02 * lz) + px;
     world[3 * i + 1] = ((r10 * lx + r11 * ly) + r12 * lz) + py;
     world[3 * i + 2] = (r20 * lx + (r21 * ly + r22 * lz)) + pz;
+  };
+  const int begin = layout_.body_offset[b], end = layout_.body_offset[b + 1];
+  if (!only) {
+    for (int i = begin; i < end; ++i) place(i);
+  } else {
+    for (int i = begin; i < end; ++i) {
+      if (only[i - begin]) place(i);
+    }
   }
 }
 
@@ -577,6 +694,10 @@ MotionProblem::~MotionProblem() = default;
 void MotionProblem::set_distance_bound(const DistanceBound* bound) {
   bound_ = bound;
   std::fill(ball_lower_.begin(), ball_lower_.end(), -std::numeric_limits<double>::infinity());
+  // Without culling every phi is written: the +inf that the kept candidates rely on is gone.
+  std::fill(candidates_lower_.begin(), candidates_lower_.end(),
+            -std::numeric_limits<double>::infinity());
+  std::fill(candidates_pending_.begin(), candidates_pending_.end(), 0);
 }
 
 double MotionProblem::now() const {
@@ -646,6 +767,7 @@ LossValues MotionProblem::evaluate_terms(const MotionParams& params,
                     sdf_gradients ? points_.phi_grad.data() + first : nullptr);
       });
       last_query_count_ = points_.pos.size();
+      last_kept_candidate_bodies_ = 0;
     }
     if (profiling_) profile_.sdf_query += (now() - tic);
   }

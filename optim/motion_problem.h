@@ -88,6 +88,9 @@ class MotionProblem {
   void set_distance_bound(const DistanceBound* bound);
   // Points sent to the SDF in the last evaluation.
   std::size_t last_query_count() const { return last_query_count_; }
+  // Contact-labelled body-frames that, in the last evaluation, kept the candidates of an
+  // earlier marking (exact backends: their motion since could not change the minimum).
+  std::size_t last_kept_candidate_bodies() const { return last_kept_candidate_bodies_; }
 
   // `thread_cpu_clock`: time stages with this thread's CPU clock instead of the wall clock
   // (meaningful when running single-threaded on a busy machine).
@@ -107,7 +110,14 @@ class MotionProblem {
   std::string diagnose_gradient(const MotionParams& params);
   // `fk_params`: run each frame's forward kinematics first (null: states_ are current).
   void query_culled(bool gradients, const MotionParams* fk_params);
-  void place_body_points(int t, int b);  // world positions of body b's points in frame t
+  // World positions of body b's points in frame t (`only`, when set: those whose flag is
+  // set, one per point of the body).
+  void place_body_points(int t, int b, const unsigned char* only = nullptr);
+  // Contact-labelled bodies: keeps the last marking's candidates while the body's motion
+  // since then cannot have brought another point to the minimum (appends them to frame t's
+  // queries at *n); false: mark again. certify_* records that marking's bound afterwards.
+  bool keep_contact_candidates(int t, int b, int* n);
+  void certify_contact_candidates(int t, int b);
   // Frame t's point adjoints onto its bodies: every point, or only those that can be non-zero
   // (which it zeroes once read).
   void fold_point_adjoints_dense(int t);
@@ -127,6 +137,7 @@ class MotionProblem {
   const DistanceBound* bound_ = nullptr;  // culling when set
   bool exact_sdf_ = false;                 // the SDF's values bound their neighbourhood
   std::size_t last_query_count_ = 0;
+  std::size_t last_kept_candidate_bodies_ = 0;
 
   // Workspace, sized once.
   BodyStates states_;
@@ -155,6 +166,15 @@ class MotionProblem {
   // (-inf: never). Only bounds, like the anchors: results do not depend on them.
   std::vector<Vec3> ball_centre_;
   std::vector<double> ball_lower_;
+  // T * B, contact-labelled bodies of an exact backend: the pose of the last full marking and
+  // the lower bound on phi it proved at the points that were not candidates (-inf: none), and
+  // whether that bound is still to be computed after the frame's queries.
+  std::vector<Quat> candidates_rot_;
+  std::vector<Vec3> candidates_pos_;
+  std::vector<double> candidates_lower_;
+  std::vector<unsigned char> candidates_pending_;
+  std::vector<int> frame_kept_candidates_;  // T: bodies that kept them in this evaluation
+  std::vector<double> body_reach_;          // B: farthest point from the body's origin
   // Exact backend only: where each point's exact phi was last computed, and that phi (NaN:
   // never). Used only as bounds, so results do not depend on the history.
   std::vector<Vec3> anchor_pos_;

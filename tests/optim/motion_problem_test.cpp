@@ -7,6 +7,7 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <random>
 
 #include "geometry/heightfield_mesh.h"
 #include "geometry/heightfield_sdf.h"
@@ -468,6 +469,59 @@ void expect_culling_changes_nothing_across_jumps(const SignedDistance& sdf,
     if (sdf.distance_bound()) {
       EXPECT_LT(culled.last_query_count(), full.last_query_count()) << what << " step " << step;
     }
+  }
+}
+
+// Low ground that ends at a tall wall, for bodies that slide into it.
+Heightfield wall_heightfield() {
+  Heightfield hf;
+  hf.nx = hf.ny = 60;
+  hf.dx = 0.05;
+  hf.min_point = Eigen::Vector2d(-1.0, -1.0);
+  for (int i = 0; i < hf.nx; ++i)
+    for (int j = 0; j < hf.ny; ++j) hf.heights.push_back(i >= 34 ? 1.5 : 0.25);
+  return hf;
+}
+
+// Contact-labelled bodies keep their candidates while their motion cannot have brought
+// another point to the minimum. The root turns a little per evaluation here (so the lowest
+// point of each body changes along the way) and sometimes jumps: every evaluation must equal
+// an unculled one, and the kept candidates must have served some of them.
+TEST(MotionProblem, KeptContactCandidatesFollowTurningBodies) {
+  const Model model = testing::make_test_model();
+  // Turning in place over steps (points move by the turn alone, some down), and turning while
+  // sliding into the wall.
+  for (const double slide : {0.0, 0.01}) {
+    SCOPED_TRACE(slide);
+    const Heightfield terrain = slide > 0.0 ? wall_heightfield() : testing::make_test_heightfield();
+    const HeightfieldSignedDistance sdf(terrain);
+    const MotionFrames source =
+        testing::random_motion(model, 12, 21, slide > 0.0 ? 0.55 : 0.3, 0.05);
+    MotionProblem culled(model, source, testing::make_test_body_points(model), &sdf,
+                         testing::make_test_constraints(model, 12), LossWeights());
+    MotionProblem full(model, source, testing::make_test_body_points(model), &sdf,
+                       testing::make_test_constraints(model, 12), LossWeights());
+    full.set_distance_bound(nullptr);
+    std::size_t kept = 0;
+    for (int step = 0; step < 60; ++step) {
+      MotionParams p = culled.source().params;
+      p.root_exp_map.col(0).array() += 0.01 * step;  // about 34 degrees in all
+      p.root_exp_map.col(1).array() -= 0.005 * step;
+      p.root_pos.col(0).array() += slide * step;
+      if (slide == 0.0 && step % 20 == 19) p.root_pos.col(1).array() += 0.3;  // mark again
+      MotionParams g1, g2;
+      const LossValues v1 = culled.evaluate(p, &g1).losses;
+      const LossValues v2 = full.evaluate(p, &g2).losses;
+      for (int i = 0; i < kNumLossTypes; ++i)
+        EXPECT_EQ(v1.values[i], v2.values[i]) << "step " << step << " term " << i;
+      EXPECT_TRUE(g1.root_pos == g2.root_pos && g1.root_exp_map == g2.root_exp_map &&
+                  g1.joint_dof == g2.joint_dof)
+          << "step " << step;
+      kept += culled.last_kept_candidate_bodies();
+    }
+    EXPECT_GT(kept, 0u);
+    std::cout << "  kept candidates served " << kept << " body-frames\n";
+    EXPECT_EQ(full.last_kept_candidate_bodies(), 0u);
   }
 }
 
