@@ -542,8 +542,16 @@ bool MotionProblem::keep_contact_candidates(int t, int b, int* n) {
                                       kAnchorMargin));
   }
   if (!(others_above > u)) return false;
+  // Of the candidates, this evaluation queries those that their own anchor cannot prove above
+  // u (as a fresh marking would); the others are neither the minimum nor inside now, and
+  // their phi is +inf.
   for (int i = first; i < end; ++i) {
-    if (query_mask_[i]) frame_queries_[(*n)++] = i;
+    if (!query_mask_[i]) continue;
+    if (anchor_phi_[i] - (points_.pos[i] - anchor_pos_[i]).norm() - kAnchorMargin > u) {
+      points_.phi[i] = std::numeric_limits<double>::infinity();
+    } else {
+      frame_queries_[(*n)++] = i;
+    }
   }
   return true;
 }
