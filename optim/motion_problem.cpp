@@ -348,6 +348,8 @@ MotionProblem::MotionProblem(const Model& model, const MotionFrames& source,
   candidates_pos_.assign(candidates_rot_.size(), Vec3::Zero());
   candidates_lower_.assign(candidates_rot_.size(), -std::numeric_limits<double>::infinity());
   candidates_pending_.assign(candidates_rot_.size(), 0);
+  candidate_count_.assign(candidates_rot_.size(), 0);
+  candidate_points_.assign(static_cast<size_t>(T) * layout_.num_points(), 0);
   const size_t num_world = static_cast<size_t>(T) * layout_.num_points();
   points_.pos.resize(num_world);
   points_.phi.resize(num_world);
@@ -531,12 +533,16 @@ bool MotionProblem::keep_contact_candidates(int t, int b, int* n) {
   const double others_above = lower - moved;  // phi > others_above at every non-candidate
   if (!(others_above > 0.0)) return false;
   const int first = t * layout_.num_points() + layout_.body_offset[b];
-  const int end = first + layout_.count(b);
-  const bool all = enabled(LossType::kPlant) || point_constrained_[tb];
-  place_body_points(t, b, all ? nullptr : &query_mask_[first]);
+  const int* candidates = &candidate_points_[first];
+  const int count = candidate_count_[tb];
+  if (enabled(LossType::kPlant) || point_constrained_[tb]) {
+    place_body_points(t, b);
+  } else {
+    place_body_points(t, b, candidates, count);
+  }
   double u = std::numeric_limits<double>::infinity();
-  for (int i = first; i < end; ++i) {
-    if (!query_mask_[i]) continue;
+  for (int k = 0; k < count; ++k) {
+    const int i = candidates[k];
     if (std::isnan(anchor_phi_[i])) return false;
     u = std::min(u, std::max(0.0, anchor_phi_[i] + (points_.pos[i] - anchor_pos_[i]).norm() +
                                       kAnchorMargin));
@@ -545,8 +551,8 @@ bool MotionProblem::keep_contact_candidates(int t, int b, int* n) {
   // Of the candidates, this evaluation queries those that their own anchor cannot prove above
   // u (as a fresh marking would); the others are neither the minimum nor inside now, and
   // their phi is +inf.
-  for (int i = first; i < end; ++i) {
-    if (!query_mask_[i]) continue;
+  for (int k = 0; k < count; ++k) {
+    const int i = candidates[k];
     if (anchor_phi_[i] - (points_.pos[i] - anchor_pos_[i]).norm() - kAnchorMargin > u) {
       points_.phi[i] = std::numeric_limits<double>::infinity();
     } else {
@@ -593,6 +599,11 @@ void MotionProblem::certify_contact_candidates(int t, int b) {
   // Every point a candidate (the marking had no bound on the minimum, as before the first
   // queries): marking again is what narrows them down.
   if (!(lower < kInf)) return;
+  int count = 0;  // the candidates, listed in the body's own slots (fewer than its points)
+  for (int i = first; i < end; ++i) {
+    if (query_mask_[i]) candidate_points_[first + count++] = i;
+  }
+  candidate_count_[tb] = count;
   candidates_rot_[tb] = states_.rotation(t, b);
   candidates_pos_[tb] = p;
   candidates_lower_[tb] = lower;
@@ -670,7 +681,7 @@ void MotionProblem::fold_point_adjoints_sparse(int t) {
   }
 }
 
-void MotionProblem::place_body_points(int t, int b, const unsigned char* only) {
+void MotionProblem::place_body_points(int t, int b, const int* only, int only_count) {
   const int P = layout_.num_points();
   // Scalars in registers (Eigen's 3 x 3 product reloads R around the stores), summed in
   // the order of Eigen's SSE2 product R * local + p, so results stay bit for bit.
@@ -687,13 +698,10 @@ void MotionProblem::place_body_points(int t, int b, const unsigned char* only) {
     world[3 * i + 1] = ((r10 * lx + r11 * ly) + r12 * lz) + py;
     world[3 * i + 2] = (r20 * lx + (r21 * ly + r22 * lz)) + pz;
   };
-  const int begin = layout_.body_offset[b], end = layout_.body_offset[b + 1];
   if (!only) {
-    for (int i = begin; i < end; ++i) place(i);
+    for (int i = layout_.body_offset[b]; i < layout_.body_offset[b + 1]; ++i) place(i);
   } else {
-    for (int i = begin; i < end; ++i) {
-      if (only[i - begin]) place(i);
-    }
+    for (int k = 0; k < only_count; ++k) place(only[k] - t * P);
   }
 }
 

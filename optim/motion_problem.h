@@ -110,9 +110,9 @@ class MotionProblem {
   std::string diagnose_gradient(const MotionParams& params);
   // `fk_params`: run each frame's forward kinematics first (null: states_ are current).
   void query_culled(bool gradients, const MotionParams* fk_params);
-  // World positions of body b's points in frame t (`only`, when set: those whose flag is
-  // set, one per point of the body).
-  void place_body_points(int t, int b, const unsigned char* only = nullptr);
+  // World positions of body b's points in frame t (`only`, when set: the `only_count` points
+  // it lists, by index in the clip's points).
+  void place_body_points(int t, int b, const int* only = nullptr, int only_count = 0);
   // Contact-labelled bodies: keeps the last marking's candidates while the body's motion
   // since then cannot have brought another point to the minimum (appends them to frame t's
   // queries at *n); false: mark again. certify_* records that marking's bound afterwards.
@@ -173,6 +173,9 @@ class MotionProblem {
   std::vector<Vec3> candidates_pos_;
   std::vector<double> candidates_lower_;
   std::vector<unsigned char> candidates_pending_;
+  // The candidates of body-frame (t, b): candidate_count_[t * B + b] indices from the body's
+  // first slot of candidate_points_ (T * P) on.
+  std::vector<int> candidate_points_, candidate_count_;
   std::vector<int> frame_kept_candidates_;  // T: bodies that kept them in this evaluation
   std::vector<double> body_reach_;          // B: farthest point from the body's origin
   // Exact backend only: where each point's exact phi was last computed, and that phi (NaN:
