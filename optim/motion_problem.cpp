@@ -65,6 +65,10 @@ constexpr double kAnchorMargin = 1e-9;  // covers the rounding of |x - anchor|
 // room its motion has before the candidates must be marked again. The terrain's window grows
 // with it, which weakens the bound near steps.
 constexpr double kCandidateReach = 0.01;
+// Backend input and output slots per frame: a frame queries in batches of this many, so that
+// the slots cost 64 x 60 bytes a frame however many points it has (a frame of a short clip
+// queries a few dozen).
+constexpr int kQuerySlotsPerFrame = 64;
 
 // The points of x[0..n) whose `need` is set and that may be inside or on the terrain keep it;
 // the others (phi > 0 proven) lose it. Cheapest proofs first: the exact phi at the point's
@@ -407,10 +411,11 @@ void MotionProblem::query_culled(bool gradients, const MotionParams* fk_params) 
   frame_queries_.resize(slots);
   bound_lower_.resize(slots);
   bound_upper_.resize(slots);
-  query_pos_.resize(slots);
-  query_phi_.resize(slots);
-  if (gradients) query_grad_.resize(slots);
-  query_hints_.resize(slots);
+  const std::size_t query_slots = static_cast<std::size_t>(T) * kQuerySlotsPerFrame;
+  query_pos_.resize(query_slots);
+  query_phi_.resize(query_slots);
+  if (gradients) query_grad_.resize(query_slots);
+  query_hints_.resize(query_slots);
   frame_query_begin_.resize(T);
   frame_query_end_.resize(T);
   frame_kept_candidates_.resize(T);
@@ -465,25 +470,30 @@ void MotionProblem::query_culled(bool gradients, const MotionParams* fk_params) 
   };
   // Each point's answer is its own, so asking frame by frame changes no result.
   auto query_frame = [&](int t) {
-    const int begin = frame_query_begin_[t], count = frame_query_end_[t] - begin;
-    for (int k = begin; k < begin + count; ++k) {
-      query_hints_[k] = hint_cells_[frame_queries_[k]];
-      query_pos_[k] = points_.pos[frame_queries_[k]];
-    }
-    // The hint (the backend's last answer for this point) only speeds the search up.
-    if (count > 0)
-      sdf_->query_with_hints(query_pos_.data() + begin, count, query_phi_.data() + begin,
-                             gradients ? query_grad_.data() + begin : nullptr,
-                             query_hints_.data() + begin);
-    for (int k = begin; k < begin + count; ++k) {
-      const int i = frame_queries_[k];
-      hint_cells_[i] = query_hints_[k];
-      if (exact_sdf_) {
-        anchor_pos_[i] = query_pos_[k];
-        anchor_phi_[i] = query_phi_[k];
+    // The backend reads and writes contiguous arrays: frame t's queries go through its own
+    // kQuerySlotsPerFrame slots, as many times as it takes.
+    const std::size_t slot = static_cast<std::size_t>(t) * kQuerySlotsPerFrame;
+    for (int from = frame_query_begin_[t]; from < frame_query_end_[t];
+         from += kQuerySlotsPerFrame) {
+      const int count = std::min(kQuerySlotsPerFrame, frame_query_end_[t] - from);
+      for (int k = 0; k < count; ++k) {
+        query_hints_[slot + k] = hint_cells_[frame_queries_[from + k]];
+        query_pos_[slot + k] = points_.pos[frame_queries_[from + k]];
       }
-      points_.phi[i] = query_phi_[k];
-      if (gradients) points_.phi_grad[i] = query_grad_[k];
+      // The hint (the backend's last answer for this point) only speeds the search up.
+      sdf_->query_with_hints(query_pos_.data() + slot, count, query_phi_.data() + slot,
+                             gradients ? query_grad_.data() + slot : nullptr,
+                             query_hints_.data() + slot);
+      for (int k = 0; k < count; ++k) {
+        const int i = frame_queries_[from + k];
+        hint_cells_[i] = query_hints_[slot + k];
+        if (exact_sdf_) {
+          anchor_pos_[i] = query_pos_[slot + k];
+          anchor_phi_[i] = query_phi_[slot + k];
+        }
+        points_.phi[i] = query_phi_[slot + k];
+        if (gradients) points_.phi_grad[i] = query_grad_[slot + k];
+      }
     }
     if (!exact_sdf_ || !contact_on) return;
     for (int b = 0; b < B; ++b) {

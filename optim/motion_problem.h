@@ -153,7 +153,8 @@ class MotionProblem {
   std::vector<unsigned char> point_constrained_;
   std::vector<unsigned char> query_mask_;  // T * P
   // T * P: frame t's queried points at [frame_query_begin_[t], frame_query_end_[t]), from
-  // t * P on; the query_* arrays hold the backend's inputs and answers in the same slots.
+  // t * P on; the query_* arrays hold the backend's inputs and answers, a fixed number of
+  // slots per frame.
   std::vector<int> frame_queries_;
   std::vector<int> frame_query_begin_, frame_query_end_;  // T
   std::vector<Vec3> query_pos_, query_grad_;
