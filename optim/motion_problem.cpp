@@ -399,6 +399,13 @@ std::string MotionProblem::diagnose_gradient(const MotionParams& params) {
   return "non-finite gradient from " + culprits;
 }
 
+void MotionProblem::body_ball(int t, int b, Vec3* centre, double* radius) const {
+  const Vec3& p = states_.position(t, b);
+  *centre = states_.rotation(t, b) * body_centre_[b] + p;
+  // Slack for the different rounding of the world points and of the centre.
+  *radius = body_radius_[b] + 1e-14 * p.cwiseAbs().maxCoeff();
+}
+
 void MotionProblem::query_culled(bool gradients, const MotionParams* fk_params) {
   const int T = num_frames();
   const int B = model_.num_bodies();
@@ -428,10 +435,9 @@ void MotionProblem::query_culled(bool gradients, const MotionParams* fk_params) 
       const int first = t * P + layout_.body_offset[b];
       const int count = layout_.count(b);
       if (count <= 0) continue;
-      const Vec3& p = states_.position(t, b);
-      const Vec3 centre = states_.rotation(t, b) * body_centre_[b] + p;
-      // Slack for the different rounding of the world points and of the centre.
-      const double radius = body_radius_[b] + 1e-14 * p.cwiseAbs().maxCoeff();
+      Vec3 centre;
+      double radius;
+      body_ball(t, b, &centre, &radius);
       constexpr double kInf = std::numeric_limits<double>::infinity();
       const bool contact = contact_on && source_.contacts[t * B + b] != 0.0;
       // A body proven clear without a contact label needs no point: its points are not
@@ -551,11 +557,12 @@ bool MotionProblem::keep_contact_candidates(int t, int b, int* n) {
     place_body_points(t, b, candidates, count);
   }
   double u = std::numeric_limits<double>::infinity();
+  double* from_anchor = &bound_upper_[first];  // |x - anchor| per candidate (marking scratch)
   for (int k = 0; k < count; ++k) {
     const int i = candidates[k];
     if (std::isnan(anchor_phi_[i])) return false;
-    u = std::min(u, std::max(0.0, anchor_phi_[i] + (points_.pos[i] - anchor_pos_[i]).norm() +
-                                      kAnchorMargin));
+    from_anchor[k] = (points_.pos[i] - anchor_pos_[i]).norm();
+    u = std::min(u, std::max(0.0, anchor_phi_[i] + from_anchor[k] + kAnchorMargin));
   }
   if (!(others_above > u)) return false;
   // Of the candidates, this evaluation queries those that their own anchor cannot prove above
@@ -563,7 +570,7 @@ bool MotionProblem::keep_contact_candidates(int t, int b, int* n) {
   // their phi is +inf.
   for (int k = 0; k < count; ++k) {
     const int i = candidates[k];
-    if (anchor_phi_[i] - (points_.pos[i] - anchor_pos_[i]).norm() - kAnchorMargin > u) {
+    if (anchor_phi_[i] - from_anchor[k] - kAnchorMargin > u) {
       points_.phi[i] = std::numeric_limits<double>::infinity();
     } else {
       frame_queries_[(*n)++] = i;
@@ -591,9 +598,9 @@ void MotionProblem::certify_contact_candidates(int t, int b) {
   }
   if (!any || !(u < kInf)) return;
   const double reach = u + kCandidateReach;
-  const Vec3& p = states_.position(t, b);
-  const Vec3 centre = states_.rotation(t, b) * body_centre_[b] + p;
-  const double radius = body_radius_[b] + 1e-14 * p.cwiseAbs().maxCoeff();
+  Vec3 centre;
+  double radius;
+  body_ball(t, b, &centre, &radius);
   double* terrain = &bound_lower_[first];
   bound_->lower_bounds_within_reach(centre, radius, reach, &points_.pos[first], end - first,
                                     terrain);
@@ -615,7 +622,7 @@ void MotionProblem::certify_contact_candidates(int t, int b) {
   }
   candidate_count_[tb] = count;
   candidates_rot_[tb] = states_.rotation(t, b);
-  candidates_pos_[tb] = p;
+  candidates_pos_[tb] = states_.position(t, b);
   candidates_lower_[tb] = lower;
 }
 

@@ -113,6 +113,8 @@ class MotionProblem {
   // World positions of body b's points in frame t (`only`, when set: the `only_count` points
   // it lists, by index in the clip's points).
   void place_body_points(int t, int b, const int* only = nullptr, int only_count = 0);
+  // A ball around the middle of body b's points in frame t that holds all of them.
+  void body_ball(int t, int b, Vec3* centre, double* radius) const;
   // Contact-labelled bodies: keeps the last marking's candidates while the body's motion
   // since then cannot have brought another point to the minimum (appends them to frame t's
   // queries at *n); false: mark again. certify_* records that marking's bound afterwards.
