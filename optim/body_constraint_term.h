@@ -6,12 +6,10 @@
 // Subgradients as PyTorch: sign(0) = 0, d|v|/dv at v = 0 is 0, clamp passes at 0.
 #pragma once
 
-#include "optim/term_context.h"
+#include "optim/framed_term.h"
 
 namespace motionopt {
 
-// Returns the unweighted value; adds weight * gradient to `adjoints` when not null.
-double body_constraint_term(const TermInputs& in, double weight, TermScratch& scratch,
-                            TermAdjoints* adjoints);
+extern const FramedTerm kBodyConstraintTerm;
 
 }  // namespace motionopt

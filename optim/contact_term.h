@@ -3,12 +3,10 @@
 // that point's phi >= 0 (zero as soon as the chosen point touches or penetrates).
 #pragma once
 
-#include "optim/term_context.h"
+#include "optim/framed_term.h"
 
 namespace motionopt {
 
-// Returns the unweighted value; adds weight * gradient to `adjoints` when not null.
-double contact_term(const TermInputs& in, double weight, TermScratch& scratch,
-                    TermAdjoints* adjoints);
+extern const FramedTerm kContactTerm;
 
 }  // namespace motionopt

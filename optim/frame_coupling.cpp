@@ -2,49 +2,43 @@
 
 #include <algorithm>
 
-#include "optim/parallel_frames.h"
-
 namespace motionopt {
 
 // Whole rows of B bodies at a time, so that the frame checks stay out of the body loop; each
 // entry still gets +c_{t-1} then -c_t, in that order.
-void gather_velocity_adjoints(const TermScratch& scratch, int T, int B, BodyAdjoints& adj) {
-  for_each_index(T, 12.0 * B, [&](int t) {
-    Vec3* pos = &adj.pos[static_cast<size_t>(t) * B];
-    Vec3* rot = &adj.rot[static_cast<size_t>(t) * B];
-    if (t > 0) {
-      const Vec3* vec = &scratch.vec_coef[static_cast<size_t>(t - 1) * B];
-      const Vec3* ang = &scratch.rot_coef[static_cast<size_t>(t - 1) * B];
-      for (int b = 0; b < B; ++b) {
-        pos[b] += vec[b];
-        rot[b] += ang[b];
-      }
+void gather_velocity_adjoints(const TermScratch& scratch, int T, int B, int t, BodyAdjoints& adj) {
+  Vec3* pos = &adj.pos[static_cast<size_t>(t) * B];
+  Vec3* rot = &adj.rot[static_cast<size_t>(t) * B];
+  if (t > 0) {
+    const Vec3* vec = &scratch.vec_coef[static_cast<size_t>(t - 1) * B];
+    const Vec3* ang = &scratch.rot_coef[static_cast<size_t>(t - 1) * B];
+    for (int b = 0; b < B; ++b) {
+      pos[b] += vec[b];
+      rot[b] += ang[b];
     }
-    if (t < T - 1) {
-      const Vec3* vec = &scratch.vec_coef[static_cast<size_t>(t) * B];
-      const Vec3* ang = &scratch.rot_coef[static_cast<size_t>(t) * B];
-      for (int b = 0; b < B; ++b) {
-        pos[b] -= vec[b];
-        rot[b] -= ang[b];
-      }
+  }
+  if (t < T - 1) {
+    const Vec3* vec = &scratch.vec_coef[static_cast<size_t>(t) * B];
+    const Vec3* ang = &scratch.rot_coef[static_cast<size_t>(t) * B];
+    for (int b = 0; b < B; ++b) {
+      pos[b] -= vec[b];
+      rot[b] -= ang[b];
     }
-  });
+  }
 }
 
-void gather_jerk_adjoints(const TermScratch& scratch, int T, int B, BodyAdjoints& adj) {
+void gather_jerk_adjoints(const TermScratch& scratch, int T, int B, int t, BodyAdjoints& adj) {
   const int K = T - 3;
   constexpr double kWeight[4] = {-1.0, 3.0, -3.0, 1.0};  // weight of p_{k+s}
-  for_each_index(T, 24.0 * B, [&](int t) {
-    // The jerks k = t - s that frame t enters (0 <= k < K), found once per frame.
-    const int s_first = std::max(0, t - K + 1), s_last = std::min(3, t);
-    Vec3* pos = &adj.pos[static_cast<size_t>(t) * B];
-    for (int b = 0; b < B; ++b) {
-      Vec3 sum = Vec3::Zero();
-      for (int s = s_first; s <= s_last; ++s)
-        sum += kWeight[s] * scratch.vec_coef[static_cast<size_t>(t - s) * B + b];
-      pos[b] += sum;
-    }
-  });
+  // The jerks k = t - s that frame t enters (0 <= k < K), found once per frame.
+  const int s_first = std::max(0, t - K + 1), s_last = std::min(3, t);
+  Vec3* pos = &adj.pos[static_cast<size_t>(t) * B];
+  for (int b = 0; b < B; ++b) {
+    Vec3 sum = Vec3::Zero();
+    for (int s = s_first; s <= s_last; ++s)
+      sum += kWeight[s] * scratch.vec_coef[static_cast<size_t>(t - s) * B + b];
+    pos[b] += sum;
+  }
 }
 
 }  // namespace motionopt

@@ -8,12 +8,13 @@
 
 namespace motionopt {
 
-// Uses scratch.vec_coef (positions) and scratch.rot_coef (rotations), (T-1) * B each.
-void gather_velocity_adjoints(const TermScratch& scratch, int num_frames, int num_bodies,
+// Frame t's share of scratch.vec_coef (positions) and scratch.rot_coef (rotations), (T-1) * B
+// each.
+void gather_velocity_adjoints(const TermScratch& scratch, int num_frames, int num_bodies, int t,
                               BodyAdjoints& adjoints);
-// Third differences j_k = p_{k+3} - 3 p_{k+2} + 3 p_{k+1} - p_k, k < T-3: adds the
-// coefficients scratch.vec_coef ((T-3) * B) to positions with weights (-1, 3, -3, 1).
-void gather_jerk_adjoints(const TermScratch& scratch, int num_frames, int num_bodies,
+// Third differences j_k = p_{k+3} - 3 p_{k+2} + 3 p_{k+1} - p_k, k < T-3: frame t's share of
+// the coefficients scratch.vec_coef ((T-3) * B), with weights (-1, 3, -3, 1).
+void gather_jerk_adjoints(const TermScratch& scratch, int num_frames, int num_bodies, int t,
                           BodyAdjoints& adjoints);
 
 }  // namespace motionopt

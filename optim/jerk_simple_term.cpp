@@ -1,30 +1,39 @@
 #include "optim/jerk_simple_term.h"
 
 #include "optim/frame_coupling.h"
-#include "optim/parallel_frames.h"
 
 namespace motionopt {
+namespace {
 
-double jerk_simple_term(const TermInputs& in, double weight, TermScratch& scratch,
-                        TermAdjoints* adjoints) {
-  const int T = in.states.num_frames;
-  const int B = in.states.num_bodies;
-  const int K = T - 3;
-  if (K <= 0) return 0.0;
-  zero_fill(scratch.frame_sum, K);
-  if (adjoints) scratch.vec_coef.resize(static_cast<size_t>(K) * B);
-  for_each_index(K, 30.0 * B, [&](int k) {
-    double sum = 0.0;
-    for (int b = 0; b < B; ++b) {
-      const Vec3 j = in.states.position(k + 3, b) - 3.0 * in.states.position(k + 2, b) +
-                     3.0 * in.states.position(k + 1, b) - in.states.position(k, b);
-      sum += j.squaredNorm();
-      if (adjoints) scratch.vec_coef[k * B + b] = (2.0 * weight) * j;
-    }
-    scratch.frame_sum[k] = sum;
-  });
-  if (adjoints) gather_jerk_adjoints(scratch, T, B, adjoints->body);
-  return sum_in_order(scratch.frame_sum, K);
+int prepare(const TermInputs& in, TermScratch& scratch, bool gradient) {
+  const int K = in.states.num_frames - 3;
+  if (K <= 0) return 0;
+  scratch.frame_sum.resize(K);
+  if (gradient) scratch.vec_coef.resize(static_cast<size_t>(K) * in.states.num_bodies);
+  return K;
 }
+
+double frame(const TermInputs& in, double weight, TermScratch& scratch, TermAdjoints* adjoints,
+             int k) {
+  const int B = in.states.num_bodies;
+  double sum = 0.0;
+  for (int b = 0; b < B; ++b) {
+    const Vec3 j = in.states.position(k + 3, b) - 3.0 * in.states.position(k + 2, b) +
+                   3.0 * in.states.position(k + 1, b) - in.states.position(k, b);
+    sum += j.squaredNorm();
+    if (adjoints) scratch.vec_coef[k * B + b] = (2.0 * weight) * j;
+  }
+  return sum;
+}
+
+void gather(const TermInputs& in, const TermScratch& scratch, TermAdjoints& adjoints, int t) {
+  gather_jerk_adjoints(scratch, in.states.num_frames, in.states.num_bodies, t, adjoints.body);
+}
+
+double work(const TermInputs& in) { return 30.0 * in.states.num_bodies; }
+
+}  // namespace
+
+const FramedTerm kJerkSimpleTerm{prepare, frame, gather, work};
 
 }  // namespace motionopt

@@ -2,12 +2,10 @@
 // Gradient: 2 j spread over the four frames.
 #pragma once
 
-#include "optim/term_context.h"
+#include "optim/framed_term.h"
 
 namespace motionopt {
 
-// Returns the unweighted value; adds weight * gradient to `adjoints` when not null.
-double jerk_simple_term(const TermInputs& in, double weight, TermScratch& scratch,
-                        TermAdjoints* adjoints);
+extern const FramedTerm kJerkSimpleTerm;
 
 }  // namespace motionopt

@@ -3,11 +3,10 @@
 // Gradient: j / |j| where |j| - J dt^3 >= 0 (and |j| > 0), spread over the four frames.
 #pragma once
 
-#include "optim/term_context.h"
+#include "optim/framed_term.h"
 
 namespace motionopt {
 
-// Returns the unweighted value; adds weight * gradient to `adjoints` when not null.
-double jerk_term(const TermInputs& in, double weight, TermScratch& scratch, TermAdjoints* adjoints);
+extern const FramedTerm kJerkTerm;
 
 }  // namespace motionopt

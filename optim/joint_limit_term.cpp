@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "optim/parallel_frames.h"
-
 namespace motionopt {
 namespace {
 
@@ -20,26 +18,28 @@ double outside(const Body& body, double q) {
   return 0.0;
 }
 
+int prepare(const TermInputs& in, TermScratch& scratch, bool) {
+  scratch.frame_sum.resize(in.params.num_frames());
+  return in.params.num_frames();
+}
+
+double frame(const TermInputs& in, double weight, TermScratch&, TermAdjoints* adjoints, int t) {
+  double sum = 0.0;
+  for (int j = 1; j < in.model.num_bodies(); ++j) {
+    const Body& body = in.model.body(j);
+    if (!limited_hinge(body)) continue;
+    const double e = outside(body, in.params.joint_dof(t, body.dof_offset));
+    sum += e * e;
+    if (adjoints && e != 0.0) adjoints->params.joint_dof(t, body.dof_offset) += 2.0 * weight * e;
+  }
+  return sum;
+}
+
+double work(const TermInputs& in) { return 10.0 * in.model.num_bodies(); }
+
 }  // namespace
 
-double joint_limit_term(const TermInputs& in, double weight, TermScratch& scratch,
-                        TermAdjoints* adjoints) {
-  const int T = in.params.num_frames();
-  const int B = in.model.num_bodies();
-  zero_fill(scratch.frame_sum, T);
-  for_each_index(T, 10.0 * B, [&](int t) {
-    double sum = 0.0;
-    for (int j = 1; j < B; ++j) {
-      const Body& body = in.model.body(j);
-      if (!limited_hinge(body)) continue;
-      const double e = outside(body, in.params.joint_dof(t, body.dof_offset));
-      sum += e * e;
-      if (adjoints && e != 0.0) adjoints->params.joint_dof(t, body.dof_offset) += 2.0 * weight * e;
-    }
-    scratch.frame_sum[t] = sum;
-  });
-  return sum_in_order(scratch.frame_sum, T);
-}
+const FramedTerm kJointLimitTerm{prepare, frame, nullptr, work};
 
 JointLimitCoverage joint_limit_coverage(const Model& model) {
   JointLimitCoverage c;

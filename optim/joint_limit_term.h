@@ -14,13 +14,11 @@
 
 #include "kinematics/model.h"
 #include "kinematics/motion.h"
-#include "optim/term_context.h"
+#include "optim/framed_term.h"
 
 namespace motionopt {
 
-// Returns the unweighted value; adds weight * gradient to `adjoints` when not null.
-double joint_limit_term(const TermInputs& in, double weight, TermScratch& scratch,
-                        TermAdjoints* adjoints);
+extern const FramedTerm kJointLimitTerm;
 
 struct JointLimitCoverage {
   int limited_hinges = 0;         // single-hinge bodies with a range (the limited dofs)

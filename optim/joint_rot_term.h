@@ -3,12 +3,10 @@
 // forward kinematics turns it into dof gradients with the exp-map VJP it computes anyway.
 #pragma once
 
-#include "optim/term_context.h"
+#include "optim/framed_term.h"
 
 namespace motionopt {
 
-// Returns the unweighted value; adds weight * gradient to `adjoints` when not null.
-double joint_rot_term(const TermInputs& in, double weight, TermScratch& scratch,
-                      TermAdjoints* adjoints);
+extern const FramedTerm kJointRotTerm;
 
 }  // namespace motionopt

@@ -28,33 +28,32 @@
 namespace motionopt {
 namespace {
 
-using TermFunction = double (*)(const TermInputs&, double, TermScratch&, TermAdjoints*);
-TermFunction term_function(LossType type) {
+const FramedTerm* framed_term(LossType type) {
   switch (type) {
     case LossType::kRootPos:
-      return root_pos_term;
+      return &kRootPosTerm;
     case LossType::kRootRot:
-      return root_rot_term;
+      return &kRootRotTerm;
     case LossType::kJointRot:
-      return joint_rot_term;
+      return &kJointRotTerm;
     case LossType::kSmoothness:
-      return smoothness_term;
+      return &kSmoothnessTerm;
     case LossType::kPenetration:
-      return penetration_term;
+      return &kPenetrationTerm;
     case LossType::kContact:
-      return contact_term;
+      return &kContactTerm;
     case LossType::kSliding:
-      return sliding_term;
+      return &kSlidingTerm;
     case LossType::kBodyConstraint:
-      return body_constraint_term;
+      return &kBodyConstraintTerm;
     case LossType::kJerk:
-      return jerk_term;
+      return &kJerkTerm;
     case LossType::kJerkSimple:
-      return jerk_simple_term;
+      return &kJerkSimpleTerm;
     case LossType::kJointLimit:
-      return joint_limit_term;
+      return &kJointLimitTerm;
     case LossType::kPlant:
-      return plant_term;
+      return &kPlantTerm;
     default:
       return nullptr;
   }
@@ -818,22 +817,59 @@ LossValues MotionProblem::evaluate_terms(const MotionParams& params,
       direct_.joint_dof.setZero();
     }
   }
-  ++scratch_.evaluation;  // invalidates what one term shared with another last time
+  ++evaluation_count_;  // invalidates what one term shared with another last time
   TermAdjoints adjoints{body_adjoints_, point_adjoints_, direct_};
   const TermInputs inputs{model_, source_, layout_, constraints_,
                           params, states_, points_, weights_.max_jerk};
+  std::array<TermAdjoints*, kNumLossTypes> term_adjoints{};
+  for (int i = 0; i < kNumLossTypes; ++i) {
+    TermScratch& scratch = term_scratch_[i];
+    scratch.evaluation = evaluation_count_;
+    const bool shares_velocity =
+        i == static_cast<int>(LossType::kSmoothness) || i == static_cast<int>(LossType::kSliding);
+    scratch.velocity = shares_velocity ? &velocity_errors_ : nullptr;
+    term_adjoints[i] = (want && w[i] != 0.0) ? &adjoints : nullptr;
+  }
 
   LossValues losses;
+  if (profiling_) {  // each term's passes on their own, so that each term can be timed
+    for (int i = 0; i < kNumLossTypes; ++i) {
+      if (!enabled_[i]) continue;
+      tic = now();
+      losses.values[i] = run_term(*framed_term(static_cast<LossType>(i)), inputs, w[i],
+                                  term_scratch_[i], term_adjoints[i]);
+      profile_.terms[i] += (now() - tic);
+    }
+  } else {
+    // Every term's frame pass in one loop; the gathers run with the reverse pass below.
+    std::array<int, kNumLossTypes> count{};
+    int most = 0;
+    double work = 0.0;
+    for (int i = 0; i < kNumLossTypes; ++i) {
+      if (!enabled_[i]) continue;
+      const FramedTerm& term = *framed_term(static_cast<LossType>(i));
+      count[i] = term.prepare(inputs, term_scratch_[i], term_adjoints[i] != nullptr);
+      if (count[i] <= 0) continue;
+      most = std::max(most, count[i]);
+      work += term.work(inputs);
+    }
+    for_each_index(most, work, [&](int t) {
+      for (int i = 0; i < kNumLossTypes; ++i) {
+        if (t >= count[i]) continue;
+        term_scratch_[i].frame_sum[t] =
+            framed_term(static_cast<LossType>(i))
+                ->frame(inputs, w[i], term_scratch_[i], term_adjoints[i], t);
+      }
+    });
+    for (int i = 0; i < kNumLossTypes; ++i) {
+      if (count[i] > 0) losses.values[i] = sum_in_order(term_scratch_[i].frame_sum, count[i]);
+      if (!(count[i] > 0 && term_adjoints[i] && framed_term(static_cast<LossType>(i))->gather))
+        term_adjoints[i] = nullptr;  // nothing to gather
+    }
+  }
   double total = 0.0;
   for (int i = 0; i < kNumLossTypes; ++i) {
-    if (!enabled_[i]) continue;
-    const LossType type = static_cast<LossType>(i);
-    if (profiling_) tic = now();
-    const double value =
-        term_function(type)(inputs, w[i], scratch_, (want && w[i] != 0.0) ? &adjoints : nullptr);
-    if (profiling_) profile_.terms[i] += (now() - tic);
-    losses.values[i] = value;
-    total += w[i] * value;
+    if (enabled_[i]) total += w[i] * losses.values[i];
   }
   losses[LossType::kTotal] = total;
 
@@ -875,8 +911,16 @@ LossValues MotionProblem::evaluate_terms(const MotionParams& params,
       for_each_index(T, backward_work, backward);
       profile_.fk_vjp += (now() - tic);
     } else {
-      // A frame's body adjoints are final once its points are folded: one loop for both.
-      for_each_index(T, fold_work + backward_work, [&](int t) {
+      // A frame's body adjoints are final once the terms' gathers and its points' fold have
+      // added to them: one loop for the three.
+      double gather_work = 0.0;
+      for (int i = 0; i < kNumLossTypes; ++i)
+        if (term_adjoints[i]) gather_work += 12.0 * B;
+      for_each_index(T, gather_work + fold_work + backward_work, [&](int t) {
+        for (int i = 0; i < kNumLossTypes; ++i) {
+          if (term_adjoints[i])
+            framed_term(static_cast<LossType>(i))->gather(inputs, term_scratch_[i], adjoints, t);
+        }
         fold(t);
         backward(t);
       });

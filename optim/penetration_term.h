@@ -2,12 +2,10 @@
 // Gradient on world points: -grad phi where phi <= 0 (PyTorch's clamp passes the boundary).
 #pragma once
 
-#include "optim/term_context.h"
+#include "optim/framed_term.h"
 
 namespace motionopt {
 
-// Returns the unweighted value; adds weight * gradient to `adjoints` when not null.
-double penetration_term(const TermInputs& in, double weight, TermScratch& scratch,
-                        TermAdjoints* adjoints);
+extern const FramedTerm kPenetrationTerm;
 
 }  // namespace motionopt

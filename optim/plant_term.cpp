@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <limits>
 
-#include "optim/parallel_frames.h"
 #include "optim/pseudo_huber.h"
 
 namespace motionopt {
@@ -102,87 +101,99 @@ PlantData make_plant_data(const std::vector<double>& contacts, const BodyStates&
 
 namespace {
 
-double plant_step_term(const TermInputs& in, double weight, TermScratch& scratch,
-                       TermAdjoints* adjoints) {
+// The step target (pairs t, t+1: frame indices t < T-1, coefficients gathered) or the anchor
+// target (frames t < T), as in.source.plant holds one or the other.
+bool anchor_target(const TermInputs& in) { return !in.source.plant.anchor.empty(); }
+
+int prepare(const TermInputs& in, TermScratch& scratch, bool gradient) {
   const int T = in.states.num_frames;
   const int B = in.states.num_bodies;
   const int P = in.layout.num_points();
-  const int V = T - 1;
-  const std::vector<double>& m = in.source.plant.pair_weight;
-  const double k = in.source.plant.huber_scale;
-  if (V <= 0 || P == 0 || m.size() != static_cast<size_t>(V) * B) return 0.0;
-  zero_fill(scratch.frame_sum, V);
-  if (adjoints) scratch.vec_coef.assign(static_cast<size_t>(V) * P, Vec3::Zero());
-  for_each_index(V, 20.0 * P, [&](int t) {
-    double sum = 0.0;
-    for (int b = 0; b < B; ++b) {
-      const double mb = m[static_cast<size_t>(t) * B + b];
-      const int n = in.layout.count(b);
-      if (mb == 0.0 || n == 0) continue;
-      double body_sum = 0.0;
-      for (int i = in.layout.body_offset[b]; i < in.layout.body_offset[b + 1]; ++i) {
-        const Vec3 e = in.points.pos[static_cast<size_t>(t + 1) * P + i] -
-                       in.points.pos[static_cast<size_t>(t) * P + i];
-        const PseudoHuber h = pseudo_huber(e.squaredNorm(), k);
-        body_sum += h.value;
-        if (adjoints)
-          scratch.vec_coef[static_cast<size_t>(t) * P + i] =
-              (2.0 * weight * mb * h.d_squared / n) * e;
-      }
-      sum += mb * body_sum / n;
-    }
-    scratch.frame_sum[t] = sum;
-  });
-  if (adjoints) {
-    // Pair t moves x_{t+1} by +g and x_t by -g; each frame gathers its two pairs.
-    for_each_index(T, 6.0 * P, [&](int t) {
-      for (int i = 0; i < P; ++i) {
-        Vec3 g = Vec3::Zero();
-        if (t > 0) g += scratch.vec_coef[static_cast<size_t>(t - 1) * P + i];
-        if (t < V) g -= scratch.vec_coef[static_cast<size_t>(t) * P + i];
-        adjoints->point[static_cast<size_t>(t) * P + i] += g;
-      }
-    });
+  if (anchor_target(in)) {
+    if (P == 0 || in.source.plant.frame_weight.size() != static_cast<size_t>(T) * B) return 0;
+    scratch.frame_sum.resize(T);
+    return T;
   }
-  return sum_in_order(scratch.frame_sum, V);
+  const int V = T - 1;
+  if (V <= 0 || P == 0 || in.source.plant.pair_weight.size() != static_cast<size_t>(V) * B)
+    return 0;
+  scratch.frame_sum.resize(V);
+  if (gradient) scratch.vec_coef.assign(static_cast<size_t>(V) * P, Vec3::Zero());
+  return V;
 }
 
-double plant_anchor_term(const TermInputs& in, double weight, TermScratch& scratch,
-                         TermAdjoints* adjoints) {
-  const int T = in.states.num_frames;
+double step_frame(const TermInputs& in, double weight, TermScratch& scratch, TermAdjoints* adjoints,
+                  int t) {
+  const int B = in.states.num_bodies;
+  const int P = in.layout.num_points();
+  const std::vector<double>& m = in.source.plant.pair_weight;
+  const double k = in.source.plant.huber_scale;
+  double sum = 0.0;
+  for (int b = 0; b < B; ++b) {
+    const double mb = m[static_cast<size_t>(t) * B + b];
+    const int n = in.layout.count(b);
+    if (mb == 0.0 || n == 0) continue;
+    double body_sum = 0.0;
+    for (int i = in.layout.body_offset[b]; i < in.layout.body_offset[b + 1]; ++i) {
+      const Vec3 e = in.points.pos[static_cast<size_t>(t + 1) * P + i] -
+                     in.points.pos[static_cast<size_t>(t) * P + i];
+      const PseudoHuber h = pseudo_huber(e.squaredNorm(), k);
+      body_sum += h.value;
+      if (adjoints)
+        scratch.vec_coef[static_cast<size_t>(t) * P + i] =
+            (2.0 * weight * mb * h.d_squared / n) * e;
+    }
+    sum += mb * body_sum / n;
+  }
+  return sum;
+}
+
+double anchor_frame(const TermInputs& in, double weight, TermAdjoints* adjoints, int t) {
   const int B = in.states.num_bodies;
   const int P = in.layout.num_points();
   const std::vector<double>& w = in.source.plant.frame_weight;
   const double k = in.source.plant.huber_scale;
-  if (P == 0 || w.size() != static_cast<size_t>(T) * B) return 0.0;
-  zero_fill(scratch.frame_sum, T);
-  for_each_index(T, 20.0 * P, [&](int t) {
-    double sum = 0.0;
-    for (int b = 0; b < B; ++b) {
-      const double wb = w[static_cast<size_t>(t) * B + b];
-      const int n = in.layout.count(b);
-      if (wb == 0.0 || n == 0) continue;
-      double body_sum = 0.0;
-      for (int i = in.layout.body_offset[b]; i < in.layout.body_offset[b + 1]; ++i) {
-        const size_t ti = static_cast<size_t>(t) * P + i;
-        const Vec3 e = in.points.pos[ti] - in.source.plant.anchor[ti];
-        const PseudoHuber h = pseudo_huber(e.squaredNorm(), k);
-        body_sum += h.value;
-        if (adjoints) adjoints->point[ti] += (2.0 * weight * wb * h.d_squared / n) * e;
-      }
-      sum += wb * body_sum / n;
+  double sum = 0.0;
+  for (int b = 0; b < B; ++b) {
+    const double wb = w[static_cast<size_t>(t) * B + b];
+    const int n = in.layout.count(b);
+    if (wb == 0.0 || n == 0) continue;
+    double body_sum = 0.0;
+    for (int i = in.layout.body_offset[b]; i < in.layout.body_offset[b + 1]; ++i) {
+      const size_t ti = static_cast<size_t>(t) * P + i;
+      const Vec3 e = in.points.pos[ti] - in.source.plant.anchor[ti];
+      const PseudoHuber h = pseudo_huber(e.squaredNorm(), k);
+      body_sum += h.value;
+      if (adjoints) adjoints->point[ti] += (2.0 * weight * wb * h.d_squared / n) * e;
     }
-    scratch.frame_sum[t] = sum;
-  });
-  return sum_in_order(scratch.frame_sum, T);
+    sum += wb * body_sum / n;
+  }
+  return sum;
 }
+
+double frame(const TermInputs& in, double weight, TermScratch& scratch, TermAdjoints* adjoints,
+             int t) {
+  return anchor_target(in) ? anchor_frame(in, weight, adjoints, t)
+                           : step_frame(in, weight, scratch, adjoints, t);
+}
+
+// Pair t moves x_{t+1} by +g and x_t by -g; each frame gathers its two pairs.
+void gather(const TermInputs& in, const TermScratch& scratch, TermAdjoints& adjoints, int t) {
+  if (anchor_target(in)) return;
+  const int P = in.layout.num_points();
+  const int V = in.states.num_frames - 1;
+  for (int i = 0; i < P; ++i) {
+    Vec3 g = Vec3::Zero();
+    if (t > 0) g += scratch.vec_coef[static_cast<size_t>(t - 1) * P + i];
+    if (t < V) g -= scratch.vec_coef[static_cast<size_t>(t) * P + i];
+    adjoints.point[static_cast<size_t>(t) * P + i] += g;
+  }
+}
+
+double work(const TermInputs& in) { return 20.0 * in.layout.num_points(); }
 
 }  // namespace
 
-double plant_term(const TermInputs& in, double weight, TermScratch& scratch,
-                  TermAdjoints* adjoints) {
-  if (!in.source.plant.anchor.empty()) return plant_anchor_term(in, weight, scratch, adjoints);
-  return plant_step_term(in, weight, scratch, adjoints);
-}
+const FramedTerm kPlantTerm{prepare, frame, gather, work};
 
 }  // namespace motionopt

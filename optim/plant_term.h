@@ -30,7 +30,7 @@
 
 #include "geometry/signed_distance.h"
 #include "optim/contact_model.h"
-#include "optim/term_context.h"
+#include "optim/framed_term.h"
 
 namespace motionopt {
 
@@ -44,9 +44,7 @@ PlantData make_plant_data(const std::vector<double>& contacts, const BodyStates&
                           const BodyPointLayout& layout, const SignedDistance* terrain,
                           const ContactModelOptions& options);
 
-// Returns the unweighted value; adds weight * gradient to `adjoints` when not null. Reads
-// in.source.plant (empty: 0).
-double plant_term(const TermInputs& in, double weight, TermScratch& scratch,
-                  TermAdjoints* adjoints);
+// Reads in.source.plant (empty: PLANT is 0).
+extern const FramedTerm kPlantTerm;
 
 }  // namespace motionopt

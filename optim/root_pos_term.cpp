@@ -1,20 +1,24 @@
 #include "optim/root_pos_term.h"
 
-#include "optim/parallel_frames.h"
-
 namespace motionopt {
+namespace {
 
-double root_pos_term(const TermInputs& in, double weight, TermScratch& scratch,
-                     TermAdjoints* adjoints) {
-  const int T = in.params.num_frames();
-  zero_fill(scratch.frame_sum, T);
-  for_each_index(T, 10, [&](int t) {
-    const Vec3 d =
-        in.params.root_pos.row(t).transpose() - in.source.params.root_pos.row(t).transpose();
-    scratch.frame_sum[t] = d.squaredNorm();
-    if (adjoints) adjoints->params.root_pos.row(t) += (2.0 * weight) * d.transpose();
-  });
-  return sum_in_order(scratch.frame_sum, T);
+int prepare(const TermInputs& in, TermScratch& scratch, bool) {
+  scratch.frame_sum.resize(in.params.num_frames());
+  return in.params.num_frames();
 }
+
+double frame(const TermInputs& in, double weight, TermScratch&, TermAdjoints* adjoints, int t) {
+  const Vec3 d =
+      in.params.root_pos.row(t).transpose() - in.source.params.root_pos.row(t).transpose();
+  if (adjoints) adjoints->params.root_pos.row(t) += (2.0 * weight) * d.transpose();
+  return d.squaredNorm();
+}
+
+double work(const TermInputs&) { return 10.0; }
+
+}  // namespace
+
+const FramedTerm kRootPosTerm{prepare, frame, nullptr, work};
 
 }  // namespace motionopt

@@ -2,12 +2,10 @@
 // Gradient: 2 (r_t - r^_t), added directly on params.root_pos.
 #pragma once
 
-#include "optim/term_context.h"
+#include "optim/framed_term.h"
 
 namespace motionopt {
 
-// Returns the unweighted value; adds weight * gradient to `adjoints` when not null.
-double root_pos_term(const TermInputs& in, double weight, TermScratch& scratch,
-                     TermAdjoints* adjoints);
+extern const FramedTerm kRootPosTerm;
 
 }  // namespace motionopt

@@ -3,12 +3,10 @@
 // VJP carries it through the exp map).
 #pragma once
 
-#include "optim/term_context.h"
+#include "optim/framed_term.h"
 
 namespace motionopt {
 
-// Returns the unweighted value; adds weight * gradient to `adjoints` when not null.
-double root_rot_term(const TermInputs& in, double weight, TermScratch& scratch,
-                     TermAdjoints* adjoints);
+extern const FramedTerm kRootRotTerm;
 
 }  // namespace motionopt

@@ -4,12 +4,10 @@
 // Gradient: m e / sqrt(|e|^2 + k^2) on the velocity, m g / sqrt(g^2 + k^2) on the angle.
 #pragma once
 
-#include "optim/term_context.h"
+#include "optim/framed_term.h"
 
 namespace motionopt {
 
-// Returns the unweighted value; adds weight * gradient to `adjoints` when not null.
-double sliding_term(const TermInputs& in, double weight, TermScratch& scratch,
-                    TermAdjoints* adjoints);
+extern const FramedTerm kSlidingTerm;
 
 }  // namespace motionopt

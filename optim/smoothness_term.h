@@ -4,12 +4,10 @@
 // angle gradient.
 #pragma once
 
-#include "optim/term_context.h"
+#include "optim/framed_term.h"
 
 namespace motionopt {
 
-// Returns the unweighted value; adds weight * gradient to `adjoints` when not null.
-double smoothness_term(const TermInputs& in, double weight, TermScratch& scratch,
-                       TermAdjoints* adjoints);
+extern const FramedTerm kSmoothnessTerm;
 
 }  // namespace motionopt

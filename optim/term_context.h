@@ -1,11 +1,10 @@
 // What every loss term reads during one evaluation, and where it adds its adjoints.
 //
-// Terms are free functions  double <name>_term(const TermInputs&, double weight,
-// TermScratch&, TermAdjoints*)  returning the UNWEIGHTED value and, when `adjoints` is not
-// null, adding weight * d(value) to it. Each term is parallel over frames: per-frame partial
-// sums go into an array that is then summed in frame order, and every adjoint entry is
-// written by exactly one task (couplings between frames are gathered, not scattered), so
-// results are bit-identical for any thread count.
+// Terms are FramedTerm passes (optim/framed_term.h) giving the UNWEIGHTED value and adding
+// weight * d(value) to the adjoints. Per-frame partial sums go into an array that is then
+// summed in frame order, and every adjoint entry is written by exactly one task (couplings
+// between frames are gathered, not scattered), so results are bit-identical for any thread
+// count.
 #pragma once
 
 #include <vector>
@@ -67,23 +66,28 @@ struct TermAdjoints {
   MotionParams& params;      // direct, added after the FK VJP
 };
 
-// Reused buffers, sized on first use.
-struct TermScratch {
-  std::vector<double> frame_sum;  // T (+1)
-  std::vector<Vec3> vec_coef;     // per velocity / jerk index: position coefficient
-  std::vector<Vec3> rot_coef;     // per velocity index: rotation coefficient
-  std::vector<double> scalar_coef;
-  // Per velocity index (t * B + b), as SMOOTHNESS computes them for every body, for SLIDING
-  // in the same evaluation: the position velocity's error against the source, the rotation
-  // velocity's (angle) error, and that angle's gradient axis. Valid while
-  // `velocity_errors_evaluation == evaluation`, for an evaluator that counts its evaluations
-  // from 1 (states change only between them); with 0, as a term called on its own, nothing
-  // is shared.
-  std::vector<Vec3> velocity_error;
-  std::vector<double> rotation_velocity_error;
-  std::vector<Vec3> rotation_velocity_axis;
+// Per velocity index (t * B + b), as SMOOTHNESS computes them for every body, for SLIDING in
+// the same evaluation: the position velocity's error against the source, the rotation
+// velocity's (angle) error, and that angle's gradient axis. Valid for the evaluation numbered
+// `evaluation` (states change only between evaluations).
+struct VelocityErrors {
+  std::vector<Vec3> position;
+  std::vector<double> angle;
+  std::vector<Vec3> angle_axis;
   long evaluation = 0;
-  long velocity_errors_evaluation = 0;
+};
+
+// One term's reused buffers, sized by its prepare pass (optim/framed_term.h).
+struct TermScratch {
+  std::vector<double> frame_sum;  // per frame index
+  std::vector<Vec3> vec_coef;     // per velocity / jerk index (or entry): position coefficient
+  std::vector<Vec3> rot_coef;     // per velocity index (or entry): rotation coefficient
+  std::vector<double> scalar_coef;
+  // Shared by SMOOTHNESS (which fills it) and SLIDING (which reads it); null: not shared.
+  VelocityErrors* velocity = nullptr;
+  // The evaluator's count of evaluations, from 1; 0 (a term run on its own) shares nothing.
+  long evaluation = 0;
+  bool reads_shared_velocity = false;  // SLIDING: this evaluation's SMOOTHNESS filled `velocity`
 };
 
 }  // namespace motionopt

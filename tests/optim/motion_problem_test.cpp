@@ -343,6 +343,55 @@ TEST(MotionProblem, BitIdenticalForOneAndTwoThreads) {
   EXPECT_TRUE(g1.joint_dof == g2.joint_dof);
 }
 
+// An evaluation runs every term's frame pass in one loop and their gathers with the reverse
+// pass; profiling runs each term's passes alone. The two must agree bit for bit: the additions
+// to each adjoint entry come in term order either way (a term adding in its frame pass what
+// another term, earlier in the order, adds in its gather would change bits here).
+TEST(MotionProblem, GroupedTermPassesGiveTheBitsOfTermsRunAlone) {
+  const Model model = testing::make_test_model();
+  const Heightfield hf = testing::make_test_heightfield();
+  HeightfieldSignedDistance sdf(hf);
+  const int T = 30;
+  const MotionFrames source = testing::random_motion(model, T, 11);
+  LossWeights w;
+  w.max_jerk = 300;
+  w.w_joint_limits = 1;
+  LossWeights plant_weights = w;
+  plant_weights.w_plant = 5;
+  ContactModelOptions anchor, step;
+  anchor.model = step.model = ContactModel::kPlant;
+  step.target = PlantTarget::kStep;
+  struct Case {
+    const char* name;
+    LossWeights weights;
+    ContactModelOptions contact;
+  };
+  for (const Case& c : {Case{"parc", w, {}}, Case{"plant anchor", plant_weights, anchor},
+                        Case{"plant step", plant_weights, step}}) {
+    SCOPED_TRACE(c.name);
+    MotionProblem problem(model, source, testing::make_test_body_points(model), &sdf,
+                          testing::make_test_constraints(model, T), c.weights,
+                          ProblemKind::kTerrainContact, c.contact);
+    for (unsigned seed : {12u, 13u}) {
+      const MotionParams target = testing::perturbed(problem.source().params, 0.05, seed);
+      MotionParams grouped, alone;
+      problem.set_profiling(false);
+      const LossValues v1 = problem.evaluate(target, &grouped).losses;
+      problem.set_profiling(true);
+      const LossValues v2 = problem.evaluate(target, &alone).losses;
+      for (int i = 0; i < kNumLossTypes; ++i) EXPECT_EQ(v1.values[i], v2.values[i]) << i;
+      EXPECT_TRUE(grouped.root_pos == alone.root_pos);
+      EXPECT_TRUE(grouped.root_exp_map == alone.root_exp_map);
+      EXPECT_TRUE(grouped.joint_dof == alone.joint_dof);
+      for (LossType t : {LossType::kSmoothness, LossType::kBodyConstraint, LossType::kJerk})
+        EXPECT_GT(v1[t], 0.0) << loss_type_name(t);
+      // PLANT takes SLIDING's place.
+      const bool plant = c.contact.model == ContactModel::kPlant;
+      EXPECT_GT(v1[plant ? LossType::kPlant : LossType::kSliding], 0.0);
+    }
+  }
+}
+
 // A terrain that answers NaN: the evaluation names the term that saw it.
 class NanSdf : public SignedDistance {
  public:
