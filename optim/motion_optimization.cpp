@@ -52,11 +52,15 @@ MotionFrames optimize(MotionProblem& problem, const MotionFrames& source,
   pack_params(problem.source().params, x);
   OptimizationReport local;
   OptimizationReport& r = report ? *report : local;
+  // The first evaluation is at the source: its losses are the report's "before" (one
+  // evaluation fewer; the values do not depend on whether a gradient was asked for).
+  std::optional<LossValues> initial;
   if (options.optimizer == Optimizer::kLbfgs) {
     LbfgsOptions lbfgs;
     lbfgs.max_iterations = options.num_iters;
     MotionParams logged_params;
     lbfgs.callback = [&](const LbfgsIterationSummary& it) {
+      if (it.iteration == 0) initial = objective.last().losses;
       if (it.cost <= options.stop_at_total) return false;
       const bool log_due = logger.due(it.iteration);
       if (!log_due && !options.on_iteration) return true;
@@ -80,6 +84,7 @@ MotionFrames optimize(MotionProblem& problem, const MotionFrames& source,
     adam.max_iterations = options.num_iters;
     adam.learning_rate = options.step_size;
     adam.callback = [&](const AdamIterationSummary& it) {
+      if (it.iteration == 0) initial = objective.last().losses;
       if (logger.due(it.iteration))
         logger.log(it.iteration, it.elapsed_seconds, objective.last().losses, logged);
       if (!(it.cost > options.stop_at_total)) return false;
@@ -97,7 +102,7 @@ MotionFrames optimize(MotionProblem& problem, const MotionFrames& source,
   unpack_params(x.data(), problem.num_frames(), problem.model().num_dofs(), r.params);
   const Evaluation final_eval = problem.evaluate(r.params, nullptr);
   r.final_losses = final_eval.losses;
-  r.initial_losses = problem.evaluate(problem.source().params, nullptr).losses;
+  r.initial_losses = initial ? *initial : problem.evaluate(problem.source().params, nullptr).losses;
   logger.finish(r.ok() ? std::string()
                        : (options.exp_name.empty() ? "" : options.exp_name + ": ") +
                              "stopped: " + r.error + "; returning the last finite iterate");

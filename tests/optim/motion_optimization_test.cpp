@@ -159,6 +159,36 @@ TEST(MotionContactOptimization, WritesOneJsonLinePerLoggedIteration) {
   std::remove(o.log_file.c_str());
 }
 
+// The report's "before" comes from the optimizer's first evaluation (with a gradient, after no
+// other): it must be, bit for bit, the loss of the source evaluated on its own.
+TEST(MotionContactOptimization, InitialLossesAreTheSourcesLossBitForBit) {
+  const Model model = testing::make_test_model();
+  const Heightfield hf = testing::make_test_heightfield();
+  const HeightfieldSignedDistance sdf(hf);
+  const MotionFrames source = testing::random_motion(model, 14, 3);
+  const BodyPoints points = testing::make_test_body_points(model);
+  const BodyConstraints constraints = testing::make_test_constraints(model, 14);
+  OptimizationOptions o;
+  o.weights.max_jerk = 300;
+  o.print_progress = false;
+  const LossResult alone = motion_terrain_contact_loss(params_from_motion(model, source), source,
+                                                       points, sdf, model, o.weights, constraints);
+  for (Optimizer optimizer : {Optimizer::kAdam, Optimizer::kLbfgs}) {
+    for (int iterations : {0, 1, 20}) {
+      SCOPED_TRACE(std::string(optimizer == Optimizer::kAdam ? "adam" : "lbfgs") + ", " +
+                   std::to_string(iterations) + " iterations");
+      o.optimizer = optimizer;
+      o.num_iters = iterations;
+      OptimizationReport report;
+      motion_contact_optimization(source, points, sdf, model, o, constraints, &report);
+      ASSERT_TRUE(report.ok()) << report.error;
+      EXPECT_EQ(report.initial_losses.total(), alone.total);
+      for (const auto& [type, value] : alone.losses)
+        EXPECT_EQ(report.initial_losses[type], value) << loss_type_name(type);
+    }
+  }
+}
+
 TEST(SimplifiedMotionOptimization, LowersItsLossAndKeepsContacts) {
   const Model model = testing::make_test_model();
   const MotionFrames source = testing::random_motion(model, 12, 5);
