@@ -139,14 +139,11 @@ LossResult simplified_motion_loss(const MotionParams& target, const MotionFrames
 
 bool runs_on_one_thread(int num_frames, const BodyPoints& body_points) {
   // Below this many body points per evaluation each parallel loop lasts a few microseconds
-  // and waking a second thread for it costs more than it saves. With the terms in two loops
-  // (optim/framed_term.h), measured at 2 threads, ms per iteration (1000 iterations, 5 runs
-  // each, this loop serial against parallel): TEASER's first 4 frames (1216 points) 0.013 to
-  // 0.017 against 0.014 to 0.018; its first 8 (2432) 0.025 against 0.021; SFU (15 x 304) 0.047
-  // against 0.036; TEASER's first 30 (9120) 0.102 against 0.073. (The limit lies between the
-  // first two; on a busy machine a second thread pays less.) The results do not depend on
-  // threads.
-  constexpr long kSerialBelowPoints = 2000;
+  // and waking a second thread for it costs more than it saves. Measured at 2 threads, ms per
+  // iteration with all loops serial against as now: SFU (15 frames x 304 points) 0.080-0.081
+  // against 0.083-0.089; TEASER's first 32 frames 0.149-0.153 against 0.156-0.159; its first
+  // 40 (12,160 points) 0.21-0.23 against 0.186-0.192. The results do not depend on threads.
+  constexpr long kSerialBelowPoints = 10000;
   long points_per_frame = 0;
   for (const auto& body : body_points) points_per_frame += static_cast<long>(body.size());
   return static_cast<long>(num_frames) * points_per_frame < kSerialBelowPoints;

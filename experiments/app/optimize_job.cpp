@@ -119,12 +119,6 @@ OptimizeReport run_optimize(const OptimizeRequest& request) {
   report.threads = static_cast<int>(
       tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
 
-  // While the inputs load (a short clip's terrain loads in a fraction of TBB's start). One
-  // thread has no workers to start. A clip short enough to run serially (known once its
-  // motion is read) leaves the helper waiting on the other core.
-  std::optional<ThreadPoolWarmup> warmup;
-  if (report.threads > 1) warmup.emplace();
-
   auto mark = std::chrono::steady_clock::now();
   const Model model = load_character_model(report.char_path);
   const BodyPoints body_points = character_body_points(model, config);
@@ -138,6 +132,9 @@ OptimizeReport run_optimize(const OptimizeRequest& request) {
   report.motion_seconds = seconds_since(mark);
   // Decided once for the job: a short clip runs without TBB, optimization and metrics alike.
   const bool short_clip = runs_on_one_thread(input.motion.num_frames(), body_points);
+  // While the terrain loads. One thread has no workers to start, nor has a short clip.
+  std::optional<ThreadPoolWarmup> warmup;
+  if (report.threads > 1 && !short_clip) warmup.emplace();
 
   // Terrain: --terrain, then terrain.file, then the motion file's own heightfield.
   const std::string terrain_path = terrain_path_of(request.terrain_path, config);

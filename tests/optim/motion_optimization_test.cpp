@@ -104,20 +104,11 @@ TEST(MotionContactOptimization, LbfgsIsBitIdenticalForOneAndTwoThreadsOnTeaser) 
   EXPECT_TRUE(one.params.joint_dof == two.params.joint_dof);
 }
 
-// Small problems run on the calling thread alone (runs_on_one_thread says why): SFU's first 6
-// frames have 6 x 304 body points; SFU 15 x 304 and TEASER 58 x 304 run in parallel.
-TEST(MotionContactOptimization, RunsProblemsUnderTwoThousandPointsOnOneThread) {
-  for (const char* name : {"sfu", "sfu6", "teaser"}) {
-    const bool small = std::string(name) == "sfu6";
-    testing::ParcCase c = testing::load_parc_case(small ? "sfu" : name);
-    if (small) {
-      MotionFrames& m = c.input;
-      m.root_pos.resize(6);
-      m.root_rot.resize(6);
-      m.joint_rot.resize(6);
-      if (!m.contacts.empty()) m.contacts.resize(6);
-      c.constraints.assign(c.constraints.size(), {});
-    }
+// Small problems run on the calling thread alone (motion_contact_optimization says why):
+// SFU has 15 x 304 body points, TEASER 58 x 304.
+TEST(MotionContactOptimization, RunsProblemsUnderTenThousandPointsOnOneThread) {
+  for (const char* name : {"sfu", "teaser"}) {
+    const testing::ParcCase c = testing::load_parc_case(name);
     const HeightfieldSignedDistance sdf(c.heightfield);
     OptimizationOptions o;
     o.num_iters = 2;
@@ -131,6 +122,7 @@ TEST(MotionContactOptimization, RunsProblemsUnderTwoThousandPointsOnOneThread) {
     OptimizationReport report;
     motion_contact_optimization(c.input, c.body_points, sdf, c.model, o, c.constraints, &report);
     ASSERT_TRUE(report.ok()) << report.error;
+    const bool small = std::string(name) == "sfu";  // 15 x 304 points; TEASER 58 x 304
     EXPECT_EQ(serial, small) << name;
     EXPECT_EQ(runs_on_one_thread(c.input.num_frames(), c.body_points), small) << name;
     EXPECT_FALSE(SerialScope::active());  // closed with the optimization
