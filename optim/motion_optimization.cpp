@@ -139,11 +139,15 @@ LossResult simplified_motion_loss(const MotionParams& target, const MotionFrames
 
 bool runs_on_one_thread(int num_frames, const BodyPoints& body_points) {
   // Below this many body points per evaluation each parallel loop lasts a few microseconds
-  // and waking a second thread for it costs more than it saves. Measured at 2 threads, ms per
-  // iteration with all loops serial against as now: SFU (15 frames x 304 points) 0.080-0.081
-  // against 0.083-0.089; TEASER's first 32 frames 0.149-0.153 against 0.156-0.159; its first
-  // 40 (12,160 points) 0.21-0.23 against 0.186-0.192. The results do not depend on threads.
-  constexpr long kSerialBelowPoints = 10000;
+  // and waking a second thread for it costs more than it saves, or not, by the hour: this
+  // project's VMs have fast and slow spells for the second core. With the terms in two loops
+  // (optim/framed_term.h), ms per iteration at 2 threads, serial against parallel, in a fast
+  // and then a slow spell: TEASER's first 8 frames (2432 points) 0.025 / 0.021, then 0.031 /
+  // 0.040; SFU (15 x 304) 0.047 / 0.036, then 0.067 / 0.083; TEASER's first 30 (9120) 0.102 /
+  // 0.073, then 0.121 / 0.105. (A trial of both ways in a clip's first iterations chose wrongly:
+  // serial iterations right after parallel ones ran at twice their steady cost.) The results
+  // do not depend on threads.
+  constexpr long kSerialBelowPoints = 9000;
   long points_per_frame = 0;
   for (const auto& body : body_points) points_per_frame += static_cast<long>(body.size());
   return static_cast<long>(num_frames) * points_per_frame < kSerialBelowPoints;

@@ -106,7 +106,7 @@ TEST(MotionContactOptimization, LbfgsIsBitIdenticalForOneAndTwoThreadsOnTeaser) 
 
 // Small problems run on the calling thread alone (motion_contact_optimization says why):
 // SFU has 15 x 304 body points, TEASER 58 x 304.
-TEST(MotionContactOptimization, RunsProblemsUnderTenThousandPointsOnOneThread) {
+TEST(MotionContactOptimization, RunsProblemsUnderNineThousandPointsOnOneThread) {
   for (const char* name : {"sfu", "teaser"}) {
     const testing::ParcCase c = testing::load_parc_case(name);
     const HeightfieldSignedDistance sdf(c.heightfield);
