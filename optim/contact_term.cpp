@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "optim/soft_hinge.h"
+
 namespace motionopt {
 namespace {
 
@@ -44,6 +46,14 @@ double frame(const TermInputs& in, double weight, TermScratch&, TermAdjoints* ad
         if (queried[k] != begin) consider(queried[k]);
     } else {
       for (int i = begin + 1; i < end && !std::isnan(best_value); ++i) consider(i);
+    }
+    if (in.kink_smoothing > 0.0) {
+      // The rounded clamp of the minimum: 0 when it is inside, as the exact one.
+      const SoftHinge s = soft_hinge(in.points.phi[best], in.kink_smoothing);
+      sum += s.value * c;
+      if (adjoints && s.slope != 0.0)
+        adjoints->point[best] += (weight * c * s.slope) * in.points.phi_grad[best];
+      continue;
     }
     sum += best_value * c;
     if (adjoints && !(in.points.phi[best] < 0.0)) {

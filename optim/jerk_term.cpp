@@ -1,6 +1,7 @@
 #include "optim/jerk_term.h"
 
 #include "optim/frame_coupling.h"
+#include "optim/soft_hinge.h"
 
 namespace motionopt {
 namespace {
@@ -24,6 +25,13 @@ double frame(const TermInputs& in, double weight, TermScratch& scratch, TermAdjo
                    3.0 * in.states.position(k + 1, b) - in.states.position(k, b);
     const double n = j.norm();
     const double h = n - threshold;
+    if (in.kink_smoothing > 0.0) {
+      const SoftHinge s = soft_hinge(h, in.kink_smoothing);
+      sum += s.value;
+      if (adjoints)
+        scratch.vec_coef[k * B + b] = n > 0.0 ? Vec3((weight * s.slope / n) * j) : Vec3::Zero();
+      continue;
+    }
     if (h > 0.0) sum += h;
     if (adjoints) {
       scratch.vec_coef[k * B + b] = (h >= 0.0 && n > 0.0) ? Vec3((weight / n) * j) : Vec3::Zero();

@@ -21,7 +21,9 @@
 // diagonal (LbfgsScaling::kGradientRms) in 94, and PARC's TOTAL in 122 (1 / rms^0.75: 173,
 // 1 / rms^1.25: 155). Smoothing the kinks with the scalar H0 (JERK's hinge, PENETRATION's
 // and CONTACT's clamps, 3 widths of continuation then the exact loss) never reached 1.01 x
-// PARC in 1650 to 2350 evaluations (75.3 to 76.8 at the end).
+// PARC in 1650 to 2350 evaluations (75.3 to 76.8 at the end). With Adam's diagonal, rounding
+// them (OptimizationOptions::lbfgs_smoothing, optim/soft_hinge.h) took TEASER to PARC's TOTAL
+// in 66 evaluations instead of 127.
 #pragma once
 
 #include <functional>

@@ -56,12 +56,25 @@ MotionFrames optimize(MotionProblem& problem, const MotionFrames& source,
   // evaluation fewer; the values do not depend on whether a gradient was asked for).
   std::optional<LossValues> initial;
   if (options.optimizer == Optimizer::kLbfgs) {
+    problem.set_kink_smoothing(options.lbfgs_smoothing);
     LbfgsOptions lbfgs;
     lbfgs.max_iterations = options.num_iters;
     MotionParams logged_params;
+    int exact_checks = 0;  // evaluations of the exact loss for stop_at_total
+    auto exact_total = [&](const double* at) {
+      unpack_params(at, problem.num_frames(), problem.model().num_dofs(), logged_params);
+      problem.set_kink_smoothing(0.0);
+      const double total = problem.evaluate(logged_params, nullptr).losses.total();
+      problem.set_kink_smoothing(options.lbfgs_smoothing);
+      ++exact_checks;
+      return total;
+    };
     lbfgs.callback = [&](const LbfgsIterationSummary& it) {
-      if (it.iteration == 0) initial = objective.last().losses;
-      if (it.cost <= options.stop_at_total) return false;
+      if (it.iteration == 0 && problem.kink_smoothing() == 0.0) initial = objective.last().losses;
+      // The rounded loss lies below the exact one: stop once the exact TOTAL is there too.
+      if (it.cost <= options.stop_at_total &&
+          (problem.kink_smoothing() == 0.0 || exact_total(it.x) <= options.stop_at_total))
+        return false;
       const bool log_due = logger.due(it.iteration);
       if (!log_due && !options.on_iteration) return true;
       // The line search may have evaluated past the accepted iterate: report the accepted one.
@@ -75,8 +88,9 @@ MotionFrames optimize(MotionProblem& problem, const MotionFrames& source,
              options.on_iteration(it.iteration, it.elapsed_seconds, losses);
     };
     r.lbfgs = lbfgs_minimize(objective, lbfgs, x);
+    problem.set_kink_smoothing(0.0);  // the report's losses are the exact ones
     r.iterations = r.lbfgs.iterations;
-    r.evaluations = r.lbfgs.evaluations;
+    r.evaluations = r.lbfgs.evaluations + exact_checks;
     r.error = r.lbfgs.termination == LbfgsTermination::kNumericalFailure ? r.lbfgs.message
                                                                           : std::string();
   } else {

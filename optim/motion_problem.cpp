@@ -819,8 +819,8 @@ LossValues MotionProblem::evaluate_terms(const MotionParams& params,
   }
   ++evaluation_count_;  // invalidates what one term shared with another last time
   TermAdjoints adjoints{body_adjoints_, point_adjoints_, direct_};
-  const TermInputs inputs{model_, source_, layout_, constraints_,
-                          params, states_, points_, weights_.max_jerk};
+  const TermInputs inputs{model_,  source_, layout_,           constraints_,   params,
+                          states_, points_, weights_.max_jerk, kink_smoothing_};
   std::array<TermAdjoints*, kNumLossTypes> term_adjoints{};
   for (int i = 0; i < kNumLossTypes; ++i) {
     TermScratch& scratch = term_scratch_[i];

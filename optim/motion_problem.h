@@ -94,6 +94,10 @@ class MotionProblem {
 
   // `thread_cpu_clock`: time stages with this thread's CPU clock instead of the wall clock
   // (meaningful when running single-threaded on a busy machine).
+  // Rounds the kinks of JERK, PENETRATION and CONTACT at this width (m; optim/soft_hinge.h)
+  // in every later evaluation; 0 (the default): PARC's exact terms.
+  void set_kink_smoothing(double width) { kink_smoothing_ = width; }
+  double kink_smoothing() const { return kink_smoothing_; }
   void set_profiling(bool on, bool thread_cpu_clock = false) {
     profiling_ = on;
     cpu_clock_ = thread_cpu_clock;
@@ -193,6 +197,7 @@ class MotionProblem {
   long evaluation_count_ = 0;
   KinematicsWorkspace fk_workspace_;  // per-thread VJP scratch, allocated by the first call
 
+  double kink_smoothing_ = 0.0;
   bool profiling_ = false;
   bool cpu_clock_ = false;
   double now() const;

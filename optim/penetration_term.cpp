@@ -1,5 +1,7 @@
 #include "optim/penetration_term.h"
 
+#include "optim/soft_hinge.h"
+
 namespace motionopt {
 namespace {
 
@@ -12,7 +14,15 @@ double frame(const TermInputs& in, double weight, TermScratch&, TermAdjoints* ad
   const int P = in.layout.num_points();
   const int* queried = in.points.query_index;
   double sum = 0.0;
+  const double mu = in.kink_smoothing;
   auto add = [&](int i) {
+    if (mu > 0.0) {  // the others, at +inf, add 0 here too
+      const SoftHinge s = soft_hinge(-in.points.phi[i], mu);
+      sum += s.value;
+      if (adjoints && s.slope != 0.0)
+        adjoints->point[i] -= (weight * s.slope) * in.points.phi_grad[i];
+      return;
+    }
     const double phi = in.points.phi[i];
     // Written so that a NaN phi propagates (as PyTorch's clamp does) instead of vanishing.
     if (!(phi >= 0.0)) sum -= phi;

@@ -58,6 +58,9 @@ struct TermInputs {
   const BodyStates& states;
   const WorldPoints& points;
   double max_jerk = 0.0;
+  // Width (m) of the rounded kinks of JERK's hinge and PENETRATION's and CONTACT's clamps
+  // (optim/soft_hinge.h); 0: PARC's exact terms.
+  double kink_smoothing = 0.0;
 };
 
 struct TermAdjoints {

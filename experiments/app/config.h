@@ -61,6 +61,7 @@ struct Config {
   std::string optimizer = "adam";
   // Ours: stop once TOTAL is at most this (for time-to-quality measurements); absent: never.
   double stop_at_total = -std::numeric_limits<double>::infinity();
+  double lbfgs_smoothing = 5e-4;  // OptimizationOptions::lbfgs_smoothing
   PointSamplingOptions char_point_samples;
   // Ours: body points from a skinned glTF character instead of the geoms
   // (geometry/skin/skin_points.h): char_point_samples.skin, .skin_body_map (skin joint ->

@@ -13,6 +13,7 @@ OptimizationOptions optimization_options(const Config& config, const std::string
   options.optimizer = config.optimizer == "lbfgs" ? Optimizer::kLbfgs : Optimizer::kAdam;
   options.num_iters = config.num_iters;
   options.stop_at_total = config.stop_at_total;
+  options.lbfgs_smoothing = config.lbfgs_smoothing;
   options.step_size = config.step_size;
   options.weights = config.weights;
   options.contact = contact_model_options(config);

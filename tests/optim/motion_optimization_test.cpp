@@ -76,10 +76,48 @@ TEST_P(ParcOptimizationLbfgs, ReachesPARCsLoss) {
   EXPECT_NEAR(again.total, report.final_losses.total(), 1e-6 * again.total);
 }
 
-// PARC's num_iters as L-BFGS steps. Measured: TEASER 72.88 after 200 steps and 219
-// evaluations (PARC 74.05), SFU 16.16 after 100 and 118 (PARC 23.05). With a scalar H0 TEASER
-// was at 81.86 after 200 steps and needed 2154 evaluations to reach 1.01 x PARC.
+// PARC's num_iters as L-BFGS steps. Measured on the rounded kinks (the default): TEASER 70.70
+// after 200 steps and 247 evaluations (PARC 74.05), SFU 14.77 after 100 and 117 (PARC 23.05);
+// on the exact loss 72.88 after 219 and 16.16 after 118; with a scalar H0 TEASER was at 81.86
+// after 200 steps and needed 2154 evaluations to reach 1.01 x PARC.
 INSTANTIATE_TEST_SUITE_P(Cases, ParcOptimizationLbfgs, ::testing::Values("teaser", "sfu"));
+
+// Time to quality: L-BFGS on the rounded kinks (its default) against the exact loss, both
+// stopped at PARC's final TOTAL, which the exact TOTAL of the returned motion must reach.
+// Measured: TEASER 66 evaluations against 127, SFU 33 against 32.
+TEST(MotionContactOptimization, LbfgsOnRoundedKinksReachesPARCsTotalInFewerEvaluations) {
+  for (const std::string name : {"teaser", "sfu"}) {
+    SCOPED_TRACE(name);
+    const testing::ParcCase c = testing::load_parc_case(name);
+    const HeightfieldSignedDistance sdf(c.heightfield);
+    const double parc_total = c.reference["losses_opt"]["TOTAL"].get<double>();
+    OptimizationOptions o;
+    o.optimizer = Optimizer::kLbfgs;
+    o.num_iters = 1000;
+    o.stop_at_total = parc_total;
+    o.weights = c.weights;
+    o.print_progress = false;
+    auto run = [&](double smoothing) {
+      o.lbfgs_smoothing = smoothing;
+      OptimizationReport report;
+      motion_contact_optimization(c.input, c.body_points, sdf, c.model, o, c.constraints, &report);
+      EXPECT_TRUE(report.ok()) << report.error;
+      EXPECT_EQ(report.lbfgs.termination, LbfgsTermination::kUserStop);
+      EXPECT_LE(report.final_losses.total(), parc_total);
+      // The report's losses are the exact ones.
+      const LossResult exact = motion_terrain_contact_loss(report.params, c.input, c.body_points,
+                                                           sdf, c.model, c.weights, c.constraints);
+      EXPECT_EQ(exact.total, report.final_losses.total());
+      return report.evaluations;
+    };
+    const int exact = run(0.0);
+    const int rounded = run(OptimizationOptions{}.lbfgs_smoothing);
+    std::cout << "  " << name << ": evaluations to PARC's TOTAL, exact " << exact << ", rounded "
+              << rounded << "\n";
+    if (name == "teaser") EXPECT_LT(rounded, exact);
+    EXPECT_LE(rounded, exact + 5);
+  }
+}
 
 TEST(MotionContactOptimization, LbfgsIsBitIdenticalForOneAndTwoThreadsOnTeaser) {
   const testing::ParcCase c = testing::load_parc_case("teaser");

@@ -16,6 +16,7 @@
 #include "geometry/terrain.h"
 #include "optim/adam.h"
 #include "optim/motion_objective.h"
+#include "optim/soft_hinge.h"
 #include "optim_test_support.h"
 #include "tests/common/far_floor_scene.h"
 #include "tests/common/finite_difference.h"
@@ -219,6 +220,70 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Combine(::testing::Values(LossType::kPenetration, LossType::kContact),
                        ::testing::Values(TerrainKind::kVdb, TerrainKind::kVdbCoarse)),
     term_test_name);
+
+TEST(SoftHinge, RoundsTheKinkFromBelowAndIsExactAtZeroWidth) {
+  const double mu = 0.01;
+  for (double x = -0.03; x <= 0.03; x += 0.00037) {
+    const SoftHinge s = soft_hinge(x, mu);
+    const double hinge = std::max(0.0, x);
+    EXPECT_LE(s.value, hinge) << x;
+    EXPECT_GE(s.value, hinge - 0.5 * mu) << x;
+    if (x <= 0.0) EXPECT_EQ(s.value, 0.0) << x;  // culled points must add exactly nothing
+    const double h = 1e-7;
+    const double numeric = (soft_hinge(x + h, mu).value - soft_hinge(x - h, mu).value) / (2 * h);
+    EXPECT_NEAR(s.slope, numeric, 1e-6) << x;
+  }
+  // Continuous where the pieces meet.
+  EXPECT_NEAR(soft_hinge(mu * (1 - 1e-12), mu).value, soft_hinge(mu * (1 + 1e-12), mu).value,
+              1e-12);
+  EXPECT_NEAR(soft_hinge(mu * (1 - 1e-12), mu).slope, soft_hinge(mu * (1 + 1e-12), mu).slope, 1e-9);
+  for (double x : {-1.0, 0.0, 2.0}) {
+    EXPECT_EQ(soft_hinge(x, 0.0).value, std::max(0.0, x));
+    EXPECT_EQ(soft_hinge(x, 0.0).slope, x >= 0.0 ? 1.0 : 0.0);
+  }
+  EXPECT_TRUE(std::isnan(soft_hinge(std::nan(""), mu).value));
+}
+
+// The rounded JERK, PENETRATION and CONTACT (L-BFGS's default): gradients against central
+// differences, and culling must change no bit of them (a point it leaves unqueried adds 0).
+TEST(MotionProblem, RoundedKinksMatchCentralDifferencesAndCulling) {
+  const Model model = testing::make_test_model();
+  const BodyPoints points = testing::make_test_body_points(model);
+  const Heightfield hf = testing::make_test_heightfield();
+  const int T = 12;
+  for (TerrainKind kind : {TerrainKind::kPlane, TerrainKind::kBall, TerrainKind::kHeightfield}) {
+    const std::unique_ptr<SignedDistance> sdf = make_terrain(kind, hf);
+    for (LossType type : {LossType::kJerk, LossType::kPenetration, LossType::kContact}) {
+      SCOPED_TRACE(std::string(loss_type_name(type)) + " on " + terrain_name(kind));
+      const MotionFrames source = testing::random_motion(model, T, 4);
+      MotionProblem problem(model, source, points, sdf.get(), {}, only(type));
+      MotionProblem full(model, source, points, sdf.get(), {}, only(type));
+      full.set_distance_bound(nullptr);
+      // Wider than most distances from the kinks (JERK's third differences reach decimetres
+      // here), so that the rounded part is what the differences see.
+      const double width = type == LossType::kJerk ? 0.5 : 0.02;
+      problem.set_kink_smoothing(width);
+      full.set_kink_smoothing(width);
+      const MotionParams target = testing::perturbed(problem.source().params, 0.05, 21);
+      const double rounded = problem.evaluate(target, nullptr).losses[type];
+      ASSERT_GT(rounded, 0.0);
+      problem.set_kink_smoothing(0.0);
+      const double exact = problem.evaluate(target, nullptr).losses[type];
+      problem.set_kink_smoothing(width);
+      EXPECT_LT(rounded, exact);
+      MotionParams g1, g2;
+      const LossValues v1 = problem.evaluate(target, &g1).losses;
+      const LossValues v2 = full.evaluate(target, &g2).losses;
+      EXPECT_EQ(v1[type], v2[type]);
+      EXPECT_TRUE(g1.root_pos == g2.root_pos && g1.root_exp_map == g2.root_exp_map &&
+                  g1.joint_dof == g2.joint_dof);
+      const FdResult r = finite_difference(problem, target, piecewise(kind) ? 1e-7 : 1e-6);
+      EXPECT_GT(r.analytic_norm, 0.0);
+      EXPECT_LE(r.error_norm, 1e-5 * std::max(1.0, r.numeric_norm))
+          << "analytic |g| = " << r.analytic_norm << ", numeric |g| = " << r.numeric_norm;
+    }
+  }
+}
 
 TEST(MotionProblem, TotalIsTheWeightedSumOfTerms) {
   const Model model = testing::make_test_model();
