@@ -41,4 +41,22 @@ void gather_jerk_adjoints(const TermScratch& scratch, int T, int B, int t, BodyA
   }
 }
 
+void gather_velocity_pass(const TermInputs& in, const TermScratch& scratch, TermAdjoints& adjoints,
+                          int t) {
+  gather_velocity_adjoints(scratch, in.states.num_frames, in.states.num_bodies, t, adjoints.body);
+}
+
+int prepare_jerk_pass(const TermInputs& in, TermScratch& scratch, bool gradient) {
+  const int K = in.states.num_frames - 3;
+  if (K <= 0) return 0;
+  scratch.frame_sum.resize(K);
+  if (gradient) scratch.vec_coef.resize(static_cast<size_t>(K) * in.states.num_bodies);
+  return K;
+}
+
+void gather_jerk_pass(const TermInputs& in, const TermScratch& scratch, TermAdjoints& adjoints,
+                      int t) {
+  gather_jerk_adjoints(scratch, in.states.num_frames, in.states.num_bodies, t, adjoints.body);
+}
+
 }  // namespace motionopt

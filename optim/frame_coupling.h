@@ -17,4 +17,13 @@ void gather_velocity_adjoints(const TermScratch& scratch, int num_frames, int nu
 void gather_jerk_adjoints(const TermScratch& scratch, int num_frames, int num_bodies, int t,
                           BodyAdjoints& adjoints);
 
+// The passes (optim/framed_term.h) that terms of the same coupling share: the gather of a
+// term over velocities, and the prepare and gather of a term over third differences (one
+// position coefficient per jerk and body).
+void gather_velocity_pass(const TermInputs& in, const TermScratch& scratch, TermAdjoints& adjoints,
+                          int t);
+int prepare_jerk_pass(const TermInputs& in, TermScratch& scratch, bool gradient);
+void gather_jerk_pass(const TermInputs& in, const TermScratch& scratch, TermAdjoints& adjoints,
+                      int t);
+
 }  // namespace motionopt

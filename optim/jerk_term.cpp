@@ -6,14 +6,6 @@
 namespace motionopt {
 namespace {
 
-int prepare(const TermInputs& in, TermScratch& scratch, bool gradient) {
-  const int K = in.states.num_frames - 3;
-  if (K <= 0) return 0;
-  scratch.frame_sum.resize(K);
-  if (gradient) scratch.vec_coef.resize(static_cast<size_t>(K) * in.states.num_bodies);
-  return K;
-}
-
 double frame(const TermInputs& in, double weight, TermScratch& scratch, TermAdjoints* adjoints,
              int k) {
   const int B = in.states.num_bodies;
@@ -40,14 +32,10 @@ double frame(const TermInputs& in, double weight, TermScratch& scratch, TermAdjo
   return sum;
 }
 
-void gather(const TermInputs& in, const TermScratch& scratch, TermAdjoints& adjoints, int t) {
-  gather_jerk_adjoints(scratch, in.states.num_frames, in.states.num_bodies, t, adjoints.body);
-}
-
 double work(const TermInputs& in) { return 40.0 * in.states.num_bodies; }
 
 }  // namespace
 
-const FramedTerm kJerkTerm{prepare, frame, gather, work};
+const FramedTerm kJerkTerm{prepare_jerk_pass, frame, gather_jerk_pass, work};
 
 }  // namespace motionopt

@@ -51,14 +51,10 @@ double frame(const TermInputs& in, double weight, TermScratch& scratch, TermAdjo
   return sum;
 }
 
-void gather(const TermInputs& in, const TermScratch& scratch, TermAdjoints& adjoints, int t) {
-  gather_velocity_adjoints(scratch, in.states.num_frames, in.states.num_bodies, t, adjoints.body);
-}
-
 double work(const TermInputs& in) { return 150.0 * in.states.num_bodies; }
 
 }  // namespace
 
-const FramedTerm kSmoothnessTerm{prepare, frame, gather, work};
+const FramedTerm kSmoothnessTerm{prepare, frame, gather_velocity_pass, work};
 
 }  // namespace motionopt
