@@ -114,7 +114,9 @@ TEST(MotionContactOptimization, LbfgsOnRoundedKinksReachesPARCsTotalInFewerEvalu
     const int rounded = run(OptimizationOptions{}.lbfgs_smoothing);
     std::cout << "  " << name << ": evaluations to PARC's TOTAL, exact " << exact << ", rounded "
               << rounded << "\n";
-    if (name == "teaser") EXPECT_LT(rounded, exact);
+    if (name == "teaser") {
+      EXPECT_LT(rounded, exact);
+    }
     EXPECT_LE(rounded, exact + 5);
   }
 }

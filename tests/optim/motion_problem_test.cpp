@@ -228,7 +228,9 @@ TEST(SoftHinge, RoundsTheKinkFromBelowAndIsExactAtZeroWidth) {
     const double hinge = std::max(0.0, x);
     EXPECT_LE(s.value, hinge) << x;
     EXPECT_GE(s.value, hinge - 0.5 * mu) << x;
-    if (x <= 0.0) EXPECT_EQ(s.value, 0.0) << x;  // culled points must add exactly nothing
+    if (x <= 0.0) {
+      EXPECT_EQ(s.value, 0.0) << x;  // culled points must add exactly nothing
+    }
     const double h = 1e-7;
     const double numeric = (soft_hinge(x + h, mu).value - soft_hinge(x - h, mu).value) / (2 * h);
     EXPECT_NEAR(s.slope, numeric, 1e-6) << x;
