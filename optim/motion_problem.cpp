@@ -817,17 +817,16 @@ LossValues MotionProblem::evaluate_terms(const MotionParams& params,
       direct_.joint_dof.setZero();
     }
   }
-  ++evaluation_count_;  // invalidates what one term shared with another last time
   TermAdjoints adjoints{body_adjoints_, point_adjoints_, direct_};
   const TermInputs inputs{model_,  source_, layout_,           constraints_,   params,
                           states_, points_, weights_.max_jerk, kink_smoothing_};
   std::array<TermAdjoints*, kNumLossTypes> term_adjoints{};
   for (int i = 0; i < kNumLossTypes; ++i) {
-    TermScratch& scratch = term_scratch_[i];
-    scratch.evaluation = evaluation_count_;
+    // SLIDING reads SMOOTHNESS's velocity errors when SMOOTHNESS runs (before it, in term order).
     const bool shares_velocity =
-        i == static_cast<int>(LossType::kSmoothness) || i == static_cast<int>(LossType::kSliding);
-    scratch.velocity = shares_velocity ? &velocity_errors_ : nullptr;
+        i == static_cast<int>(LossType::kSmoothness) ||
+        (i == static_cast<int>(LossType::kSliding) && enabled(LossType::kSmoothness));
+    term_scratch_[i].velocity = shares_velocity ? &velocity_errors_ : nullptr;
     term_adjoints[i] = (want && w[i] != 0.0) ? &adjoints : nullptr;
   }
 

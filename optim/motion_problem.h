@@ -190,11 +190,10 @@ class MotionProblem {
   std::vector<Vec3> anchor_pos_;
   std::vector<double> anchor_phi_;  // T * P
   MotionParams direct_;
-  // One per term (their frame passes run together), SMOOTHNESS's velocity errors shared with
-  // SLIDING, and the count of evaluations that tells those errors apart.
+  // One per term (their frame passes run together), and SMOOTHNESS's velocity errors shared
+  // with SLIDING.
   std::array<TermScratch, kNumLossTypes> term_scratch_;
   VelocityErrors velocity_errors_;
-  long evaluation_count_ = 0;
   KinematicsWorkspace fk_workspace_;  // per-thread VJP scratch, allocated by the first call
 
   double kink_smoothing_ = 0.0;

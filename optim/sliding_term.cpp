@@ -18,12 +18,6 @@ int prepare(const TermInputs& in, TermScratch& scratch, bool gradient) {
     scratch.vec_coef.assign(n, Vec3::Zero());
     scratch.rot_coef.assign(n, Vec3::Zero());
   }
-  // SMOOTHNESS (earlier in the same evaluation, at each index before SLIDING) has the same
-  // velocity errors, bit for bit.
-  const VelocityErrors* shared = scratch.velocity;
-  scratch.reads_shared_velocity = shared && scratch.evaluation > 0 &&
-                                  shared->evaluation == scratch.evaluation &&
-                                  shared->position.size() == n;
   return V;
 }
 
@@ -33,7 +27,8 @@ double frame(const TermInputs& in, double weight, TermScratch& scratch, TermAdjo
   constexpr double k = kSlidingHuberScale;
   const std::vector<double>& c = in.source.contacts;
   const std::vector<unsigned char>& mask = in.constraints.sliding_mask;
-  const VelocityErrors* shared = scratch.reads_shared_velocity ? scratch.velocity : nullptr;
+  // SMOOTHNESS's velocity errors at this index, bit for bit the ones computed below.
+  const VelocityErrors* shared = scratch.velocity;
   double sum = 0.0;
   for (int b = 0; b < B; ++b) {
     const int i = t * B + b;

@@ -19,7 +19,6 @@ int prepare(const TermInputs& in, TermScratch& scratch, bool gradient) {
     shared->position.resize(n);
     shared->angle.resize(n);
     shared->angle_axis.resize(n);
-    shared->evaluation = scratch.evaluation;
   }
   return V;
 }

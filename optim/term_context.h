@@ -71,13 +71,11 @@ struct TermAdjoints {
 
 // Per velocity index (t * B + b), as SMOOTHNESS computes them for every body, for SLIDING in
 // the same evaluation: the position velocity's error against the source, the rotation
-// velocity's (angle) error, and that angle's gradient axis. Valid for the evaluation numbered
-// `evaluation` (states change only between evaluations).
+// velocity's (angle) error, and that angle's gradient axis.
 struct VelocityErrors {
   std::vector<Vec3> position;
   std::vector<double> angle;
   std::vector<Vec3> angle_axis;
-  long evaluation = 0;
 };
 
 // One term's reused buffers, sized by its prepare pass (optim/framed_term.h).
@@ -86,11 +84,9 @@ struct TermScratch {
   std::vector<Vec3> vec_coef;     // per velocity / jerk index (or entry): position coefficient
   std::vector<Vec3> rot_coef;     // per velocity index (or entry): rotation coefficient
   std::vector<double> scalar_coef;
-  // Shared by SMOOTHNESS (which fills it) and SLIDING (which reads it); null: not shared.
+  // SMOOTHNESS fills it; SLIDING reads it, set only where the evaluator runs SMOOTHNESS's pass
+  // at each index first (term order), in the same evaluation. Null: not shared.
   VelocityErrors* velocity = nullptr;
-  // The evaluator's count of evaluations, from 1; 0 (a term run on its own) shares nothing.
-  long evaluation = 0;
-  bool reads_shared_velocity = false;  // SLIDING: this evaluation's SMOOTHNESS filled `velocity`
 };
 
 }  // namespace motionopt
