@@ -697,6 +697,18 @@ void MotionProblem::fold_point_adjoints_sparse(int t) {
   }
 }
 
+void MotionProblem::zero_frame_adjoints(int t) {
+  const int B = model_.num_bodies();
+  const auto first = static_cast<std::ptrdiff_t>(t) * B;
+  std::fill_n(body_adjoints_.pos.begin() + first, B, Vec3::Zero());
+  std::fill_n(body_adjoints_.rot.begin() + first, B, Vec3::Zero());
+  if (!body_adjoints_.joint_rot.empty())
+    std::fill_n(body_adjoints_.joint_rot.begin() + first, B, Vec3::Zero());
+  direct_.root_pos.row(t).setZero();
+  direct_.root_exp_map.row(t).setZero();
+  direct_.joint_dof.row(t).setZero();
+}
+
 void MotionProblem::place_body_points(int t, int b, const int* only, int only_count) {
   const int P = layout_.num_points();
   // Scalars in registers (Eigen's 3 x 3 product reloads R around the stores), summed in
@@ -805,17 +817,20 @@ LossValues MotionProblem::evaluate_terms(const MotionParams& params,
   }
 
   if (want) {
-    body_adjoints_.resize_and_zero(T, B);
     if (!point_adjoints_zero_)
       std::fill(point_adjoints_.begin(), point_adjoints_.end(), Vec3::Zero());
     point_adjoints_zero_ = false;
     if (direct_.num_frames() != T || direct_.joint_dof.cols() != model_.num_dofs()) {
       direct_ = MotionParams::zeros(T, model_.num_dofs());
-    } else {
+      frame_adjoints_zero_ = false;
+    }
+    if (!frame_adjoints_zero_) {
+      body_adjoints_.resize_and_zero(T, B);
       direct_.root_pos.setZero();
       direct_.root_exp_map.setZero();
       direct_.joint_dof.setZero();
     }
+    frame_adjoints_zero_ = false;
   }
   TermAdjoints adjoints{body_adjoints_, point_adjoints_, direct_};
   const TermInputs inputs{model_,  source_, layout_,           constraints_,   params,
@@ -922,7 +937,10 @@ LossValues MotionProblem::evaluate_terms(const MotionParams& params,
         }
         fold(t);
         backward(t);
+        // Read for the last time: zeroed here, in parallel, instead of at the next start.
+        zero_frame_adjoints(t);
       });
+      frame_adjoints_zero_ = true;
     }
     if (needs_points_ && sparse) point_adjoints_zero_ = true;
   }

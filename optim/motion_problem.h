@@ -117,6 +117,8 @@ class MotionProblem {
   // World positions of body b's points in frame t (`only`, when set: the `only_count` points
   // it lists, by index in the clip's points).
   void place_body_points(int t, int b, const int* only = nullptr, int only_count = 0);
+  // Frame t's body adjoints and direct gradient rows back to +0.
+  void zero_frame_adjoints(int t);
   // A ball around the middle of body b's points in frame t that holds all of them.
   void body_ball(int t, int b, Vec3* centre, double* radius) const;
   // Contact-labelled bodies: keeps the last marking's candidates while the body's motion
@@ -190,6 +192,8 @@ class MotionProblem {
   std::vector<Vec3> anchor_pos_;
   std::vector<double> anchor_phi_;  // T * P
   MotionParams direct_;
+  // body_adjoints_ and direct_ are all +0: the fused reverse pass zeroes each frame's once read.
+  bool frame_adjoints_zero_ = false;
   // One per term (their frame passes run together), and SMOOTHNESS's velocity errors shared
   // with SLIDING.
   std::array<TermScratch, kNumLossTypes> term_scratch_;

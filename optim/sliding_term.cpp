@@ -15,8 +15,8 @@ int prepare(const TermInputs& in, TermScratch& scratch, bool gradient) {
   const size_t n = static_cast<size_t>(V) * in.states.num_bodies;
   scratch.frame_sum.resize(V);
   if (gradient) {
-    scratch.vec_coef.assign(n, Vec3::Zero());
-    scratch.rot_coef.assign(n, Vec3::Zero());
+    scratch.vec_coef.resize(n);  // every entry written by the frame pass
+    scratch.rot_coef.resize(n);
   }
   return V;
 }
@@ -35,7 +35,13 @@ double frame(const TermInputs& in, double weight, TermScratch& scratch, TermAdjo
     const double m = std::max(0.0, std::min(c[i], c[i + B]));
     // Adds m * (...) = 0 to the sum and nothing to the adjoints (finite states; a NaN state
     // is reported by SMOOTHNESS, which reads every body).
-    if (m == 0.0) continue;
+    if (m == 0.0) {
+      if (adjoints) {
+        scratch.vec_coef[i] = Vec3::Zero();
+        scratch.rot_coef[i] = Vec3::Zero();
+      }
+      continue;
+    }
     Vec3 e = Vec3::Zero();
     double g = 0.0;
     Vec3 u = Vec3::Zero();
