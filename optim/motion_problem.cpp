@@ -62,8 +62,10 @@ const FramedTerm* framed_term(LossType type) {
 constexpr double kAnchorMargin = 1e-9;  // covers the rounding of |x - anchor|
 // How far above a contact body's minimum its other points are proven to lie, at most (m): the
 // room its motion has before the candidates must be marked again. The terrain's window grows
-// with it, which weakens the bound near steps.
-constexpr double kCandidateReach = 0.01;
+// with it, which weakens the bound near steps. SFU's 100 iterations: 0.01 re-marked 2401 of
+// 10100 kept bodies for want of room, 0.03 fewer (1.4% fewer instructions); 0.06 gained nothing
+// more.
+constexpr double kCandidateReach = 0.03;
 // Backend input and output slots per frame: a frame queries in batches of this many, so that
 // the slots cost 64 x 60 bytes a frame however many points it has (a frame of a short clip
 // queries a few dozen).
