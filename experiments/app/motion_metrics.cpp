@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <vector>
 
 #include "kinematics/forward_kinematics.h"
 
@@ -19,8 +20,10 @@ struct SampledMotion {
   double d(int t, int p) const { return phi[static_cast<size_t>(t) * P + p]; }
 };
 
+// `reads_closest[b]`: some metric reads body b's closest point (else only its depth).
 SampledMotion sample_motion(const Model& model, const MotionFrames& motion,
-                            const BodyPoints& body_points, const SignedDistance& terrain) {
+                            const BodyPoints& body_points, const SignedDistance& terrain,
+                            const std::vector<char>& reads_closest) {
   SampledMotion s;
   const int T = motion.num_frames();
   forward_kinematics(model, motion, s.states);
@@ -33,8 +36,64 @@ SampledMotion sample_motion(const Model& model, const MotionFrames& motion,
       s.world[static_cast<size_t>(t) * s.P + p] =
           s.states.rotation(t, b) * s.layout.local[p] + s.states.position(t, b);
     }
-  s.phi.resize(s.world.size());
-  terrain.query(s.world.data(), s.world.size(), s.phi.data(), nullptr);
+  const DistanceBound* bound = terrain.exact() ? terrain.distance_bound() : nullptr;
+  if (!bound) {
+    s.phi.resize(s.world.size());
+    terrain.query(s.world.data(), s.world.size(), s.phi.data(), nullptr);
+    return s;
+  }
+  // A point's phi is read where it is <= 0 (depth) and, of a body whose closest point is read,
+  // where it is <= kSkateContactHeight (near) or the body's minimum. A point the terrain's
+  // bounds prove above all these stays +inf, unqueried. Frame by frame, each point's search
+  // starts from its cell in the frame before.
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  s.phi.assign(s.world.size(), kInf);
+  std::vector<double> lower(s.P), upper(s.P), values(s.P);
+  std::vector<int> queried(s.P), hints(s.P, -1), query_hints(s.P);
+  std::vector<Vec3> positions(s.P);
+  for (int t = 0; t < T; ++t) {
+    const Vec3* frame = s.world.data() + static_cast<size_t>(t) * s.P;
+    int n = 0;
+    for (int b = 0; b < model.num_bodies(); ++b) {
+      const int first = s.layout.body_offset[b], end = s.layout.body_offset[b + 1];
+      if (first == end) continue;
+      const bool closest = reads_closest[b] != 0;
+      if (!closest) {  // a ball around the body's points, proven clear of the terrain
+        Vec3 lo = frame[first], hi = frame[first];
+        bool finite = true;  // a NaN point must reach the metrics
+        for (int p = first; p < end; ++p) {
+          lo = lo.cwiseMin(frame[p]);
+          hi = hi.cwiseMax(frame[p]);
+          finite = finite && frame[p].allFinite();
+        }
+        const Vec3 centre = 0.5 * (lo + hi);
+        double radius = 0.0;
+        for (int p = first; p < end; ++p) radius = std::max(radius, (frame[p] - centre).norm());
+        if (finite && bound->ball_lower_bound(centre, radius * (1.0 + 1e-12) + 1e-12) > 0.0)
+          continue;
+      }
+      bound->point_bounds(frame + first, end - first, &lower[first], &upper[first]);
+      double read_below = 0.0;
+      if (closest) {
+        double least_upper = kInf;
+        for (int p = first; p < end; ++p) least_upper = std::min(least_upper, upper[p]);
+        read_below = std::max(kSkateContactHeight, least_upper);
+      }
+      for (int p = first; p < end; ++p) {
+        if (lower[p] > read_below) continue;
+        queried[n] = p;
+        positions[n] = frame[p];
+        query_hints[n] = hints[p];
+        ++n;
+      }
+    }
+    if (n > 0)
+      terrain.query_with_hints(positions.data(), n, values.data(), nullptr, query_hints.data());
+    for (int k = 0; k < n; ++k) {
+      s.phi[static_cast<size_t>(t) * s.P + queried[k]] = values[k];
+      hints[queried[k]] = query_hints[k];
+    }
+  }
   return s;
 }
 
@@ -109,13 +168,19 @@ ContactMetrics contact_metrics(const Model& model, const MotionFrames& motion,
   ContactMetrics m;
   const int T = motion.num_frames(), B = model.num_bodies();
   if (T == 0) return m;
-  const SampledMotion s = sample_motion(model, motion, body_points, terrain);
+  const bool labelled = !motion.contacts.empty();
+  auto contact = [&](int t, int b) { return labelled ? motion.contacts[t][b] : 0.0; };
+  const std::vector<int> contact_bodies = height_contact_bodies(model);
+  std::vector<char> reads_closest(B, 0);
+  for (int b : contact_bodies) reads_closest[b] = 1;
+  for (int t = 0; t < T; ++t)
+    for (int b = 0; b < B; ++b)
+      if (contact(t, b) > 0.5) reads_closest[b] = 1;
+  const SampledMotion s = sample_motion(model, motion, body_points, terrain, reads_closest);
   const BodyPointLayout& layout = s.layout;
   const int P = s.P;
   const std::vector<double>& phi = s.phi;
 
-  const bool labelled = !motion.contacts.empty();
-  auto contact = [&](int t, int b) { return labelled ? motion.contacts[t][b] : 0.0; };
   const std::vector<int> feet = foot_bodies(model);
 
   double depth_sum = 0.0, gap_sum = 0.0;
@@ -145,7 +210,6 @@ ContactMetrics contact_metrics(const Model& model, const MotionFrames& motion,
   m.contact_distance_m = m.contact_frames > 0 ? gap_sum / m.contact_frames : 0.0;
 
   int skating = 0, height_skating = 0;
-  const std::vector<int> contact_bodies = height_contact_bodies(model);
   for (int t = 0; t + 1 < T; ++t) {
     for (int b = 0; b < B; ++b)
       if (layout.count(b) > 0 && contact(t, b) > 0.5 && contact(t + 1, b) > 0.5)
@@ -173,7 +237,9 @@ std::vector<std::vector<double>> foot_steps(const Model& model, const MotionFram
   }
   std::vector<std::vector<double>> out(std::max(0, T - 1), std::vector<double>(feet.size(), 0.0));
   if (T < 2) return out;
-  const SampledMotion s = sample_motion(model, motion, body_points, terrain);
+  std::vector<char> reads_closest(model.num_bodies(), 0);
+  for (int b : feet) reads_closest[b] = 1;
+  const SampledMotion s = sample_motion(model, motion, body_points, terrain, reads_closest);
   for (int t = 0; t + 1 < T; ++t)
     for (size_t k = 0; k < feet.size(); ++k)
       if (s.layout.count(feet[k]) > 0) out[t][k] = pair_step(s, t, feet[k]).mean;

@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include "geometry/heightfield_sdf.h"
+#include "tests/optim/optim_test_support.h"
+
 namespace motionopt {
 namespace {
 
@@ -94,6 +97,74 @@ TEST(SkateMetrics, MotionWithoutLabelsIsJudgedByHeight) {
   ASSERT_EQ(steps.size(), 1u);
   ASSERT_EQ(steps[0].size(), 1u);
   EXPECT_NEAR(steps[0][0], 0.005, 1e-12);
+}
+
+// The same backend with no distance bound: every point is queried.
+class Unbounded : public SignedDistance {
+ public:
+  explicit Unbounded(const SignedDistance& inner) : inner_(inner) {}
+  void query(const Vec3* p, std::size_t n, double* v, Vec3* g) const override {
+    inner_.query(p, n, v, g);
+  }
+  std::string name() const override { return inner_.name(); }
+  std::size_t memory_bytes() const override { return inner_.memory_bytes(); }
+  bool exact() const override { return inner_.exact(); }
+
+ private:
+  const SignedDistance& inner_;
+};
+
+void expect_same_bits(const SkateMetrics& a, const SkateMetrics& b) {
+  EXPECT_EQ(a.distance_m, b.distance_m);
+  EXPECT_EQ(a.max_speed_m_per_s, b.max_speed_m_per_s);
+  EXPECT_EQ(a.ratio, b.ratio);
+  EXPECT_EQ(a.pairs, b.pairs);
+}
+
+void expect_same_bits(const ContactMetrics& a, const ContactMetrics& b) {
+  EXPECT_EQ(a.max_penetration_m, b.max_penetration_m);
+  EXPECT_EQ(a.mean_penetration_m, b.mean_penetration_m);
+  EXPECT_EQ(a.foot_sliding_m, b.foot_sliding_m);
+  EXPECT_EQ(a.contact_distance_m, b.contact_distance_m);
+  EXPECT_EQ(a.contact_frames, b.contact_frames);
+  expect_same_bits(a.skate, b.skate);
+  expect_same_bits(a.height_skate, b.height_skate);
+}
+
+// Points the bound proves unread are not queried; the metrics keep every bit. PARC's cases
+// (its humanoid on its terrains, lowered 3 cm, raised 4 cm, and knee-deep) and random motions
+// over random steps, labelled and not (then only the foot's and hand's closest points count),
+// and upside down.
+TEST(ContactMetricsBounded, SkipsUnreadPointsWithTheSameBits) {
+  for (const char* name : {"teaser", "sfu"}) {
+    const testing::ParcCase c = testing::load_parc_case(name);
+    const HeightfieldSignedDistance terrain(c.heightfield);
+    ASSERT_NE(terrain.distance_bound(), nullptr);
+    for (const double dz : {0.0, -0.03, 0.04, -0.4}) {
+      SCOPED_TRACE(std::string(name) + " dz " + std::to_string(dz));
+      MotionFrames m = c.input;
+      for (Vec3& p : m.root_pos) p.z() += dz;
+      const ContactMetrics bounded = contact_metrics(c.model, m, c.body_points, terrain);
+      expect_same_bits(bounded, contact_metrics(c.model, m, c.body_points, Unbounded(terrain)));
+      EXPECT_GT(bounded.contact_frames, 0);
+      const auto steps = foot_steps(c.model, m, c.body_points, terrain);
+      EXPECT_EQ(steps, foot_steps(c.model, m, c.body_points, Unbounded(terrain)));
+    }
+  }
+  const Model model = testing::make_test_model();
+  const BodyPoints points = testing::make_test_body_points(model);
+  const HeightfieldSignedDistance steps(testing::make_test_heightfield());
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    MotionFrames m = testing::random_motion(model, 20, seed);
+    if (seed > 3) m.contacts.clear();
+    if (seed > 4) {  // upside down, pelvis and arm lowest: a body without closest points is deepest
+      for (Quat& q : m.root_rot) q = Quat(Eigen::AngleAxisd(M_PI, Vec3::UnitX())) * q;
+      for (Vec3& p : m.root_pos) p.z() = 0.5 + 0.1 * (seed - 5);
+    }
+    const ContactMetrics bounded = contact_metrics(model, m, points, steps);
+    expect_same_bits(bounded, contact_metrics(model, m, points, Unbounded(steps)));
+    EXPECT_GT(bounded.max_penetration_m, 0.0);
+  }
 }
 
 }  // namespace
