@@ -21,6 +21,7 @@ threads=2
 out=$(mktemp -d /tmp/bench_vs_parc.XXXXXX)
 quick=0
 reuse_parc=0
+speed_runs=5
 while [ $# -gt 0 ]; do
   case "$1" in
     --motionopt) exe=$2; shift 2 ;;
@@ -118,7 +119,8 @@ for k in "${!names[@]}"; do
   # ms per iteration: Adam for PARC's number of iterations (200 on the long clips).
   iters=${parc_iters[$k]}
   [ "$iters" -ge 50 ] || iters=200
-  ours "$name" "$motion" adam "$iters" adam_speed
+  # Our runs last milliseconds, so one preemption shows: the median of speed_runs runs.
+  for run in $(seq "$speed_runs"); do ours "$name" "$motion" adam "$iters" "adam_speed_$run"; done
   target=$("$python" -c "import json,sys; t=open(sys.argv[1]).read(); print(json.loads(t[t.rindex('\n{\n') + 1:])['losses_opt']['TOTAL'])" "$out/parc_$name.json")
   if [ -d "$cases/$name" ]; then
     ours "$name" "$motion" adam 5000 adam_target "$target"
@@ -126,22 +128,22 @@ for k in "${!names[@]}"; do
   fi
 done
 
-"$python" - "$out" "$cases" "${names[@]}" <<'EOF'
-import json, os, sys
-out, cases, names = sys.argv[1], sys.argv[2], sys.argv[3:]
+"$python" - "$out" "$cases" "$speed_runs" "${names[@]}" <<'EOF'
+import json, os, statistics, sys
+out, cases, runs, names = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4:]
 def load(p):
     if not os.path.exists(p):
         return None
     text = open(p).read()  # PARC prints its progress table before its JSON
     return json.loads(text[text.rfind("\n{\n") + 1:] if "\n{\n" in text else text)
 print()
-print("| case | frames | PARC s/it | ours adam ms/it | ratio | PARC's final TOTAL | PARC time to it | adam: evals, time to it | lbfgs: evals, time to it |")
+print(f"| case | frames | PARC s/it | ours adam ms/it (median of {runs}) | ratio | PARC's final TOTAL | PARC time to it | adam: evals, time to it | lbfgs: evals, time to it |")
 print("|---|---|---|---|---|---|---|---|---|")
 for n in names:
     p = load(f"{out}/parc_{n}.json")
-    a = load(f"{out}/ours_{n}_adam_speed.json")
-    ms = 1e3 * a["seconds_per_iter"]
-    cells = [n, str(p["frames"]), f"{p['sec_per_iter']:.3f}", f"{ms:.2f}", f"{1e3 * p['sec_per_iter'] / ms:.0f}x"]
+    ms = 1e3 * statistics.median(load(f"{out}/ours_{n}_adam_speed_{r}.json")["seconds_per_iter"]
+                                 for r in range(1, runs + 1))
+    cells = [n, str(p["frames"]), f"{p['sec_per_iter']:.3f}", f"{ms:.3f}", f"{1e3 * p['sec_per_iter'] / ms:.0f}x"]
     if os.path.isdir(f"{cases}/{n}"):
         target = p["losses_opt"]["TOTAL"]
         cells += [f"{target:.3f}", f"{p['seconds']:.1f} s"]
