@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -92,23 +93,23 @@ class BlockyMeshBuilder {
         const int node = a * (hf_.ny + 1) + b;
         node_base_[node] = static_cast<int>(mesh_.vertices.size());
         const double x = x0_ + a * hf_.dx, y = y0_ + b * hf_.dx;
-        for_node_vertices(quadrant_heights(a, b),
-                          [&](double z, int) { mesh_.vertices.emplace_back(x, y, z); });
+        for_node_vertices(quadrant_heights(a, b), [&](double z, int sheet) {
+          mesh_.vertices.emplace_back(x, y, z);
+          vertex_sheet_.push_back(sheet);
+        });
       }
     }
     node_base_[nodes] = static_cast<int>(mesh_.vertices.size());
   }
 
+  // The node's vertices are in for_node_vertices order, each with its sheet.
   int vertex(int a, int b, double z, int quadrant) {
-    const std::array<double, 4> h = quadrant_heights(a, b);
-    const int wanted = sheet(h, z, quadrant);
-    int local = 0, found = -1;
-    for_node_vertices(h, [&](double level, int s) {
-      if (level == z && s == wanted) found = local;
-      ++local;
-    });
-    if (found < 0) throw std::logic_error("heightfield_to_mesh: missing node vertex");
-    return node_base_[a * (hf_.ny + 1) + b] + found;
+    const int wanted = sheet(quadrant_heights(a, b), z, quadrant);
+    const int node = a * (hf_.ny + 1) + b;
+    for (int v = node_base_[node]; v < node_base_[node + 1]; ++v) {
+      if (mesh_.vertices[v].z() == z && vertex_sheet_[v] == wanted) return v;
+    }
+    throw std::logic_error("heightfield_to_mesh: missing node vertex");
   }
 
   void add_triangle(int a, int b, int c, const Eigen::Vector3d& outward) {
@@ -149,14 +150,15 @@ class BlockyMeshBuilder {
   void chain(int a, int b, double low, double high, int q_low, std::vector<int>& ids,
              std::vector<double>& ts) {
     std::array<double, 4> h = quadrant_heights(a, b);
-    std::array<double, 6> levels{};
+    std::array<double, 6> levels;
+    levels.fill(std::numeric_limits<double>::infinity());  // unused slots sort last
     int n = 0;
     levels[n++] = low;
     levels[n++] = high;
     for (double v : h) {
       if (v > low && v < high) levels[n++] = v;
     }
-    std::sort(levels.begin(), levels.begin() + n);
+    std::sort(levels.begin(), levels.end());
     n = static_cast<int>(std::unique(levels.begin(), levels.begin() + n) - levels.begin());
     ids.clear();
     ts.clear();
@@ -218,6 +220,7 @@ class BlockyMeshBuilder {
   double floor_z_, x0_ = 0.0, y0_ = 0.0;
   TriangleMesh mesh_;
   std::vector<int> node_base_;  // first vertex of each node
+  std::vector<int> vertex_sheet_;  // per vertex: the sheet it belongs to at its node
   std::vector<int> ids_a_, ids_b_;
   std::vector<double> ts_a_, ts_b_;
 };
