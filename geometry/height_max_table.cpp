@@ -52,20 +52,21 @@ double HeightMaxTable::reduce(int i0, int j0, int i1, int j1) const {
       kMax ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
   if (i0 > i1 || j0 > j1) return kEmpty;
   const int extent = std::min(i1 - i0 + 1, j1 - j0 + 1);
-  int k = 0;
-  while ((2 << k) <= extent && k + 1 < static_cast<int>(levels_.size())) ++k;
+  // The largest level whose blocks fit the shorter side: floor(log2(extent)), if built.
+  const int k = std::min(31 - __builtin_clz(static_cast<unsigned>(extent)),
+                         static_cast<int>(levels_.size()) - 1);
   const int s = 1 << k;
-  const std::vector<double>& level = kMax ? levels_[k] : min_levels_[k];
+  const double* level = (kMax ? levels_[k] : min_levels_[k]).data();
+  const int last_i = i1 - s + 1, last_j = j1 - s + 1;  // blocks flush with the far edges
   double h = kEmpty;
-  // Blocks of side s starting every s cells, the last one flush with the far edge.
   for (int i = i0;; i += s) {
-    const int bi = std::min(i, i1 - s + 1);
+    const double* row = level + static_cast<std::size_t>(std::min(i, last_i)) * ny_;
     for (int j = j0;; j += s) {
-      const int bj = std::min(j, j1 - s + 1);
-      h = kMax ? std::max(h, level[bi * ny_ + bj]) : std::min(h, level[bi * ny_ + bj]);
-      if (bj + s > j1) break;
+      const double v = row[std::min(j, last_j)];
+      h = kMax ? std::max(h, v) : std::min(h, v);
+      if (j >= last_j) break;
     }
-    if (bi + s > i1) break;
+    if (i >= last_i) break;
   }
   return h;
 }
