@@ -3,7 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
+
 #include "geometry/heightfield_sdf.h"
+#include "geometry/sdf_factory.h"
+#include "geometry/terrain.h"
 #include "tests/optim/optim_test_support.h"
 
 namespace motionopt {
@@ -131,10 +135,8 @@ void expect_same_bits(const ContactMetrics& a, const ContactMetrics& b) {
   expect_same_bits(a.height_skate, b.height_skate);
 }
 
-// Points the bound proves unread are not queried; the metrics keep every bit. PARC's cases
-// (its humanoid on its terrains, lowered 3 cm, raised 4 cm, and knee-deep) and random motions
-// over random steps, labelled and not (then only the foot's and hand's closest points count),
-// and upside down.
+// Points the bound proves unread are not queried; the metrics keep every bit. PARC's cases:
+// its humanoid on its terrains, lowered 3 cm, raised 4 cm, and knee-deep.
 TEST(ContactMetricsBounded, SkipsUnreadPointsWithTheSameBits) {
   for (const char* name : {"teaser", "sfu"}) {
     const testing::ParcCase c = testing::load_parc_case(name);
@@ -151,9 +153,11 @@ TEST(ContactMetricsBounded, SkipsUnreadPointsWithTheSameBits) {
       EXPECT_EQ(steps, foot_steps(c.model, m, c.body_points, Unbounded(terrain)));
     }
   }
-  const Model model = testing::make_test_model();
-  const BodyPoints points = testing::make_test_body_points(model);
-  const HeightfieldSignedDistance steps(testing::make_test_heightfield());
+}
+
+void random_steps_keep_their_bits(const Model& model, const BodyPoints& points,
+                                  const SignedDistance& steps, const std::string& what) {
+  SCOPED_TRACE(what);
   for (unsigned seed = 1; seed <= 6; ++seed) {
     MotionFrames m = testing::random_motion(model, 20, seed);
     if (seed > 3) m.contacts.clear();
@@ -164,6 +168,21 @@ TEST(ContactMetricsBounded, SkipsUnreadPointsWithTheSameBits) {
     const ContactMetrics bounded = contact_metrics(model, m, points, steps);
     expect_same_bits(bounded, contact_metrics(model, m, points, Unbounded(steps)));
     EXPECT_GT(bounded.max_penetration_m, 0.0);
+  }
+}
+
+// Random motions over random steps, labelled and not (then only the foot's and hand's closest
+// points count), and upside down; the steps as a heightfield and as a mesh (exact backends).
+TEST(ContactMetricsBounded, RandomStepsOnEveryExactBackend) {
+  const Model model = testing::make_test_model();
+  const BodyPoints points = testing::make_test_body_points(model);
+  const Terrain terrain = terrain_from_heightfield(testing::make_test_heightfield());
+  for (const char* backend : {"heightfield", "embree", "mesh-exact"}) {
+    SdfOptions options;
+    options.backend = backend;
+    const std::unique_ptr<SignedDistance> sdf = make_signed_distance(terrain, options);
+    ASSERT_TRUE(sdf->exact() && sdf->distance_bound()) << backend;
+    random_steps_keep_their_bits(model, points, *sdf, backend);
   }
 }
 
