@@ -3,7 +3,7 @@
 # the same machine in one run: PARC's two shared cases (TEASER_TERRAIN 58 frames, SFU 15) and
 # TEASER played back and forth to 254 and 1000 frames. Prints one table: ms per iteration of
 # each, their ratio, and the time to PARC's final TOTAL (the TOTAL after PARC's num_iters,
-# measured live) for PARC, our adam and our lbfgs.
+# measured live) for PARC, our adam and our lbfgs. Our ms per iteration is the median of 5 runs.
 #   experiments/scripts/bench_vs_parc.sh [--motionopt PATH] [--shared DIR] [--threads N]
 #                                        [--out DIR] [--quick] [--reuse-parc]
 # --shared defaults to $MOTIONOPT_SHARED_DIR, else ../shared beside the checkout.
