@@ -53,8 +53,13 @@ AdamSummary adam_minimize(FirstOrderFunction& f, const AdamOptions& options,
     double cost = 0.0;
     std::string error;
     bool ok = f.evaluate(x.data(), &cost, g.data(), &error);
-    double g2 = 0.0;
-    for (double gi : g) g2 += gi * gi;
+    // Four running sums in a fixed order: a single one is a chain of dependent additions.
+    double g2_lanes[4] = {0.0, 0.0, 0.0, 0.0};
+    int i = 0;
+    for (; i + 4 <= n; i += 4)
+      for (int lane = 0; lane < 4; ++lane) g2_lanes[lane] += g[i + lane] * g[i + lane];
+    for (; i < n; ++i) g2_lanes[0] += g[i] * g[i];
+    const double g2 = (g2_lanes[0] + g2_lanes[1]) + (g2_lanes[2] + g2_lanes[3]);
     if (ok && (!std::isfinite(cost) || !std::isfinite(g2))) {
       ok = false;
       error = "non-finite cost or gradient";
@@ -78,16 +83,18 @@ AdamSummary adam_minimize(FirstOrderFunction& f, const AdamOptions& options,
         break;
       }
     }
-    previous = x;
     b1_power *= b1;
     b2_power *= b2;
     const double step = options.learning_rate / (1.0 - b1_power);
     const double bias2_sqrt = std::sqrt(1.0 - b2_power);
-    for (int i = 0; i < n; ++i) {
-      m[i] = b1 * m[i] + (1.0 - b1) * g[i];
-      v[i] = b2 * v[i] + (1.0 - b2) * g[i] * g[i];
-      x[i] -= step * m[i] / (std::sqrt(v[i]) / bias2_sqrt + options.epsilon);
+    // The step is written to the spare buffer, which then trades places with x: `previous`
+    // keeps this iterate without a copy.
+    for (int j = 0; j < n; ++j) {
+      m[j] = b1 * m[j] + (1.0 - b1) * g[j];
+      v[j] = b2 * v[j] + (1.0 - b2) * g[j] * g[j];
+      previous[j] = x[j] - step * m[j] / (std::sqrt(v[j]) / bias2_sqrt + options.epsilon);
     }
+    x.swap(previous);
     summary.iterations = k + 1;
   }
   summary.total_seconds = std::chrono::duration<double>(Clock::now() - start).count();
