@@ -59,12 +59,13 @@ struct OptimizationOptions {
   // width (m; optim/soft_hinge.h), which lies a little below the exact loss; its log and
   // on_iteration see the rounded losses, the report the exact ones, and stop_at_total is
   // checked on the exact TOTAL (one more evaluation, counted, for each iterate whose rounded
-  // TOTAL is below it). 0: the exact loss. Measured to PARC's final TOTAL (evaluations, TEASER and SFU): exact 127 and
-  // 32; 2e-4 m 77 and 32; 5e-4 m 66 and 33; 1e-3 m 83 and 32; 2e-3 m 75 and 34; 5e-3 m 95 and
-  // 43. PARC's num_iters as steps (200 and 100): exact 219 evaluations to 72.88 and 118 to
-  // 16.16; 5e-4 m 247 to 70.70 and 117 to 14.77. (Rounding above the kink instead, an upper
-  // bound, stalled after 100 steps on TEASER: culling leaves points just outside unqueried,
-  // whose rounded PENETRATION is then missing, and the line search met the jumps.)
+  // TOTAL is below it). 0: the exact loss. Measured to PARC's final TOTAL (evaluations,
+  // TEASER and SFU): exact 127 and 32; 2e-4 m 77 and 32; 5e-4 m 66 and 33; 1e-3 m 83 and 32;
+  // 2e-3 m 75 and 34; 5e-3 m 95 and 43. PARC's num_iters as steps (200 and 100): exact 219
+  // evaluations to 72.88 and 118 to 16.16; 5e-4 m 247 to 70.70 and 117 to 14.77. (Rounding
+  // above the kink instead, an upper bound, stalled after 100 steps on TEASER: culling leaves
+  // points just outside unqueried, whose rounded PENETRATION is then missing, and the line
+  // search met the jumps.)
   double lbfgs_smoothing = 5e-4;
   LossWeights weights;
   ContactModelOptions contact;  // PARC's by default
