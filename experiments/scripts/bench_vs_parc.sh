@@ -3,7 +3,8 @@
 # the same machine in one run: PARC's two shared cases (TEASER_TERRAIN 58 frames, SFU 15) and
 # TEASER played back and forth to 254 and 1000 frames. Prints one table: ms per iteration of
 # each, their ratio, and the time to PARC's final TOTAL (the TOTAL after PARC's num_iters,
-# measured live) for PARC, our adam and our lbfgs. Our ms per iteration is the median of 5 runs.
+# measured live) for PARC, our adam and our lbfgs. Our ms per iteration is the median of 6 runs,
+# 3 just before PARC's run of the same case and 3 just after.
 #   experiments/scripts/bench_vs_parc.sh [--motionopt PATH] [--shared DIR] [--threads N]
 #                                        [--out DIR] [--quick] [--reuse-parc]
 # --shared defaults to $MOTIONOPT_SHARED_DIR, else ../shared beside the checkout.
@@ -21,7 +22,7 @@ threads=2
 out=$(mktemp -d /tmp/bench_vs_parc.XXXXXX)
 quick=0
 reuse_parc=0
-speed_runs=5
+speed_runs=6
 while [ $# -gt 0 ]; do
   case "$1" in
     --motionopt) exe=$2; shift 2 ;;
@@ -82,17 +83,6 @@ else
   motions+=("$out/teaser_1000.pkl")
 fi
 
-for k in "${!names[@]}"; do
-  name=${names[$k]}
-  if [ "$reuse_parc" = 1 ] && grep -q '"sec_per_iter"' "$out/parc_$name.json" 2>/dev/null; then
-    echo "== PARC: $name, reusing $out/parc_$name.json"
-    continue
-  fi
-  echo "== PARC: $name, ${parc_iters[$k]} iterations"
-  (cd "$out" && "$python" "$parc_py/parc_reference.py" "${motions[$k]}" "$char" \
-     --iters "${parc_iters[$k]}" --threads "$threads" >"$out/parc_$name.json" 2>"$out/parc_$name.log")
-done
-
 config() {  # name -> our config with PARC's weights and body points
   local case_dir=$cases/$1
   [ -d "$case_dir" ] || case_dir=$cases/teaser
@@ -111,16 +101,30 @@ ours() {  # name motion optimizer iterations tag [target TOTAL to stop at]
     ${6:+--set stop_at_total=$6} >"$out/ours_$1_$5.log" 2>&1
 }
 
+# Per case: half of our speed runs just before PARC's run and half just after, so that both
+# sample the same stretch of the machine's time (its second core has fast and slow spells of
+# minutes, which a run of every PARC case first and then ours lets one side catch alone).
 for k in "${!names[@]}"; do
   name=${names[$k]}
   motion=${motions[$k]}
   config "$name"
-  echo "== ours: $name"
   # ms per iteration: Adam for PARC's number of iterations (200 on the long clips).
   iters=${parc_iters[$k]}
   [ "$iters" -ge 50 ] || iters=200
   # Our runs last milliseconds, so one preemption shows: the median of speed_runs runs.
-  for run in $(seq "$speed_runs"); do ours "$name" "$motion" adam "$iters" "adam_speed_$run"; done
+  echo "== ours: $name, $((speed_runs / 2)) speed runs"
+  for run in $(seq "$((speed_runs / 2))"); do ours "$name" "$motion" adam "$iters" "adam_speed_$run"; done
+  if [ "$reuse_parc" = 1 ] && grep -q '"sec_per_iter"' "$out/parc_$name.json" 2>/dev/null; then
+    echo "== PARC: $name, reusing $out/parc_$name.json"
+  else
+    echo "== PARC: $name, ${parc_iters[$k]} iterations"
+    (cd "$out" && "$python" "$parc_py/parc_reference.py" "$motion" "$char" \
+       --iters "${parc_iters[$k]}" --threads "$threads" >"$out/parc_$name.json" 2>"$out/parc_$name.log")
+  fi
+  echo "== ours: $name, $((speed_runs - speed_runs / 2)) speed runs and the runs to PARC's TOTAL"
+  for run in $(seq "$((speed_runs / 2 + 1))" "$speed_runs"); do
+    ours "$name" "$motion" adam "$iters" "adam_speed_$run"
+  done
   target=$("$python" -c "import json,sys; t=open(sys.argv[1]).read(); print(json.loads(t[t.rindex('\n{\n') + 1:])['losses_opt']['TOTAL'])" "$out/parc_$name.json")
   if [ -d "$cases/$name" ]; then
     ours "$name" "$motion" adam 5000 adam_target "$target"
@@ -137,13 +141,16 @@ def load(p):
     text = open(p).read()  # PARC prints its progress table before its JSON
     return json.loads(text[text.rfind("\n{\n") + 1:] if "\n{\n" in text else text)
 print()
-print(f"| case | frames | PARC s/it | ours adam ms/it (median of {runs}) | ratio | PARC's final TOTAL | PARC time to it | adam: evals, time to it | lbfgs: evals, time to it |")
+print(f"| case | frames | PARC s/it | ours adam ms/it: median of {runs} (before / after PARC) | ratio | PARC's final TOTAL | PARC time to it | adam: evals, time to it | lbfgs: evals, time to it |")
 print("|---|---|---|---|---|---|---|---|---|")
 for n in names:
     p = load(f"{out}/parc_{n}.json")
-    ms = 1e3 * statistics.median(load(f"{out}/ours_{n}_adam_speed_{r}.json")["seconds_per_iter"]
-                                 for r in range(1, runs + 1))
-    cells = [n, str(p["frames"]), f"{p['sec_per_iter']:.3f}", f"{ms:.3f}", f"{1e3 * p['sec_per_iter'] / ms:.0f}x"]
+    speed = [1e3 * load(f"{out}/ours_{n}_adam_speed_{r}.json")["seconds_per_iter"]
+             for r in range(1, runs + 1)]
+    ms = statistics.median(speed)
+    before, after = statistics.median(speed[:runs // 2]), statistics.median(speed[runs // 2:])
+    cells = [n, str(p["frames"]), f"{p['sec_per_iter']:.3f}",
+             f"{ms:.3f} ({before:.3f} / {after:.3f})", f"{1e3 * p['sec_per_iter'] / ms:.0f}x"]
     if os.path.isdir(f"{cases}/{n}"):
         target = p["losses_opt"]["TOTAL"]
         cells += [f"{target:.3f}", f"{p['seconds']:.1f} s"]
