@@ -27,13 +27,15 @@ class SerialScope {
   bool was_active_;
 };
 
-// tbb::parallel_for(range, body), or body(range) on this thread inside a SerialScope.
-template <class Range, class Body>
-void parallel_for_unless_serial(const Range& range, const Body& body) {
+// tbb::parallel_for(range, body[, partitioner]), or body(range) on this thread inside a
+// SerialScope.
+template <class Range, class Body, class... Partitioner>
+void parallel_for_unless_serial(const Range& range, const Body& body,
+                                Partitioner&&... partitioner) {
   if (SerialScope::active()) {
     body(range);
   } else {
-    tbb::parallel_for(range, body);
+    tbb::parallel_for(range, body, partitioner...);
   }
 }
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <tbb/blocked_range.h>
+#include <tbb/partitioner.h>
 
 #include <algorithm>
 #include <numeric>
@@ -12,7 +13,11 @@
 namespace motionopt {
 
 // Calls fn(t) for t in [0, n), in parallel when the work is worth it. `work_per_item` is a
-// rough count of flops per item; loops below ~20k flops run serially (TBB overhead).
+// rough count of flops per item; loops below ~20k flops run serially (TBB overhead). Each
+// thread gets an equal share, fixed up front: an evaluation's loops last microseconds, and the
+// auto partitioner's finer splits and stealing cost more than the balance they bring. At 2
+// threads, interleaved medians: TEASER 1000 iterations 0.161 -> 0.150 ms/it (7 runs), 254
+// frames 0.721 -> 0.667 (5); the affinity partitioner: 0.169 and 0.681.
 template <class Fn>
 void for_each_index(int n, double work_per_item, const Fn& fn) {
   if (n <= 0) return;
@@ -21,10 +26,12 @@ void for_each_index(int n, double work_per_item, const Fn& fn) {
     return;
   }
   const int grain = std::max(1, static_cast<int>(1e4 / std::max(1.0, work_per_item)));
-  parallel_for_unless_serial(tbb::blocked_range<int>(0, n, grain),
-                             [&](const tbb::blocked_range<int>& r) {
-                               for (int t = r.begin(); t != r.end(); ++t) fn(t);
-                             });
+  parallel_for_unless_serial(
+      tbb::blocked_range<int>(0, n, grain),
+      [&](const tbb::blocked_range<int>& r) {
+        for (int t = r.begin(); t != r.end(); ++t) fn(t);
+      },
+      tbb::static_partitioner());
 }
 
 // Sum in index order (fixed, so results do not depend on threads).
