@@ -17,7 +17,8 @@ namespace motionopt {
 // thread gets an equal share, fixed up front: an evaluation's loops last microseconds, and the
 // auto partitioner's finer splits and stealing cost more than the balance they bring. At 2
 // threads, interleaved medians: TEASER 1000 iterations 0.161 -> 0.150 ms/it (7 runs), 254
-// frames 0.721 -> 0.667 (5); the affinity partitioner: 0.169 and 0.681.
+// frames 0.721 -> 0.667 (5); the affinity partitioner, in other runs: 0.169 against static's
+// 0.151, 0.681 against 0.654.
 template <class Fn>
 void for_each_index(int n, double work_per_item, const Fn& fn) {
   if (n <= 0) return;
