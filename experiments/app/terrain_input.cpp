@@ -149,6 +149,10 @@ void require_terrain_mesh(const Terrain& terrain, const std::string& what) {
 }
 
 TerrainSdf make_terrain_sdf(const Terrain& terrain, const TerrainConfig& config) {
+  auto is_open_mesh = [&terrain] {
+    return !terrain.heightfield && !terrain.mesh.triangles.empty() &&
+           check_mesh(terrain.mesh).boundary_edges > 0;
+  };
   SdfOptions options;
   options.backend = config.backend;
   // A grid terrain: only vdb reads it (the factory names other backends as an error).
@@ -157,6 +161,10 @@ TerrainSdf make_terrain_sdf(const Terrain& terrain, const TerrainConfig& config)
                           std::all_of(terrain.solids.begin(), terrain.solids.end(),
                                       [](const Solid& s) { return is_analytic(s.type); });
     options.backend = terrain.heightfield ? "heightfield" : analytic ? "primitives" : "vdb";
+    // vdb signs its grid by flood fill, which an open rim lets through; embree signs any mesh
+    // by winding number, so an open mesh left open gets embree rather than vdb's refusal.
+    if (options.backend == "vdb" && !config.close_open_mesh && is_open_mesh())
+      options.backend = "embree";
   }
   options.voxel_size = config.voxel_size;
   options.exterior_band = config.exterior_band;
@@ -165,10 +173,6 @@ TerrainSdf make_terrain_sdf(const Terrain& terrain, const TerrainConfig& config)
   options.vdb_far_voxel_size = config.far_voxel_size;
   options.vdb_far_exterior_band = config.far_exterior_band;
   options.cache_dir = config.cache_dir;
-  auto is_open_mesh = [&terrain] {
-    return !terrain.heightfield && !terrain.mesh.triangles.empty() &&
-           check_mesh(terrain.mesh).boundary_edges > 0;
-  };
   const bool close_sheet = config.close_open_mesh && is_open_mesh();
   TerrainSdf out;
   try {

@@ -52,7 +52,8 @@ struct TerrainSdf {
   std::string backend;  // the backend actually used ("auto" resolved)
 };
 // "auto": the exact heightfield SDF for heightfields, vdb for meshes and .vdb grids,
-// primitives for scenes of analytic solids only (vdb for scenes with meshes or hfields).
+// primitives for scenes of analytic solids only (vdb for scenes with meshes or hfields);
+// embree instead of vdb for a mesh with open edges unless close_open_mesh is set.
 TerrainSdf make_terrain_sdf(const Terrain& terrain, const TerrainConfig& config);
 
 }  // namespace motionopt

@@ -17,7 +17,7 @@ namespace motionopt::python {
 struct TerrainHandle {
   std::shared_ptr<const Terrain> terrain;
   std::shared_ptr<const SignedDistance> sdf;
-  std::string backend;  // as resolved ("auto" -> "heightfield" or "vdb")
+  std::string backend;  // as resolved (make_terrain_sdf turns "auto" into a backend)
 };
 
 // The terrain with its SDF for `config`'s terrain keys (backend and options).

@@ -71,6 +71,25 @@ TEST(TerrainInputTest, AnOpenSheetIsClosedOnRequest) {
   }
 }
 
+// backend auto: vdb would refuse the open sheet, so auto signs it with embree (solid below);
+// asked to close it, auto keeps vdb; the closed box stays on vdb.
+TEST(TerrainInputTest, AutoPicksEmbreeForAnOpenMeshLeftOpen) {
+  const fs::path dir = test_dir();
+  write_sheet_obj(dir / "sheet.obj");
+  write_box_obj(dir / "box.obj");
+  const Terrain sheet = load_terrain_file((dir / "sheet.obj").string());
+  TerrainConfig config;
+  ASSERT_EQ(config.backend, "auto");
+  const TerrainSdf open = make_terrain_sdf(sheet, config);
+  EXPECT_EQ(open.backend, "embree");
+  EXPECT_GT(open.sdf->value(Eigen::Vector3d(1.2, 1.1, 0.5)), 0.0);
+  EXPECT_LT(open.sdf->value(Eigen::Vector3d(1.2, 1.1, -0.3)), 0.0);
+  config.close_open_mesh = true;
+  EXPECT_EQ(make_terrain_sdf(sheet, config).backend, "vdb");
+  config.close_open_mesh = false;
+  EXPECT_EQ(make_terrain_sdf(load_terrain_file((dir / "box.obj").string()), config).backend, "vdb");
+}
+
 // A non-manifold file keeps every face, and one note says what is odd: the box of
 // write_box_obj with its top quad listed twice and a fin standing on its top edge.
 TEST(TerrainInputTest, ANonManifoldMeshKeepsEveryFaceAndSaysSoOnce) {
